@@ -1,0 +1,30 @@
+# Every target builds the virtual environment first, so a fresh clone needs only python3, pip, make.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: demo test lint bench clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/movplan plan scenes/paper/fig2.json
+
+lint: $(STAMP)
+	$(BIN)/ruff check movplan recorder replay tests benchmarks
+	$(BIN)/ruff format --check movplan recorder replay tests benchmarks
+	$(BIN)/mypy
+
+test: lint
+	$(BIN)/python -m pytest
+
+bench: $(STAMP)
+	$(BIN)/movplan bench
+
+clean:
+	rm -rf $(VENV) build *.egg-info

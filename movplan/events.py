@@ -1,0 +1,169 @@
+"""Typed, frozen events of every planner stage, and the small sink Protocol they go to.
+
+The planner core emits these to an injected sink and knows nothing of files or viewers; the
+``recorder`` package turns them into MCAP and rerun. Every field is plain JSON data (numbers,
+strings, lists) so one generic encoder serves every event type.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Protocol
+
+Point = tuple[float, float]
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    topic: ClassVar[str] = "/event"
+    #: logical time: advances with the planner's work, never with the wall clock
+    step: int
+
+
+@dataclass(frozen=True, slots=True)
+class GridBuilt(Event):
+    topic: ClassVar[str] = "/global/grid"
+    origin: Point
+    cell_size: float
+    nx: int
+    ny: int
+
+
+@dataclass(frozen=True, slots=True)
+class SubgoalSampled(Event):
+    topic: ClassVar[str] = "/global/subgoal"
+    node: int
+    cell: tuple[int, int]
+    position: Point
+    node_cost: float
+    admissible_samples: int
+
+
+@dataclass(frozen=True, slots=True)
+class EdgesAdded(Event):
+    """Every edge of the initial graph G, in one message: (u, v, edge_cost) triples."""
+
+    topic: ClassVar[str] = "/global/edges"
+    edges: tuple[tuple[int, int, float], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class DijkstraRun(Event):
+    topic: ClassVar[str] = "/global/dijkstra"
+    kind: str
+    sources: tuple[int, ...]
+    settled: int
+    changed: tuple[int, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class CandidateSequence(Event):
+    topic: ClassVar[str] = "/global/candidate"
+    nodes: tuple[int, ...]
+    cost: float
+
+
+@dataclass(frozen=True, slots=True)
+class LocalMoveAttempt(Event):
+    topic: ClassVar[str] = "/local/attempt"
+    edge: tuple[int, int]
+    outcome: str  # "reached" or the reason it failed
+    slide_steps: int
+    shove_rounds: int
+    robot_length: float
+    work: float
+
+
+@dataclass(frozen=True, slots=True)
+class SlideProgress(Event):
+    topic: ClassVar[str] = "/local/slide"
+    start: Point
+    end: Point
+    steps: int
+    reached: bool
+
+
+@dataclass(frozen=True, slots=True)
+class ShoveAsideCall(Event):
+    topic: ClassVar[str] = "/local/shove_aside"
+    depth: int
+    object_id: str
+    #: the object shoved away from: ``None`` for the fictitious rectangle W
+    from_object: str | None
+    w: tuple[Point, ...]
+    outcome: str
+
+
+@dataclass(frozen=True, slots=True)
+class ObjectMoved(Event):
+    topic: ClassVar[str] = "/local/object_move"
+    object_id: str
+    start: Point
+    end: Point
+    path_length: float
+    weight: float
+
+
+@dataclass(frozen=True, slots=True)
+class EdgeDeleted(Event):
+    topic: ClassVar[str] = "/global/edge_deleted"
+    edge: tuple[int, int]
+
+
+@dataclass(frozen=True, slots=True)
+class SubgoalPromoted(Event):
+    topic: ClassVar[str] = "/global/promoted"
+    node: int
+    position: Point
+    reached_from: int
+
+
+@dataclass(frozen=True, slots=True)
+class PlanFinished(Event):
+    topic: ClassVar[str] = "/result"
+    status: str
+    counters: dict[str, int] = field(default_factory=dict)
+    cost: dict[str, float] = field(default_factory=dict)
+
+
+EVENT_TYPES: tuple[type[Event], ...] = (
+    GridBuilt,
+    SubgoalSampled,
+    EdgesAdded,
+    DijkstraRun,
+    CandidateSequence,
+    LocalMoveAttempt,
+    SlideProgress,
+    ShoveAsideCall,
+    ObjectMoved,
+    EdgeDeleted,
+    SubgoalPromoted,
+    PlanFinished,
+)
+
+
+class Sink(Protocol):
+    """Where events go. Implementations: ``NullSink``, ``MemorySink`` here; MCAP and rerun in
+    the ``recorder`` package."""
+
+    def emit(self, event: Event) -> None: ...
+
+
+class NullSink:
+    """Drops everything: planning at full speed."""
+
+    def emit(self, event: Event) -> None:
+        pass
+
+
+class MemorySink:
+    """Keeps every event in order: for tests and in-process analysis."""
+
+    def __init__(self) -> None:
+        self.events: list[Event] = []
+
+    def emit(self, event: Event) -> None:
+        self.events.append(event)
+
+    def of(self, kind: type[Event]) -> list[Any]:
+        return [e for e in self.events if isinstance(e, kind)]

@@ -1,0 +1,453 @@
+"""The generalized distance of Chen & Hwang (after Buckley 1985), exact.
+
+``d(A, B)`` is the separation distance when A and B are disjoint and minus the length of the
+shortest translation of A that separates them otherwise. Shapes are a ``Disk`` or a union of
+convex polygons (a single ``(k, 2)`` array or a sequence of them), vertices counter-clockwise.
+
+Every case reduces to one question: the set of translations ``t`` for which ``A + t`` collides
+with ``B`` is ``C = U_ij (B_j (+) -A_i) (+) D_r`` (a union of convex polygons, rounded by ``r``
+when A is a disk of radius r). ``d`` is then the signed distance from the origin to ``C``'s
+boundary. For one convex piece that is closed form; for a union we take the deepest piece's
+escape point, which is exact whenever it lies outside every other piece, and otherwise
+enumerate the union's boundary candidates (edge feet, arc feet and piece-piece intersections),
+which is exact in general. The largest pairwise depth alone is only a lower bound.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TypeAlias
+
+import numpy as np
+from numpy.typing import NDArray
+
+Array: TypeAlias = NDArray[np.float64]
+
+_EPS = 1e-9
+
+
+@dataclass(frozen=True, slots=True)
+class Disk:
+    """A disk: the robot, or any circular shape."""
+
+    center: tuple[float, float]
+    radius: float
+
+
+Shape: TypeAlias = "Disk | Array | Sequence[Array]"
+
+
+@dataclass(frozen=True, slots=True)
+class Separation:
+    """``distance`` is d(A, B); ``direction`` is the unit translation of A along which d grows
+    fastest (the separating direction; for overlapping shapes, the minimum translation's)."""
+
+    distance: float
+    direction: tuple[float, float]
+
+
+# --------------------------------------------------------------------------- convex helpers
+
+
+def ccw(poly: Array) -> Array:
+    """The polygon with counter-clockwise vertex order (positive signed area)."""
+    x, y = poly[:, 0], poly[:, 1]
+    area2 = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return poly if area2 >= 0 else poly[::-1].copy()
+
+
+def convex_hull(points: Array) -> Array:
+    """Andrew's monotone chain; counter-clockwise, no collinear vertices."""
+    pts = np.unique(np.asarray(points, dtype=np.float64), axis=0)
+    if len(pts) < 3:
+        return pts
+
+    def cross(o: Array, a: Array, b: Array) -> float:
+        return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
+
+    lower: list[Array] = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[Array] = []
+    for p in pts[::-1]:
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1], dtype=np.float64)
+
+
+def minkowski_difference(b: Array, a: Array) -> Array:
+    """``B (+) -A`` for convex polygons: the translations of A that make it meet B."""
+    return convex_hull((b[None, :, :] - a[:, None, :]).reshape(-1, 2))
+
+
+@dataclass(frozen=True, slots=True)
+class Padded:
+    """Convex polygons padded to one edge count for vectorised queries.
+
+    Padding repeats edge 0, which changes no maximum or minimum the queries take.
+    """
+
+    start: Array  # (P, K, 2) edge start points (= the vertices)
+    unit: Array  # (P, K, 2) unit edge directions
+    length: Array  # (P, K)
+    normal: Array  # (P, K, 2) outward unit normals
+    offset: Array  # (P, K) normal . start
+    count: NDArray[np.int64]  # (P,) real vertex count
+
+
+def pad(polys: Sequence[Array]) -> Padded:
+    k_max = max(len(p) for p in polys)
+    n = len(polys)
+    start = np.empty((n, k_max, 2))
+    end = np.empty((n, k_max, 2))
+    for i, p in enumerate(polys):
+        k = len(p)
+        start[i, :k] = p
+        end[i, :k] = np.roll(p, -1, axis=0)
+        start[i, k:] = p[0]
+        end[i, k:] = p[1 % k]
+    edge = end - start
+    length = np.hypot(edge[..., 0], edge[..., 1])
+    safe = np.where(length > 0, length, 1.0)
+    unit = edge / safe[..., None]
+    normal = np.stack([unit[..., 1], -unit[..., 0]], axis=-1)
+    offset = np.einsum("pkd,pkd->pk", normal, start)
+    counts = np.array([len(p) for p in polys], dtype=np.int64)
+    return Padded(start, unit, length, normal, offset, counts)
+
+
+def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 20) -> Array:
+    """Signed Euclidean distance of each point to each convex polygon, shape (N, P).
+
+    Negative inside (minus the distance to the boundary), exact everywhere.
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    n = len(pts)
+    p_count, k = polys.offset.shape
+    out = np.empty((n, p_count))
+    rows = max(1, chunk // max(1, p_count * k))
+    ax, ay = polys.start[..., 0], polys.start[..., 1]
+    ux, uy = polys.unit[..., 0], polys.unit[..., 1]
+    nx, ny = polys.normal[..., 0], polys.normal[..., 1]
+    for lo in range(0, n, rows):
+        px = pts[lo : lo + rows, 0][:, None, None]
+        py = pts[lo : lo + rows, 1][:, None, None]
+        dx = px - ax
+        dy = py - ay
+        s = (dx * nx + dy * ny).max(axis=2)
+        t = dx * ux
+        t += dy * uy
+        np.clip(t, 0.0, polys.length, out=t)
+        dx -= t * ux
+        dy -= t * uy
+        dx *= dx
+        dy *= dy
+        dx += dy
+        outside = np.sqrt(dx.min(axis=2))
+        out[lo : lo + rows] = np.where(s <= 0.0, s, outside)
+    return out
+
+
+def _point_convex(point: Array, poly: Array) -> tuple[float, Array]:
+    """Signed distance from ``point`` to a convex polygon and the polygon boundary point that
+    realises it (the nearest point outside; the nearest edge foot inside)."""
+    a = poly
+    b = np.roll(poly, -1, axis=0)
+    e = b - a
+    length2 = np.einsum("kd,kd->k", e, e)
+    rel = point - a
+    t = np.clip(np.einsum("kd,kd->k", rel, e) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
+    foot = a + t[:, None] * e
+    dist = np.hypot(*(point - foot).T)
+    length = np.sqrt(length2)
+    normal = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.where(length > 0, length, 1.0)[:, None]
+    s = np.einsum("kd,kd->k", rel, normal)
+    if float(s.max()) <= 0.0:
+        j = int(np.argmax(s))
+        return float(s[j]), point - s[j] * normal[j]
+    j = int(np.argmin(dist))
+    return float(dist[j]), foot[j]
+
+
+def _outward_normal_at(poly: Array, q: Array) -> Array:
+    """Outward normal of the edge of ``poly`` nearest to boundary point ``q``."""
+    a = poly
+    e = np.roll(poly, -1, axis=0) - a
+    length = np.hypot(e[:, 0], e[:, 1])
+    normal = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.where(length > 0, length, 1.0)[:, None]
+    rel = q - a
+    t = np.clip(np.einsum("kd,kd->k", rel, e) / np.where(length > 0, length**2, 1.0), 0.0, 1.0)
+    j = int(np.argmin(np.hypot(*(q - (a + t[:, None] * e)).T)))
+    n: Array = normal[j]
+    return n
+
+
+# ------------------------------------------------------------ union of rounded convex pieces
+
+
+def _unit(v: Array) -> tuple[float, float]:
+    n = float(np.hypot(v[0], v[1]))
+    if n == 0.0:
+        return (1.0, 0.0)
+    return (float(v[0] / n), float(v[1] / n))
+
+
+def _union_depth_enumerate(pieces: Sequence[Array], r: float) -> tuple[float, Array]:
+    """Exact distance from the origin (inside the union) to the union's boundary.
+
+    The nearest boundary point is a foot on an offset edge, a foot on an arc, or a point where
+    two pieces' boundaries cross; we enumerate all three kinds and keep the nearest that is not
+    strictly inside any piece.
+    """
+    seg_a: list[Array] = []
+    seg_b: list[Array] = []
+    seg_owner: list[int] = []
+    circ: list[Array] = []
+    circ_owner: list[int] = []
+    for idx, m in enumerate(pieces):
+        a = m
+        b = np.roll(m, -1, axis=0)
+        e = b - a
+        length = np.hypot(e[:, 0], e[:, 1])
+        keep = length > 0
+        normal = np.stack([e[:, 1], -e[:, 0]], axis=1)[keep] / length[keep][:, None]
+        seg_a.append(a[keep] + r * normal)
+        seg_b.append(b[keep] + r * normal)
+        seg_owner.extend([idx] * int(keep.sum()))
+        circ.append(m)
+        circ_owner.extend([idx] * len(m))
+    sa = np.concatenate(seg_a)
+    sb = np.concatenate(seg_b)
+    so = np.array(seg_owner)
+    cc = np.concatenate(circ)
+    co = np.array(circ_owner)
+    cands: list[Array] = [sa, sb]
+
+    # feet of the origin on each offset edge
+    e = sb - sa
+    l2 = np.einsum("kd,kd->k", e, e)
+    t = np.clip(np.einsum("kd,kd->k", -sa, e) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
+    cands.append(sa + t[:, None] * e)
+    if r > 0:
+        norm = np.hypot(cc[:, 0], cc[:, 1])
+        safe = np.where(norm > 0, norm, 1.0)
+        cands.append(cc - r * cc / safe[:, None])
+        cands.append(cc + r * cc / safe[:, None])
+    else:
+        cands.append(cc)
+
+    # segment-segment crossings between different pieces
+    i, j = np.nonzero(so[:, None] != so[None, :])
+    if len(i):
+        p, d1 = sa[i], e[i]
+        q, d2 = sa[j], e[j]
+        den = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        ok = np.abs(den) > 1e-15
+        qp = q - p
+        s1 = (qp[:, 0] * d2[:, 1] - qp[:, 1] * d2[:, 0]) / np.where(ok, den, 1.0)
+        s2 = (qp[:, 0] * d1[:, 1] - qp[:, 1] * d1[:, 0]) / np.where(ok, den, 1.0)
+        ok &= (s1 >= -1e-12) & (s1 <= 1 + 1e-12) & (s2 >= -1e-12) & (s2 <= 1 + 1e-12)
+        cands.append((p + s1[:, None] * d1)[ok])
+    if r > 0:
+        # segment-circle crossings
+        i, j = np.nonzero(so[:, None] != co[None, :])
+        if len(i):
+            p, d = sa[i], e[i]
+            f = p - cc[j]
+            a2 = np.einsum("kd,kd->k", d, d)
+            b2 = 2 * np.einsum("kd,kd->k", f, d)
+            c2 = np.einsum("kd,kd->k", f, f) - r * r
+            disc = b2 * b2 - 4 * a2 * c2
+            ok = (disc >= 0) & (a2 > 0)
+            root = np.sqrt(np.where(ok, disc, 0.0))
+            for sign in (-1.0, 1.0):
+                s = (-b2 + sign * root) / np.where(a2 > 0, 2 * a2, 1.0)
+                good = ok & (s >= 0) & (s <= 1)
+                cands.append((p + s[:, None] * d)[good])
+        # circle-circle crossings (equal radii)
+        i, j = np.nonzero(co[:, None] < co[None, :])
+        if len(i):
+            c1, c2 = cc[i], cc[j]
+            dv = c2 - c1
+            dist = np.hypot(dv[:, 0], dv[:, 1])
+            ok = (dist > 0) & (dist <= 2 * r)
+            half = np.where(ok, dist / 2, 0.0)
+            h = np.sqrt(np.maximum(r * r - half * half, 0.0))
+            mid = c1 + dv / 2
+            perp = np.stack([-dv[:, 1], dv[:, 0]], axis=1) / np.where(ok, dist, 1.0)[:, None]
+            cands.append((mid + h[:, None] * perp)[ok])
+            cands.append((mid - h[:, None] * perp)[ok])
+
+    pts = np.concatenate(cands)
+    sd = point_signed_distances(pts, pad(list(pieces))) - r
+    scale = 1.0 + float(np.abs(pts).max())
+    valid = sd.min(axis=1) >= -_EPS * scale
+    pts = pts[valid]
+    norms = np.hypot(pts[:, 0], pts[:, 1])
+    k = int(np.argmin(norms))
+    return -float(norms[k]), pts[k]
+
+
+def union_signed_distance(pieces: Sequence[Array], r: float = 0.0) -> Separation:
+    """Signed distance from the origin to ``U (piece (+) D_r)``, with the separating direction.
+
+    The pieces are the convex collision sets of the translations of A; the returned direction
+    is the translation of A along which the distance grows fastest.
+    """
+    best_out = (np.inf, np.zeros(2))
+    deepest = (np.inf, -1, np.zeros(2))
+    for idx, m in enumerate(pieces):
+        sd, q = _point_convex(np.zeros(2), m)
+        d = sd - r
+        if d > 0:
+            if d < best_out[0]:
+                best_out = (d, q)
+        elif d < deepest[0]:
+            deepest = (d, idx, q)
+    if deepest[1] < 0:
+        d, q = best_out
+        return Separation(float(d), _unit(-q))
+    d, idx, q = deepest
+    m = pieces[idx]
+    # escape point of the deepest piece: leave through its nearest boundary point
+    if np.allclose(q, 0.0):
+        u = _outward_normal_at(m, q)
+    else:
+        inside = _point_convex(np.zeros(2), m)[0] <= 0
+        u = -q / np.hypot(*q) if not inside else q / np.hypot(*q)
+    p = q + r * u
+    if len(pieces) > 1:
+        others = [x for i, x in enumerate(pieces) if i != idx]
+        sd_others = point_signed_distances(p[None, :], pad(others))[0] - r
+        scale = 1.0 + float(np.abs(p).max())
+        if float(sd_others.min()) < -_EPS * scale:
+            d, p = _union_depth_enumerate(pieces, r)
+    if float(np.hypot(*p)) == 0.0:
+        return Separation(0.0, _unit(u))
+    return Separation(float(d), _unit(p))
+
+
+# ------------------------------------------------------------------------ public interface
+
+
+def as_parts(shape: Array | Sequence[Array]) -> list[Array]:
+    """Normalise a polygon or union of polygons to a list of (k, 2) float arrays."""
+    if isinstance(shape, np.ndarray) and shape.ndim == 2:
+        return [np.asarray(shape, dtype=np.float64)]
+    return [np.asarray(p, dtype=np.float64) for p in shape]
+
+
+def generalized_distance(a: Shape, b: Shape) -> Separation:
+    """The generalized distance d(A, B) and the direction A should move to increase it.
+
+    >>> sq = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> generalized_distance(Disk((3.0, 0.5), 1.0), sq).distance
+    1.0
+    >>> round(generalized_distance(Disk((0.9, 0.5), 0.5), sq).distance, 6)
+    -0.6
+    """
+    if isinstance(a, Disk) and isinstance(b, Disk):
+        v = np.subtract(a.center, b.center)
+        return Separation(float(np.hypot(*v)) - a.radius - b.radius, _unit(v))
+    if isinstance(b, Disk):
+        s = generalized_distance(b, a)
+        return Separation(s.distance, (-s.direction[0], -s.direction[1]))
+    parts_b = as_parts(b)
+    if isinstance(a, Disk):
+        c = np.asarray(a.center, dtype=np.float64)
+        return union_signed_distance([p - c for p in parts_b], a.radius)
+    parts_a = as_parts(a)
+    if len(parts_a) == 1 and len(parts_b) == 1:
+        d, u = convex_pair_distances(parts_a, parts_b)
+        return Separation(float(d[0]), (float(u[0, 0]), float(u[0, 1])))
+    ia = np.repeat(np.arange(len(parts_a)), len(parts_b))
+    ib = np.tile(np.arange(len(parts_b)), len(parts_a))
+    d, u = convex_pair_distances([parts_a[i] for i in ia], [parts_b[j] for j in ib])
+    if float(d.min()) > 0:
+        k = int(np.argmin(d))
+        return Separation(float(d[k]), (float(u[k, 0]), float(u[k, 1])))
+    k = int(np.argmin(d))
+    t = -d[k] * u[k]
+    # the deepest pair's escape is exact unless it lands A in another pair
+    d2, _ = convex_pair_distances([parts_a[i] + t for i in ia], [parts_b[j] for j in ib])
+    if float(d2.min()) >= -_EPS * (1.0 + float(np.abs(t).max())):
+        return Separation(float(d[k]), (float(u[k, 0]), float(u[k, 1])))
+    pieces = [minkowski_difference(parts_b[j], parts_a[i]) for i, j in zip(ia, ib, strict=True)]
+    return union_signed_distance(pieces, 0.0)
+
+
+def convex_pair_distances(
+    polys_a: Sequence[Array], polys_b: Sequence[Array]
+) -> tuple[Array, Array]:
+    """Exact d(A_i, B_i) for many pairs of convex polygons at once, with A's directions.
+
+    Overlapping pairs use the separating axis theorem (exact for convex polygons: the edge
+    normals of A and B are those of the Minkowski difference); disjoint pairs the nearest
+    vertex-edge feature pair.
+    """
+    pa, pb = pad(polys_a), pad(polys_b)
+    va, vb = pa.start, pb.start  # (P, K, 2)
+    axes = np.concatenate([pa.normal, pb.normal], axis=1)  # (P, 2K, 2)
+    proj_a = np.einsum("pad,pkd->pak", axes, va)
+    proj_b = np.einsum("pad,pkd->pak", axes, vb)
+    min_a, max_a = proj_a.min(axis=2), proj_a.max(axis=2)
+    min_b, max_b = proj_b.min(axis=2), proj_b.max(axis=2)
+    plus = max_b - min_a  # move A along +n by this much
+    minus = max_a - min_b  # or along -n by this much
+    overlap = np.minimum(plus, minus)
+    best_axis = np.argmin(overlap, axis=1)
+    rows = np.arange(len(va))
+    depth = overlap[rows, best_axis]
+    n_best = axes[rows, best_axis]
+    sign = np.where(plus[rows, best_axis] <= minus[rows, best_axis], 1.0, -1.0)
+    sat_dir = n_best * sign[:, None]
+
+    def vertex_edge(v: Array, poly: Padded) -> tuple[Array, Array]:
+        rel = v[:, :, None, :] - poly.start[:, None, :, :]  # (P, Kv, Ke, 2)
+        t = np.einsum("pvkd,pkd->pvk", rel, poly.unit)
+        np.clip(t, 0.0, poly.length[:, None, :], out=t)
+        foot = poly.start[:, None, :, :] + t[..., None] * poly.unit[:, None, :, :]
+        diff = v[:, :, None, :] - foot
+        dist = np.hypot(diff[..., 0], diff[..., 1]).reshape(len(v), -1)
+        k = np.argmin(dist, axis=1)
+        return dist[rows, k], diff.reshape(len(v), -1, 2)[rows, k]
+
+    da, diff_a = vertex_edge(va, pb)  # A's vertices to B's edges: A moves along +diff
+    db, diff_b = vertex_edge(vb, pa)  # B's vertices to A's edges: A moves along -diff
+    use_a = da <= db
+    dist = np.where(use_a, da, db)
+    vec = np.where(use_a[:, None], diff_a, -diff_b)
+    norm = np.hypot(vec[:, 0], vec[:, 1])
+    apart_dir = np.where((norm > 0)[:, None], vec / np.where(norm > 0, norm, 1.0)[:, None], sat_dir)
+    overlapping = depth > 0
+    d = np.where(overlapping, -depth, dist)
+    u = np.where(overlapping[:, None], sat_dir, apart_dir)
+    return d, u
+
+
+def disk_object_distances(
+    centers: Array, radius: float, objects: Sequence[Sequence[Array]]
+) -> Array:
+    """d(R at each center, object) for many robot positions and all objects, shape (N, M).
+
+    Vectorised over parts; the rare overlaps with multi-part objects, where the union's depth
+    can exceed every part's, are finished by the exact scalar routine.
+    """
+    parts = [p for obj in objects for p in obj]
+    owner = np.array([i for i, obj in enumerate(objects) for _ in obj])
+    centers = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
+    per_part = point_signed_distances(centers, pad(parts)) - radius
+    n_obj = len(objects)
+    # parts are stored object by object, so each object's parts are one contiguous run
+    first = np.searchsorted(owner, np.arange(n_obj))
+    out = np.minimum.reduceat(per_part, first, axis=1)
+    multi = [j for j, obj in enumerate(objects) if len(obj) > 1]
+    for j in multi:
+        for i in np.nonzero(out[:, j] < 0)[0]:
+            disk = Disk((float(centers[i, 0]), float(centers[i, 1])), radius)
+            out[i, j] = generalized_distance(disk, objects[j]).distance
+    return out

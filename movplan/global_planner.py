@@ -1,0 +1,290 @@
+"""The global planner G of Section 3.1: subgoals per cell by node cost, Dijkstra, repair.
+
+Node 0 is the start s, node 1 the goal t, nodes 2.. the subgoals in cell order.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .dijkstra import DijkstraStats, SubgoalGraph
+from .events import (
+    CandidateSequence,
+    DijkstraRun,
+    EdgeDeleted,
+    EdgesAdded,
+    GridBuilt,
+    LocalMoveAttempt,
+    NullSink,
+    PlanFinished,
+    Sink,
+    SubgoalPromoted,
+    SubgoalSampled,
+)
+from .geometry import Array
+from .local_planner import Context, Motion, local_move
+from .params import PlanParams, resolve_params
+from .scene import Scene
+from .world import World
+
+START, GOAL = 0, 1
+STATUSES = ("success", "no_path", "budget_exhausted", "interrupted")
+
+
+@dataclass(frozen=True, slots=True)
+class Cost:
+    robot_length: float
+    work: float
+
+    @property
+    def total(self) -> float:
+        return self.robot_length + self.work
+
+    def to_dict(self) -> dict[str, float]:
+        return {"robot_length": self.robot_length, "work": self.work, "total": self.total}
+
+
+@dataclass(frozen=True, slots=True)
+class PlanResult:
+    status: str
+    motions: tuple[Motion, ...]
+    final_offsets: dict[str, tuple[float, float]]
+    cost: Cost
+    counters: dict[str, int]
+    #: node ids of the chain of subgoals the executed plan follows, s first
+    subgoals: tuple[int, ...]
+    #: wall-clock time: the one field that is not reproducible
+    planning_time_s: float = field(compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class SubgoalLayout:
+    positions: Array  # (n, 2)
+    node_cost: Array  # (n,)
+    cells: list[tuple[int, int]]
+    nx: int
+    ny: int
+    #: admissible samples drawn in each node's cell (1 for s and t)
+    admissible: NDArray[np.int64]
+
+
+def node_costs(world: World, centers: Array) -> tuple[Array, Array]:
+    """f at each centre, and whether the robot may stand there at all.
+
+    f(v) = -sum_i min(0, w_i d(B_i, R)): the least work that clears the robot at v. A centre
+    is inadmissible when the disk leaves the workspace or overlaps an immovable object.
+    """
+    if world.n:
+        d = world.robot_distances(centers)
+    else:
+        d = np.zeros((len(centers), 0))
+    mov = world.movable
+    f = -np.minimum(0.0, d[:, mov] * world.weight[mov]).sum(axis=1)
+    ok = world.robot_border_penetration(centers) <= 0.0
+    if (~mov).any():
+        ok &= (d[:, ~mov] >= 0.0).all(axis=1)
+    return f, ok
+
+
+def sample_subgoals(
+    scene: Scene, world: World, params: PlanParams, rng: np.random.Generator
+) -> SubgoalLayout:
+    lo = np.array(scene.workspace.min)
+    hi = np.array(scene.workspace.max)
+    size = params.cell_size
+    nx = max(1, math.ceil((hi[0] - lo[0]) / size - 1e-9))
+    ny = max(1, math.ceil((hi[1] - lo[1]) / size - 1e-9))
+    ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="xy")
+    cell_i, cell_j = ii.ravel(), jj.ravel()  # row-major: y rows, x columns
+    cell_lo = lo + np.stack([cell_i, cell_j], axis=1) * size
+    cell_hi = np.minimum(cell_lo + size, hi)
+    k = params.samples_per_cell
+    u = rng.random((len(cell_i), k, 2))
+    pts = cell_lo[:, None, :] + u * (cell_hi - cell_lo)[:, None, :]
+    f, ok = node_costs(world, pts.reshape(-1, 2))
+    f = f.reshape(-1, k)
+    ok = ok.reshape(-1, k)
+    masked = np.where(ok, f, np.inf)
+    best = np.argmin(masked, axis=1)  # ties: the first sample drawn
+    keep = ok.any(axis=1)
+    rows = np.nonzero(keep)[0]
+    start = np.array(scene.robot.start)
+    goal = np.array(scene.robot.goal)
+    f_st, _ = node_costs(world, np.stack([start, goal]))
+    positions = np.vstack([start, goal, pts[rows, best[rows]]])
+    costs = np.concatenate([f_st, masked[rows, best[rows]]])
+
+    def cell_of(p: Array) -> tuple[int, int]:
+        c = np.floor((p - lo) / size).astype(int)
+        return (int(min(max(c[0], 0), nx - 1)), int(min(max(c[1], 0), ny - 1)))
+
+    cells = [cell_of(start), cell_of(goal)] + [(int(cell_i[r]), int(cell_j[r])) for r in rows]
+    admissible = np.concatenate([[1, 1], ok.sum(axis=1)[rows]]).astype(int)
+    return SubgoalLayout(positions, costs, cells, nx, ny, admissible)
+
+
+def build_graph(layout: SubgoalLayout) -> tuple[SubgoalGraph, list[tuple[int, int, float]]]:
+    """Edges between nodes of the same or 8-adjacent cells, g = Euclidean distance."""
+    by_cell: dict[tuple[int, int], list[int]] = {}
+    for n, c in enumerate(layout.cells):
+        by_cell.setdefault(c, []).append(n)
+    graph = SubgoalGraph([float(x) for x in layout.node_cost])
+    edges: list[tuple[int, int, float]] = []
+    pos = layout.positions
+    for (ci, cj), nodes in sorted(by_cell.items()):
+        for di in (-1, 0, 1):
+            for dj in (-1, 0, 1):
+                other = by_cell.get((ci + di, cj + dj))
+                if not other:
+                    continue
+                for u in nodes:
+                    for v in other:
+                        if u < v:
+                            g = float(np.hypot(*(pos[u] - pos[v])))
+                            graph.add_edge(u, v, g)
+                            edges.append((u, v, g))
+    edges.sort()
+    return graph, edges
+
+
+def _pt(v: Array) -> tuple[float, float]:
+    return (float(v[0]), float(v[1]))
+
+
+def plan(
+    scene: Scene,
+    params: PlanParams | None = None,
+    sink: Sink | None = None,
+    *,
+    cancel: object = None,
+) -> PlanResult:
+    """Plan a path for the robot from start to goal among the scene's movable obstacles.
+
+    ``params`` defaults to the scene's ``planner`` block over the built-in defaults. Events go
+    to ``sink``. ``cancel``, if given, is polled (``cancel()``) between local moves: true ends
+    the run with status ``interrupted``.
+    """
+    t0 = time.perf_counter()
+    prm = params if params is not None else resolve_params(scene.planner)
+    out: Sink = sink if sink is not None else NullSink()
+    rng = np.random.default_rng(prm.seed)
+    world0 = World(scene)
+    ctx = Context(prm, out, scene.robot.push_capacity)
+
+    layout = sample_subgoals(scene, world0, prm, rng)
+    out.emit(
+        GridBuilt(
+            ctx.tick(), _pt(np.array(scene.workspace.min)), prm.cell_size, layout.nx, layout.ny
+        )
+    )
+    for n in range(len(layout.positions)):
+        out.emit(
+            SubgoalSampled(
+                ctx.tick(),
+                n,
+                layout.cells[n],
+                _pt(layout.positions[n]),
+                float(layout.node_cost[n]),
+                int(layout.admissible[n]),
+            )
+        )
+    graph, edges = build_graph(layout)
+    out.emit(EdgesAdded(ctx.tick(), tuple(edges)))
+
+    def emit_dijkstra(st: DijkstraStats) -> None:
+        out.emit(DijkstraRun(ctx.tick(), st.kind, st.sources, st.settled, st.changed))
+
+    emit_dijkstra(graph.full([START]))
+    reached = {START}
+    states: dict[int, Array] = {START: world0.offsets.copy()}
+    came_from: dict[int, tuple[int, tuple[Motion, ...]]] = {}
+    counters = {
+        "subgoals": len(layout.positions) - 2,
+        "edges": len(edges),
+        "local_calls": 0,
+        "deletions": 0,
+        "dijkstra_repairs": 0,
+        "shove_aside_calls": 0,
+        "deepest_recursion": 0,
+        "candidates": 0,
+    }
+    status = ""
+    while not status:
+        rho = graph.trace(GOAL, reached)
+        if rho is None:
+            status = "no_path"
+            break
+        counters["candidates"] += 1
+        out.emit(CandidateSequence(ctx.tick(), tuple(rho), graph.dist[GOAL]))
+        for u, v in itertools.pairwise(rho):
+            if callable(cancel) and cancel():
+                status = "interrupted"
+                break
+            if counters["local_calls"] >= prm.max_local_calls:
+                status = "budget_exhausted"
+                break
+            counters["local_calls"] += 1
+            world = world0.copy()
+            world.offsets = states[u].copy()
+            res = local_move(world, layout.positions[u], layout.positions[v], ctx)
+            out.emit(
+                LocalMoveAttempt(
+                    ctx.tick(),
+                    (u, v),
+                    res.outcome,
+                    res.slide_steps,
+                    res.shove_rounds,
+                    res.robot_length,
+                    res.work,
+                )
+            )
+            if not res.reached:
+                graph_stats = graph.delete_edge(u, v)
+                counters["deletions"] += 1
+                out.emit(EdgeDeleted(ctx.tick(), (u, v)))
+                if graph_stats is not None:
+                    counters["dijkstra_repairs"] += 1
+                    emit_dijkstra(graph_stats)
+                break
+            reached.add(v)
+            states[v] = res.offsets.copy()
+            came_from[v] = (u, res.motions)
+            out.emit(SubgoalPromoted(ctx.tick(), v, _pt(layout.positions[v]), u))
+            if v == GOAL:
+                status = "success"
+                break
+    counters["shove_aside_calls"] = ctx.shove_calls
+    counters["deepest_recursion"] = ctx.max_depth
+
+    chain: list[int] = []
+    motions: list[Motion] = []
+    final = world0.offsets
+    if status == "success":
+        node = GOAL
+        pieces: list[tuple[Motion, ...]] = []
+        while node != START:
+            chain.append(node)
+            prev, ms = came_from[node]
+            pieces.append(ms)
+            node = prev
+        chain.append(START)
+        chain.reverse()
+        for ms in reversed(pieces):
+            motions.extend(ms)
+        final = states[GOAL]
+    cost = Cost(
+        sum(m.length for m in motions if m.kind == "robot"),
+        sum(m.weight * m.length for m in motions if m.kind == "object"),
+    )
+    offsets = {oid: _pt(final[i]) for i, oid in enumerate(world0.ids)}
+    result = PlanResult(
+        status, tuple(motions), offsets, cost, counters, tuple(chain), time.perf_counter() - t0
+    )
+    out.emit(PlanFinished(ctx.tick(), status, dict(counters), cost.to_dict()))
+    return result

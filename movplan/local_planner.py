@@ -1,0 +1,314 @@
+"""The local planner L of Section 3.2: ``slide`` and recursive ``shove_aside``.
+
+``slide`` hill-climbs the robot toward a subgoal without moving anything. When it is stuck,
+the fictitious rectangle W enclosing the straight sweep from the robot to the subgoal is built
+and every object with d(B, W) <= 0 is shoved along the gradient of d(B, W). An object that
+runs into another while moving makes the other one move (the recursion, with W replaced by
+the pushing object) before it may continue. Contact is modelled the paper's way: an object may
+penetrate another by at most ``contact_tolerance`` (one ``shove_step``) before the penetrated
+one must move.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .events import ObjectMoved, ShoveAsideCall, Sink, SlideProgress
+from .geometry import Array, Disk, generalized_distance
+from .params import PlanParams
+from .world import World
+
+#: hill-climbing headings tried by slide, in radians off the straight line to the subgoal;
+#: kept under 90 degrees so every accepted step strictly shortens the distance to the goal
+SLIDE_ANGLES = tuple(math.radians(a) for a in (0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75))
+
+
+@dataclass(frozen=True, slots=True)
+class Motion:
+    """One piece of the executed plan: the robot along ``path`` (positions), or object ``id``
+    along ``path`` (offsets from its scene position)."""
+
+    kind: str  # "robot" or "object"
+    path: tuple[tuple[float, float], ...]
+    id: str | None = None
+    weight: float = 0.0
+
+    @property
+    def length(self) -> float:
+        p = np.asarray(self.path)
+        return float(np.hypot(*np.diff(p, axis=0).T).sum()) if len(p) > 1 else 0.0
+
+
+@dataclass
+class Context:
+    """What one local move shares across its calls: parameters, sink, clock and counters."""
+
+    params: PlanParams
+    sink: Sink
+    capacity: float
+    step: int = 0
+    shove_calls: int = 0
+    max_depth: int = 0
+    motions: list[Motion] = field(default_factory=list)
+
+    def tick(self) -> int:
+        self.step += 1
+        return self.step
+
+
+def _pt(v: Array) -> tuple[float, float]:
+    return (float(v[0]), float(v[1]))
+
+
+def sweep_rectangle(start: Array, goal: Array, radius: float) -> Array:
+    """W: the rectangle enclosing the disk swept straight from ``start`` to ``goal``."""
+    d = goal - start
+    n = float(np.hypot(*d))
+    u = d / n if n > 0 else np.array([1.0, 0.0])
+    v = np.array([-u[1], u[0]])
+    a = start - radius * u
+    b = goal + radius * u
+    return np.array([a - radius * v, b - radius * v, b + radius * v, a + radius * v])
+
+
+def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Array], bool]:
+    """Hill-climb toward ``goal`` in steps of ``params.step`` without moving any object.
+
+    A step is admissible when it makes no penetration deeper than it is (and none deeper than
+    the tolerance) and keeps the robot inside the border. Returns the path and whether the
+    goal was reached.
+    """
+    prm = ctx.params
+    path = [pos.copy()]
+    cur = pos.copy()
+    tol = prm.contact_tolerance
+    # every accepted step shortens the distance to the goal, so the robot stays in this disk
+    span = float(np.hypot(*(goal - pos)))
+    near = world.near(goal - span, goal + span, world.radius + prm.step)
+    d_cur = _robot_d(world, near, cur[None, :])[0]
+    reached = False
+    for _ in range(prm.max_slide_steps):
+        gap = goal - cur
+        dist = float(np.hypot(*gap))
+        if dist <= 1e-9:
+            reached = True
+            break
+        length = min(prm.step, dist)
+        heading = math.atan2(gap[1], gap[0])
+        cands = np.array(
+            [
+                cur + length * np.array([math.cos(heading + a), math.sin(heading + a)])
+                for a in SLIDE_ANGLES
+            ]
+        )
+        if length == dist:
+            cands[0] = goal
+        d_new = _robot_d(world, near, cands)
+        floor = np.maximum(np.minimum(d_cur, 0.0), -tol) - 1e-12
+        ok = (d_new >= floor).all(axis=1) if len(near) else np.ones(len(cands), bool)
+        ok &= world.robot_border_penetration(cands) <= 1e-12
+        closer = np.hypot(*(goal - cands).T) < dist - 1e-12
+        pick = np.nonzero(ok & closer)[0]
+        if not len(pick):
+            break
+        k = int(pick[0])
+        cur = cands[k].copy()
+        d_cur = d_new[k]
+        path.append(cur)
+    ctx.sink.emit(SlideProgress(ctx.tick(), _pt(pos), _pt(cur), len(path) - 1, reached))
+    return path, reached
+
+
+def _robot_d(world: World, idx: Array, centers: Array) -> Array:
+    if not len(idx):
+        return np.zeros((len(centers), 0))
+    return world.robot_distances(centers)[:, idx]
+
+
+def _box(parts: list[Array]) -> tuple[Array, Array]:
+    pts = np.concatenate(parts)
+    return pts.min(axis=0), pts.max(axis=0)
+
+
+def shove_aside(
+    world: World,
+    w_shape: list[Array],
+    targets: list[int],
+    depth: int,
+    chain: tuple[int, ...],
+    chain_weight: float,
+    robot: Array,
+    ctx: Context,
+) -> bool:
+    """Shove each target away from ``w_shape`` until d(B, W) > 0; recurse on collisions.
+
+    ``chain`` holds the objects being moved further up the recursion (with their weights in
+    ``chain_weight``): they cannot give way, and their weight counts against the robot's push
+    capacity. Returns whether every target was separated from W.
+    """
+    prm = ctx.params
+    tol = prm.contact_tolerance
+    all_clear = True
+    from_object = world.ids[chain[-1]] if chain else None
+    ctx.max_depth = max(ctx.max_depth, depth)
+    disk = Disk(_pt(robot), world.radius)
+    for b in targets:
+        if generalized_distance(world.parts(b), w_shape).distance > 0:
+            continue
+        ctx.shove_calls += 1
+        outcome = "separated"
+        if not world.movable[b]:
+            outcome = "immovable"
+        elif chain_weight + world.weight[b] > ctx.capacity:
+            outcome = "over_capacity"
+        elif depth >= prm.max_shove_depth:
+            outcome = "too_deep"
+        w_pts = tuple(_pt(p) for part in w_shape for p in part)
+        if outcome != "separated":
+            ctx.sink.emit(
+                ShoveAsideCall(ctx.tick(), depth, world.ids[b], from_object, w_pts, outcome)
+            )
+            all_clear = False
+            continue
+        piece = [world.offsets[b].copy()]
+        weight_here = chain_weight + float(world.weight[b])
+        for _ in range(prm.max_shove_steps):
+            sep = generalized_distance(world.parts(b), w_shape)
+            if sep.distance > 0:
+                break
+            new = world.offsets[b] + prm.shove_step * np.array(sep.direction)
+            parts_new = world.parts(b, new)
+            lo, hi = _box(parts_new)
+            if world.border_penetration(lo, hi) > tol:
+                outcome = "blocked_by_border"
+                break
+            if generalized_distance(disk, parts_new).distance < -tol:
+                outcome = "blocked_by_robot"
+                break
+            colliders = []
+            blocked = None
+            for c in world.near(lo, hi, 0.0):
+                if c == b or (chain and c == chain[-1]):
+                    continue
+                d = generalized_distance(parts_new, world.parts(int(c))).distance
+                if d < 0:
+                    if d < -tol or not world.movable[c] or c in chain:
+                        blocked = int(c)
+                        break
+                    colliders.append(int(c))
+            if blocked is not None:
+                outcome = f"blocked_by:{world.ids[blocked]}"
+                break
+            world.offsets[b] = new
+            piece.append(new.copy())
+            if colliders:
+                # hand the contact on: the penetrated objects must move out of b's way first
+                _flush(world, b, piece, ctx)
+                piece = [new.copy()]
+                shove_aside(
+                    world,
+                    world.parts(b),
+                    colliders,
+                    depth + 1,
+                    (*chain, b),
+                    weight_here,
+                    robot,
+                    ctx,
+                )
+                still = [
+                    c
+                    for c in colliders
+                    if generalized_distance(world.parts(b), world.parts(c)).distance < 0
+                ]
+                if still:
+                    outcome = f"blocked_by:{world.ids[still[0]]}"
+                    # step back out of the contact the others could not clear
+                    world.offsets[b] = new - prm.shove_step * np.array(sep.direction)
+                    piece.append(world.offsets[b].copy())
+                    break
+        else:
+            outcome = "step_budget"
+        _flush(world, b, piece, ctx)
+        if generalized_distance(world.parts(b), w_shape).distance <= 0:
+            all_clear = False
+            if outcome == "separated":
+                outcome = "not_separated"
+        ctx.sink.emit(ShoveAsideCall(ctx.tick(), depth, world.ids[b], from_object, w_pts, outcome))
+    return all_clear
+
+
+def _flush(world: World, b: int, piece: list[Array], ctx: Context) -> None:
+    if len(piece) < 2:
+        return
+    m = Motion("object", tuple(_pt(p) for p in piece), world.ids[b], float(world.weight[b]))
+    ctx.motions.append(m)
+    ctx.sink.emit(ObjectMoved(ctx.tick(), m.id or "", m.path[0], m.path[-1], m.length, m.weight))
+
+
+@dataclass(frozen=True, slots=True)
+class LocalResult:
+    reached: bool
+    outcome: str
+    offsets: Array
+    motions: tuple[Motion, ...]
+    slide_steps: int
+    shove_rounds: int
+
+    @property
+    def robot_length(self) -> float:
+        return sum(m.length for m in self.motions if m.kind == "robot")
+
+    @property
+    def work(self) -> float:
+        return sum(m.weight * m.length for m in self.motions if m.kind == "object")
+
+
+def local_move(world: World, start: Array, goal: Array, ctx: Context) -> LocalResult:
+    """L: move the robot from ``start`` to ``goal``, shoving objects aside as needed.
+
+    Works on a copy of ``world``; the state reached is returned, the caller's is untouched.
+    """
+    prm = ctx.params
+    w = world.copy()
+    ctx.motions = []
+    pos = np.asarray(start, dtype=np.float64)
+    goal = np.asarray(goal, dtype=np.float64)
+    steps = 0
+    rounds = 0
+
+    def run_slide(p: Array) -> tuple[Array, bool, int]:
+        path, ok = slide(w, p, goal, ctx)
+        if len(path) > 1:
+            ctx.motions.append(Motion("robot", tuple(_pt(x) for x in path)))
+        return path[-1], ok, len(path) - 1
+
+    pos, reached, n = run_slide(pos)
+    steps += n
+    outcome = "reached"
+    while not reached:
+        if rounds >= prm.max_shove_rounds:
+            outcome = "shove_rounds_exhausted"
+            break
+        rounds += 1
+        rect = sweep_rectangle(pos, goal, w.radius)
+        lo, hi = rect.min(axis=0), rect.max(axis=0)
+        targets = [
+            int(i)
+            for i in w.near(lo, hi, 0.0)
+            if generalized_distance(w.parts(int(i)), rect).distance <= 0
+        ]
+        if not targets:
+            outcome = "blocked_without_obstacle"
+            break
+        shove_aside(w, [rect], targets, 0, (), 0.0, pos, ctx)
+        pos, reached, n = run_slide(pos)
+        steps += n
+        if not reached and n <= prm.min_advance_steps:
+            outcome = "cannot_clear"
+            break
+    return LocalResult(
+        reached, outcome if not reached else "reached", w.offsets, tuple(ctx.motions), steps, rounds
+    )

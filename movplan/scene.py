@@ -1,0 +1,401 @@
+"""Scenes in the ``movplan.scene/1`` JSON format: loading with every problem reported.
+
+Format history:
+    movplan.scene/1 -- first version.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import SceneError
+from .geometry import Array, Disk, ccw, generalized_distance
+
+FORMAT = "movplan.scene/1"
+FORMAT_PREFIX = "movplan.scene/"
+
+#: planner keys a scene may carry; their meaning and ranges live in :mod:`movplan.params`
+PLANNER_KEYS = frozenset(
+    {
+        "cell_size",
+        "samples_per_cell",
+        "seed",
+        "step",
+        "shove_step",
+        "contact_tolerance",
+        "min_advance_steps",
+        "max_local_calls",
+        "max_shove_depth",
+        "max_shove_rounds",
+        "max_slide_steps",
+        "max_shove_steps",
+    }
+)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SceneObject:
+    """One object: a union of convex ``parts`` (counter-clockwise) with a weight.
+
+    Immovable objects have ``weight == inf``.
+    """
+
+    id: str
+    movable: bool
+    weight: float
+    parts: tuple[Array, ...]
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        pts = np.concatenate(self.parts)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+
+@dataclass(frozen=True, slots=True)
+class Robot:
+    radius: float
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    push_capacity: float  # inf when the scene sets none
+
+
+@dataclass(frozen=True, slots=True)
+class Workspace:
+    min: tuple[float, float]
+    max: tuple[float, float]
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Scene:
+    name: str
+    description: str
+    workspace: Workspace
+    robot: Robot
+    objects: tuple[SceneObject, ...]
+    planner: dict[str, Any] = field(default_factory=dict)
+    #: the document as given, which logs store and digest
+    document: dict[str, Any] = field(default_factory=dict)
+
+    def object(self, object_id: str) -> SceneObject:
+        for obj in self.objects:
+            if obj.id == object_id:
+                return obj
+        raise KeyError(object_id)
+
+    def digest(self) -> str:
+        """SHA-256 of the canonical JSON of the document: equal scenes, equal digests."""
+        canon = json.dumps(self.document, sort_keys=True, separators=(",", ":"))
+        return "sha256:" + hashlib.sha256(canon.encode()).hexdigest()
+
+
+# ----------------------------------------------------------------------------- validation
+
+
+def _is_number(v: object) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+class _Checker:
+    def __init__(self) -> None:
+        self.problems: list[str] = []
+
+    def add(self, path: str, message: str) -> None:
+        self.problems.append(f"{path}: {message}")
+
+    def number(
+        self,
+        data: dict[str, Any],
+        key: str,
+        path: str,
+        *,
+        required: bool = True,
+        positive: bool = False,
+        non_negative: bool = False,
+    ) -> float | None:
+        if key not in data:
+            if required:
+                self.add(f"{path}.{key}", "missing")
+            return None
+        v = data[key]
+        if not _is_number(v):
+            self.add(f"{path}.{key}", f"expected a number, got {type(v).__name__}")
+            return None
+        x = float(v)
+        if not math.isfinite(x):
+            self.add(f"{path}.{key}", "must be finite")
+            return None
+        if positive and x <= 0:
+            self.add(f"{path}.{key}", f"must be > 0, got {v}")
+            return None
+        if non_negative and x < 0:
+            self.add(f"{path}.{key}", f"must be >= 0, got {v}")
+            return None
+        return x
+
+    def point(self, v: object, path: str) -> tuple[float, float] | None:
+        if not isinstance(v, list) or len(v) != 2:
+            self.add(path, "expected a point [x, y]")
+            return None
+        if not all(_is_number(c) for c in v):
+            self.add(path, "point coordinates must be numbers")
+            return None
+        x, y = float(v[0]), float(v[1])
+        if not (math.isfinite(x) and math.isfinite(y)):
+            self.add(path, "point coordinates must be finite")
+            return None
+        return (x, y)
+
+    def keys(self, data: dict[str, Any], allowed: set[str], path: str) -> None:
+        for k in data:
+            if k not in allowed and not k.startswith("x-"):
+                self.add(f"{path}.{k}" if path else k, "unknown field")
+
+
+def _turning(poly: Array) -> tuple[Array, float]:
+    e = np.roll(poly, -1, axis=0) - poly
+    e_next = np.roll(e, -1, axis=0)
+    cross = e[:, 0] * e_next[:, 1] - e[:, 1] * e_next[:, 0]
+    dot = np.einsum("kd,kd->k", e, e_next)
+    return cross, float(np.arctan2(cross, dot).sum())
+
+
+def _check_polygon(ck: _Checker, v: object, path: str) -> Array | None:
+    if not isinstance(v, list):
+        ck.add(path, "expected a list of [x, y] vertices")
+        return None
+    if len(v) < 3:
+        ck.add(path, f"polygon needs at least 3 vertices, got {len(v)}")
+        return None
+    pts = [ck.point(p, f"{path}[{i}]") for i, p in enumerate(v)]
+    if any(p is None for p in pts):
+        return None
+    poly = np.array(pts, dtype=np.float64)
+    if len(np.unique(poly, axis=0)) != len(poly):
+        ck.add(path, "polygon repeats a vertex")
+        return None
+    poly = ccw(poly)
+    x, y = poly[:, 0], poly[:, 1]
+    area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    scale = float(np.ptp(poly, axis=0).max())
+    if area <= 1e-12 * max(scale, 1.0) ** 2:
+        ck.add(path, "polygon has zero area")
+        return None
+    cross, total = _turning(poly)
+    tol = 1e-12 * max(scale, 1.0) ** 2
+    if (cross < -tol).any():
+        ck.add(path, "polygon is not convex")
+        return None
+    if abs(total - 2 * math.pi) > 1e-6:
+        ck.add(path, "polygon is self-intersecting")
+        return None
+    # collinear vertices add nothing and would give zero-length normals downstream
+    keep = np.abs(np.roll(cross, 1)) > tol
+    return poly[keep]
+
+
+def _check_object(ck: _Checker, v: object, i: int) -> SceneObject | None:
+    path = f"objects[{i}]"
+    if not isinstance(v, dict):
+        ck.add(path, "expected an object")
+        return None
+    ck.keys(v, {"id", "movable", "weight", "parts", "description"}, path)
+    ok = True
+    oid = v.get("id")
+    if not isinstance(oid, str) or not oid:
+        ck.add(f"{path}.id", "missing" if "id" not in v else "expected a non-empty string")
+        ok = False
+    movable = v.get("movable", True)
+    if not isinstance(movable, bool):
+        ck.add(f"{path}.movable", "expected true or false")
+        ok = False
+        movable = True
+    weight = math.inf
+    if movable:
+        w = ck.number(v, "weight", path, positive=True)
+        if w is None:
+            ok = False
+        else:
+            weight = w
+    elif "weight" in v:
+        ck.add(f"{path}.weight", "an immovable object takes no weight")
+        ok = False
+    parts_raw = v.get("parts")
+    parts: list[Array] = []
+    if not isinstance(parts_raw, list) or not parts_raw:
+        ck.add(f"{path}.parts", "missing" if "parts" not in v else "expected a non-empty list")
+        ok = False
+    else:
+        for j, p in enumerate(parts_raw):
+            poly = _check_polygon(ck, p, f"{path}.parts[{j}]")
+            if poly is None:
+                ok = False
+            else:
+                poly.setflags(write=False)
+                parts.append(poly)
+    if not ok:
+        return None
+    assert isinstance(oid, str)
+    return SceneObject(oid, movable, weight, tuple(parts))
+
+
+def _overlap(a: SceneObject, b: SceneObject) -> bool:
+    ax0, ay0, ax1, ay1 = a.bounds()
+    bx0, by0, bx1, by1 = b.bounds()
+    if ax1 <= bx0 or bx1 <= ax0 or ay1 <= by0 or by1 <= ay0:
+        return False
+    return generalized_distance(list(a.parts), list(b.parts)).distance < -1e-9
+
+
+def parse_scene(data: object, source: str = "<scene>") -> Scene:
+    """Check a decoded JSON document and build the scene; raise :class:`SceneError` listing
+    every problem with its JSON path."""
+    ck = _Checker()
+    if not isinstance(data, dict):
+        raise SceneError(source, ["(root): expected a JSON object"])
+    ck.keys(data, {"format", "name", "description", "workspace", "robot", "objects", "planner"}, "")
+    fmt = data.get("format")
+    if fmt != FORMAT:
+        if isinstance(fmt, str) and fmt.startswith(FORMAT_PREFIX):
+            ck.add("format", f"unknown format version {fmt!r} (this reader knows {FORMAT!r})")
+        elif fmt is None:
+            ck.add("format", f"missing (expected {FORMAT!r})")
+        else:
+            ck.add("format", f"not a movplan scene: {fmt!r} (expected {FORMAT!r})")
+        raise SceneError(source, ck.problems)
+    name = data.get("name")
+    if not isinstance(name, str) or not name:
+        ck.add("name", "missing" if "name" not in data else "expected a non-empty string")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        ck.add("description", "expected a string")
+
+    ws = data.get("workspace")
+    wmin = wmax = None
+    if not isinstance(ws, dict):
+        ck.add("workspace", "missing" if ws is None else "expected an object")
+    else:
+        ck.keys(ws, {"min", "max"}, "workspace")
+        wmin = ck.point(ws.get("min"), "workspace.min")
+        wmax = ck.point(ws.get("max"), "workspace.max")
+        if wmin and wmax and not (wmax[0] > wmin[0] and wmax[1] > wmin[1]):
+            ck.add("workspace.max", "must exceed workspace.min in both coordinates")
+            wmax = None
+
+    rb = data.get("robot")
+    radius = start = goal = None
+    capacity: float | None = math.inf
+    if not isinstance(rb, dict):
+        ck.add("robot", "missing" if rb is None else "expected an object")
+    else:
+        ck.keys(rb, {"radius", "start", "goal", "push_capacity"}, "robot")
+        radius = ck.number(rb, "radius", "robot", positive=True)
+        start = ck.point(rb.get("start"), "robot.start")
+        goal = ck.point(rb.get("goal"), "robot.goal")
+        if "push_capacity" in rb and rb["push_capacity"] is not None:
+            capacity = ck.number(rb, "push_capacity", "robot", non_negative=True)
+
+    objs_raw = data.get("objects")
+    objects: list[SceneObject] = []
+    if not isinstance(objs_raw, list):
+        ck.add("objects", "missing" if objs_raw is None else "expected a list")
+    else:
+        seen: dict[str, int] = {}
+        for i, o in enumerate(objs_raw):
+            obj = _check_object(ck, o, i)
+            if obj is None:
+                continue
+            if obj.id in seen:
+                ck.add(
+                    f"objects[{i}].id",
+                    f"duplicate id {obj.id!r} (first at objects[{seen[obj.id]}])",
+                )
+                continue
+            seen[obj.id] = i
+            objects.append(obj)
+
+    planner = data.get("planner", {})
+    if not isinstance(planner, dict):
+        ck.add("planner", "expected an object")
+        planner = {}
+    else:
+        for k in planner:
+            if k not in PLANNER_KEYS:
+                ck.add(f"planner.{k}", "unknown parameter")
+
+    # first index of each id: duplicates were dropped above, so this names the kept one
+    index: dict[str, int] = {}
+    for i, o in enumerate(objs_raw if isinstance(objs_raw, list) else []):
+        if isinstance(o, dict) and isinstance(o.get("id"), str):
+            index.setdefault(o["id"], i)
+    if wmin and wmax:
+        for obj in objects:
+            x0, y0, x1, y1 = obj.bounds()
+            if x0 < wmin[0] or y0 < wmin[1] or x1 > wmax[0] or y1 > wmax[1]:
+                ck.add(f"objects[{index[obj.id]}].parts", "extends outside the workspace")
+    for a_i, a in enumerate(objects):
+        for b in objects[a_i + 1 :]:
+            if _overlap(a, b):
+                ck.add(f"objects[{index[b.id]}]", f"overlaps object {a.id!r}")
+    if radius is not None:
+        for label, pos in (("start", start), ("goal", goal)):
+            if pos is None:
+                continue
+            if (
+                wmin
+                and wmax
+                and not (
+                    wmin[0] + radius <= pos[0] <= wmax[0] - radius
+                    and wmin[1] + radius <= pos[1] <= wmax[1] - radius
+                )
+            ):
+                ck.add(f"robot.{label}", "robot disk lies outside the workspace")
+            disk = Disk(pos, radius)
+            for obj in objects:
+                if not obj.movable and generalized_distance(disk, list(obj.parts)).distance < 0:
+                    ck.add(f"robot.{label}", f"inside immovable object {obj.id!r}")
+    if ck.problems:
+        raise SceneError(source, ck.problems)
+    assert isinstance(name, str) and wmin and wmax and radius and start and goal
+    assert capacity is not None and isinstance(description, str)
+    return Scene(
+        name=name,
+        description=description,
+        workspace=Workspace(wmin, wmax),
+        robot=Robot(radius, start, goal, capacity),
+        objects=tuple(objects),
+        planner=dict(planner),
+        document=data,
+    )
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Read and check a scene file; every failure is a :class:`SceneError` naming the file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SceneError(str(p), [f"(file): cannot read: {exc}"]) from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise SceneError(
+            str(p), [f"(file): not valid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"]
+        ) from None
+    return parse_scene(data, str(p))
+
+
+def iter_scene_files(paths: list[Path]) -> Iterator[Path]:
+    """Files as given, directories expanded to their ``*.json`` files in sorted order."""
+    for p in paths:
+        if p.is_dir():
+            yield from sorted(p.rglob("*.json"))
+        else:
+            yield p
