@@ -23,6 +23,9 @@ from .world import World
 
 #: hill-climbing headings tried by slide, in radians off the straight line to the subgoal;
 #: kept under 90 degrees so every accepted step strictly shortens the distance to the goal
+#: shove_aside's headings off the gradient of d(B, W); the first ``shove_headings`` are tried
+SHOVE_ANGLES = tuple(math.radians(a) for a in (0, 30, -30, 60, -60, 90, -90))
+
 SLIDE_ANGLES = tuple(math.radians(a) for a in (0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75))
 
 
@@ -175,33 +178,32 @@ def shove_aside(
             continue
         piece = [world.offsets[b].copy()]
         weight_here = chain_weight + float(world.weight[b])
+        headings = SHOVE_ANGLES[: prm.shove_headings]
         for _ in range(prm.max_shove_steps):
             sep = generalized_distance(world.parts(b), w_shape)
             if sep.distance > 0:
                 break
-            new = world.offsets[b] + prm.shove_step * np.array(sep.direction)
-            parts_new = world.parts(b, new)
-            lo, hi = _box(parts_new)
-            if world.border_penetration(lo, hi) > tol:
-                outcome = "blocked_by_border"
-                break
-            if generalized_distance(disk, parts_new).distance < -tol:
-                outcome = "blocked_by_robot"
-                break
-            colliders = []
-            blocked = None
-            for c in world.near(lo, hi, 0.0):
-                if c == b or (chain and c == chain[-1]):
+            grad = np.array(sep.direction)
+            chosen = None
+            for a in headings:
+                heading = _rotate(grad, a)
+                new = world.offsets[b] + prm.shove_step * heading
+                why, colliders = _step_check(world, b, new, chain, disk, tol)
+                if why:
+                    outcome = why
                     continue
-                d = generalized_distance(parts_new, world.parts(int(c))).distance
-                if d < 0:
-                    if d < -tol or not world.movable[c] or c in chain:
-                        blocked = int(c)
-                        break
-                    colliders.append(int(c))
-            if blocked is not None:
-                outcome = f"blocked_by:{world.ids[blocked]}"
+                # off the gradient, a step must still climb d(B, W)
+                if a != 0.0 and (
+                    generalized_distance(world.parts(b, new), w_shape).distance
+                    <= sep.distance + 1e-12
+                ):
+                    continue
+                chosen = (new, heading, colliders)
                 break
+            if chosen is None:
+                break
+            new, heading, colliders = chosen
+            outcome = "separated"
             world.offsets[b] = new
             piece.append(new.copy())
             if colliders:
@@ -226,7 +228,7 @@ def shove_aside(
                 if still:
                     outcome = f"blocked_by:{world.ids[still[0]]}"
                     # step back out of the contact the others could not clear
-                    world.offsets[b] = new - prm.shove_step * np.array(sep.direction)
+                    world.offsets[b] = new - prm.shove_step * heading
                     piece.append(world.offsets[b].copy())
                     break
         else:
@@ -238,6 +240,38 @@ def shove_aside(
                 outcome = "not_separated"
         ctx.sink.emit(ShoveAsideCall(ctx.tick(), depth, world.ids[b], from_object, w_pts, outcome))
     return all_clear
+
+
+def _rotate(v: Array, angle: float) -> Array:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+
+
+def _step_check(
+    world: World, b: int, new: Array, chain: tuple[int, ...], disk: Disk, tol: float
+) -> tuple[str, list[int]]:
+    """Why object ``b`` may not move to offset ``new`` ("" if it may), and the movable
+    objects it would then penetrate (within the tolerance), which must give way."""
+    parts_new = world.parts(b, new)
+    lo, hi = _box(parts_new)
+    if world.border_penetration(lo, hi) > tol:
+        return "blocked_by_border", []
+    r = world.radius
+    c = np.asarray(disk.center)
+    if (lo <= c + r).all() and (hi >= c - r).all():
+        if generalized_distance(disk, parts_new).distance < -tol:
+            return "blocked_by_robot", []
+    colliders = []
+    for other in world.near(lo, hi, 0.0):
+        o = int(other)
+        if o == b or (chain and o == chain[-1]):
+            continue
+        d = generalized_distance(parts_new, world.parts(o)).distance
+        if d < 0:
+            if d < -tol or not world.movable[o] or o in chain:
+                return f"blocked_by:{world.ids[o]}", []
+            colliders.append(o)
+    return "", colliders
 
 
 def _flush(world: World, b: int, piece: list[Array], ctx: Context) -> None:

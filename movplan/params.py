@@ -27,6 +27,9 @@ class PlanParams:
     #: how deep an object may penetrate another (or the robot, or the border) before the
     #: penetrated one must move: the paper's model of contact
     contact_tolerance: float = 0.01
+    #: headings shove_aside tries per step: 1 is the paper's pure gradient step; more adds
+    #: headings at 30, 60 and 90 degrees off it that still increase d(B, W)
+    shove_headings: int = 7
     #: partial clearing: shove again only if slide advanced more than this many steps
     min_advance_steps: int = 2
     #: budget: calls of the local planner L before giving up with budget_exhausted
@@ -47,6 +50,7 @@ class PlanParams:
                 raise ParamsError(name, f"must be a number > 0, got {v!r}")
         for name in (
             "samples_per_cell",
+            "shove_headings",
             "max_local_calls",
             "max_shove_depth",
             "max_shove_rounds",
@@ -60,6 +64,8 @@ class PlanParams:
             v = getattr(self, name)
             if not isinstance(v, int) or isinstance(v, bool) or v < 0:
                 raise ParamsError(name, f"must be an integer >= 0, got {v!r}")
+        if self.shove_headings > 7:
+            raise ParamsError("shove_headings", f"must be at most 7, got {self.shove_headings}")
         if self.shove_step > self.contact_tolerance:
             raise ParamsError(
                 "shove_step",

@@ -30,6 +30,7 @@ PLANNER_KEYS = frozenset(
         "seed",
         "step",
         "shove_step",
+        "shove_headings",
         "contact_tolerance",
         "min_advance_steps",
         "max_local_calls",

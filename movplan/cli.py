@@ -1,0 +1,180 @@
+"""The ``movplan`` command line. Bad input is one clear line on stderr and exit 2."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from .errors import MovplanError, ParamsError, SceneError
+from .global_planner import PlanResult, plan
+from .params import resolve_params
+from .scene import iter_scene_files, load_scene
+
+app = typer.Typer(
+    help="Path planning among movable obstacles (Chen & Hwang 1991).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+scene_app = typer.Typer(help="Work with scene files.", no_args_is_help=True)
+app.add_typer(scene_app, name="scene")
+
+
+def _fail(message: str, code: int = 2) -> None:
+    typer.echo(f"movplan: {message}", err=True)
+    raise typer.Exit(code)
+
+
+@scene_app.command("check")
+def scene_check(
+    files: Annotated[list[Path], typer.Argument(help="Scene files or folders of them.")],
+) -> None:
+    """Check scene files: `OK <name> (<n> objects)` per good file, every problem otherwise.
+
+    Exit 0 when all are good, 2 otherwise.
+    """
+    bad = 0
+    paths = list(iter_scene_files(files))
+    if not paths:
+        _fail("no scene files given")
+    for p in paths:
+        try:
+            sc = load_scene(p)
+        except SceneError as exc:
+            bad += 1
+            for prob in exc.problems:
+                typer.echo(f"{p}: {prob}")
+            continue
+        typer.echo(f"OK {sc.name} ({len(sc.objects)} objects)")
+    raise typer.Exit(2 if bad else 0)
+
+
+def summary(result: PlanResult, scene_name: str) -> str:
+    c = result.counters
+    lines = [
+        f"scene      {scene_name}",
+        f"status     {result.status}",
+        f"cost       total {result.cost.total:.3f} = robot path {result.cost.robot_length:.3f}"
+        f" + work {result.cost.work:.3f}",
+        f"subgoals   {len(result.subgoals)} on the chain: {' '.join(map(str, result.subgoals))}",
+        "moved      "
+        + (
+            ", ".join(
+                f"{k} by ({dx:+.2f}, {dy:+.2f})"
+                for k, (dx, dy) in result.final_offsets.items()
+                if abs(dx) + abs(dy) > 1e-12
+            )
+            or "nothing"
+        ),
+        "counters   " + ", ".join(f"{k}={v}" for k, v in c.items()),
+        f"time       {result.planning_time_s * 1000:.1f} ms",
+    ]
+    return "\n".join(lines)
+
+
+@app.command("plan")
+def plan_cmd(
+    scene: Annotated[Path, typer.Argument(help="Scene file (movplan.scene/1 JSON).")],
+    seed: Annotated[int | None, typer.Option(help="Seed of the run's random generator.")] = None,
+    cell_size: Annotated[float | None, typer.Option(help="Side of the grid cells.")] = None,
+    samples_per_cell: Annotated[
+        int | None, typer.Option(help="Random samples per cell for its subgoal.")
+    ] = None,
+    max_local_calls: Annotated[
+        int | None, typer.Option(help="Budget: calls of the local planner.")
+    ] = None,
+    step: Annotated[float | None, typer.Option(help="slide's step length.")] = None,
+    contact_tolerance: Annotated[
+        float | None, typer.Option(help="Largest penetration allowed in contact.")
+    ] = None,
+    shove_step: Annotated[float | None, typer.Option(help="shove_aside's step length.")] = None,
+    json_out: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")] = False,
+) -> None:
+    """Plan a path and print a summary. Exit 0 on success, 1 when no path was found or the
+    budget ran out, 2 on bad input."""
+    try:
+        sc = load_scene(scene)
+        params = resolve_params(
+            sc.planner,
+            seed=seed,
+            cell_size=cell_size,
+            samples_per_cell=samples_per_cell,
+            max_local_calls=max_local_calls,
+            step=step,
+            contact_tolerance=contact_tolerance,
+            shove_step=shove_step,
+        )
+    except SceneError as exc:
+        first = exc.problems[0] if exc.problems else ""
+        more = f" (and {len(exc.problems) - 1} more; see `movplan scene check`)"
+        _fail(f"{exc.source}: {first}" + (more if len(exc.problems) > 1 else ""))
+        return
+    except ParamsError as exc:
+        _fail(f"bad parameter {exc}")
+        return
+    result = plan(sc, params)
+    if json_out:
+        typer.echo(json.dumps(result_to_json(result), indent=2))
+    else:
+        typer.echo(summary(result, sc.name))
+    raise typer.Exit(0 if result.status == "success" else 1)
+
+
+def result_to_json(result: PlanResult) -> dict[str, object]:
+    return {
+        "status": result.status,
+        "plan": [
+            {"kind": "robot", "path": [list(p) for p in m.path]}
+            if m.kind == "robot"
+            else {"kind": "object", "id": m.id, "path": [list(p) for p in m.path]}
+            for m in result.motions
+        ],
+        "final_offsets": {k: list(v) for k, v in result.final_offsets.items()},
+        "cost": result.cost.to_dict(),
+        "counters": result.counters,
+        "subgoals": list(result.subgoals),
+        "planning_time_s": result.planning_time_s,
+    }
+
+
+@app.command("bench")
+def bench_cmd(
+    repeats: Annotated[int, typer.Option(help="Runs per figure; medians are quoted.")] = 5,
+    quick: Annotated[bool, typer.Option(help="Smaller inputs, for a smoke run.")] = False,
+) -> None:
+    """Benchmarks: generalized distance throughput, planning times, Dijkstra repair."""
+    from .bench import run_all
+
+    run_all(repeats=repeats, quick=quick)
+
+
+def _is_click_error(exc: BaseException) -> bool:
+    # typer vendors click, so its exception classes have no stable public import path
+    return any(c.__name__ == "ClickException" for c in type(exc).__mro__)
+
+
+def main() -> None:
+    """Entry point: run the app without click's multi-line usage box on bad flags."""
+    command = typer.main.get_command(app)
+    try:
+        rv = command.main(standalone_mode=False)
+    except MovplanError as exc:
+        typer.echo(f"movplan: {exc}", err=True)
+        sys.exit(2)
+    except (KeyboardInterrupt, typer.Abort):
+        typer.echo("movplan: interrupted", err=True)
+        sys.exit(130)
+    except typer.Exit as exc:
+        sys.exit(exc.exit_code)
+    except Exception as exc:
+        if not _is_click_error(exc):
+            raise
+        message = exc.format_message()  # type: ignore[attr-defined]
+        if message:
+            typer.echo(f"movplan: {message}", err=True)
+        sys.exit(int(getattr(exc, "exit_code", 2)))
+    sys.exit(rv if isinstance(rv, int) else 0)
