@@ -99,8 +99,8 @@ class Padded:
     count: NDArray[np.int64]  # (P,) real vertex count
 
 
-def pad(polys: Sequence[Array]) -> Padded:
-    k_max = max(len(p) for p in polys)
+def pad(polys: Sequence[Array], k_max: int | None = None) -> Padded:
+    k_max = max(max(len(p) for p in polys), k_max or 0)
     n = len(polys)
     start = np.empty((n, k_max, 2))
     end = np.empty((n, k_max, 2))
@@ -118,6 +118,22 @@ def pad(polys: Sequence[Array]) -> Padded:
     offset = np.einsum("pkd,pkd->pk", normal, start)
     counts = np.array([len(p) for p in polys], dtype=np.int64)
     return Padded(start, unit, length, normal, offset, counts)
+
+
+def translate(pd: Padded, offset: Array) -> Padded:
+    """The same polygons moved by ``offset``: only the start points and offsets change."""
+    o = np.asarray(offset, dtype=np.float64)
+    return Padded(pd.start + o, pd.unit, pd.length, pd.normal, pd.offset + pd.normal @ o, pd.count)
+
+
+def take(pd: Padded, idx: NDArray[np.int64]) -> Padded:
+    return Padded(
+        pd.start[idx], pd.unit[idx], pd.length[idx], pd.normal[idx], pd.offset[idx], pd.count[idx]
+    )
+
+
+def unpad(pd: Padded) -> list[Array]:
+    return [pd.start[i, : pd.count[i]] for i in range(len(pd.count))]
 
 
 def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 20) -> Array:
@@ -152,9 +168,10 @@ def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 20) -
     return out
 
 
-def _point_convex(point: Array, poly: Array) -> tuple[float, Array]:
-    """Signed distance from ``point`` to a convex polygon and the polygon boundary point that
-    realises it (the nearest point outside; the nearest edge foot inside)."""
+def _point_convex(point: Array, poly: Array) -> tuple[float, Array, Array]:
+    """Signed distance from ``point`` to a convex polygon, the boundary point that realises
+    it, and the outward unit direction there (the normal of the nearest edge when the point is
+    inside or on the boundary, else from the nearest point toward ``point``)."""
     a = poly
     b = np.roll(poly, -1, axis=0)
     e = b - a
@@ -168,22 +185,14 @@ def _point_convex(point: Array, poly: Array) -> tuple[float, Array]:
     s = np.einsum("kd,kd->k", rel, normal)
     if float(s.max()) <= 0.0:
         j = int(np.argmax(s))
-        return float(s[j]), point - s[j] * normal[j]
+        n_in: Array = normal[j]
+        return float(s[j]), point - s[j] * normal[j], n_in
     j = int(np.argmin(dist))
-    return float(dist[j]), foot[j]
-
-
-def _outward_normal_at(poly: Array, q: Array) -> Array:
-    """Outward normal of the edge of ``poly`` nearest to boundary point ``q``."""
-    a = poly
-    e = np.roll(poly, -1, axis=0) - a
-    length = np.hypot(e[:, 0], e[:, 1])
-    normal = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.where(length > 0, length, 1.0)[:, None]
-    rel = q - a
-    t = np.clip(np.einsum("kd,kd->k", rel, e) / np.where(length > 0, length**2, 1.0), 0.0, 1.0)
-    j = int(np.argmin(np.hypot(*(q - (a + t[:, None] * e)).T)))
-    n: Array = normal[j]
-    return n
+    gap = point - foot[j]
+    # on the boundary up to rounding, the gap's direction is noise: use the edge's normal
+    tiny = 1e-12 * (1.0 + float(np.abs(point).max()))
+    n_out: Array = gap / dist[j] if dist[j] > tiny else normal[j]
+    return float(dist[j]), foot[j], n_out
 
 
 # ------------------------------------------------------------ union of rounded convex pieces
@@ -298,27 +307,23 @@ def union_signed_distance(pieces: Sequence[Array], r: float = 0.0) -> Separation
     The pieces are the convex collision sets of the translations of A; the returned direction
     is the translation of A along which the distance grows fastest.
     """
-    best_out = (np.inf, np.zeros(2))
+    best_out = (np.inf, np.array([1.0, 0.0]))
     deepest = (np.inf, -1, np.zeros(2))
     for idx, m in enumerate(pieces):
-        sd, q = _point_convex(np.zeros(2), m)
+        sd, q, n = _point_convex(np.zeros(2), m)
         d = sd - r
         if d > 0:
             if d < best_out[0]:
-                best_out = (d, q)
+                best_out = (d, n)
         elif d < deepest[0]:
             deepest = (d, idx, q)
     if deepest[1] < 0:
-        d, q = best_out
-        return Separation(float(d), _unit(-q))
+        d, n = best_out
+        return Separation(float(d), _unit(n))
     d, idx, q = deepest
-    m = pieces[idx]
-    # escape point of the deepest piece: leave through its nearest boundary point
-    if np.allclose(q, 0.0):
-        u = _outward_normal_at(m, q)
-    else:
-        inside = _point_convex(np.zeros(2), m)[0] <= 0
-        u = -q / np.hypot(*q) if not inside else q / np.hypot(*q)
+    # escape point of the deepest piece: out through its nearest boundary point, then the
+    # rounding radius further along the outward direction there
+    _s, q, u = _point_convex(np.zeros(2), pieces[idx])
     p = q + r * u
     if len(pieces) > 1:
         others = [x for i, x in enumerate(pieces) if i != idx]
@@ -356,26 +361,52 @@ def generalized_distance(a: Shape, b: Shape) -> Separation:
     if isinstance(b, Disk):
         s = generalized_distance(b, a)
         return Separation(s.distance, (-s.direction[0], -s.direction[1]))
-    parts_b = as_parts(b)
+    pb = pad(as_parts(b))
     if isinstance(a, Disk):
-        c = np.asarray(a.center, dtype=np.float64)
-        return union_signed_distance([p - c for p in parts_b], a.radius)
-    parts_a = as_parts(a)
-    if len(parts_a) == 1 and len(parts_b) == 1:
-        d, u = convex_pair_distances(parts_a, parts_b)
+        return disk_union_distance(np.asarray(a.center, dtype=np.float64), a.radius, pb)
+    return union_union_distance(pad(as_parts(a)), pb)
+
+
+def disk_union_distance(center: Array, radius: float, pb: Padded) -> Separation:
+    """d(disk, union of the padded convex parts), exact."""
+    sd = point_signed_distances(center[None, :], pb)[0] - radius
+    k = int(np.argmin(sd))
+    part = pb.start[k, : pb.count[k]]
+    _s, q, u = _point_convex(center, part)
+    if sd[k] > 0:
+        return Separation(float(sd[k]), _unit(u))
+    # leave the deepest part through its nearest boundary point, radius included
+    t = q + radius * u - center
+    d = float(sd[k])
+    if len(pb.count) > 1:
+        others = np.delete(np.arange(len(pb.count)), k)
+        after = point_signed_distances((center + t)[None, :], take(pb, others))[0] - radius
+        if float(after.min()) < -_EPS * (1.0 + float(np.abs(center).max())):
+            d, t = _union_depth_enumerate([p - center for p in unpad(pb)], radius)
+    if float(np.hypot(*t)) == 0.0:
+        return Separation(0.0, _unit(u))
+    return Separation(d, _unit(t))
+
+
+def union_union_distance(pa: Padded, pb: Padded) -> Separation:
+    """d(A, B) for unions of convex parts, exact; the direction is A's."""
+    na, nb = len(pa.count), len(pb.count)
+    if na == 1 and nb == 1:
+        d, u = padded_pair_distances(pa, pb)
         return Separation(float(d[0]), (float(u[0, 0]), float(u[0, 1])))
-    ia = np.repeat(np.arange(len(parts_a)), len(parts_b))
-    ib = np.tile(np.arange(len(parts_b)), len(parts_a))
-    d, u = convex_pair_distances([parts_a[i] for i in ia], [parts_b[j] for j in ib])
-    if float(d.min()) > 0:
-        k = int(np.argmin(d))
-        return Separation(float(d[k]), (float(u[k, 0]), float(u[k, 1])))
+    ia = np.repeat(np.arange(na), nb)
+    ib = np.tile(np.arange(nb), na)
+    qa, qb = take(pa, ia), take(pb, ib)
+    d, u = padded_pair_distances(qa, qb)
     k = int(np.argmin(d))
+    if float(d[k]) > 0:
+        return Separation(float(d[k]), (float(u[k, 0]), float(u[k, 1])))
     t = -d[k] * u[k]
     # the deepest pair's escape is exact unless it lands A in another pair
-    d2, _ = convex_pair_distances([parts_a[i] + t for i in ia], [parts_b[j] for j in ib])
+    d2, _ = padded_pair_distances(translate(qa, t), qb)
     if float(d2.min()) >= -_EPS * (1.0 + float(np.abs(t).max())):
         return Separation(float(d[k]), (float(u[k, 0]), float(u[k, 1])))
+    parts_a, parts_b = unpad(pa), unpad(pb)
     pieces = [minkowski_difference(parts_b[j], parts_a[i]) for i, j in zip(ia, ib, strict=True)]
     return union_signed_distance(pieces, 0.0)
 
@@ -383,13 +414,17 @@ def generalized_distance(a: Shape, b: Shape) -> Separation:
 def convex_pair_distances(
     polys_a: Sequence[Array], polys_b: Sequence[Array]
 ) -> tuple[Array, Array]:
-    """Exact d(A_i, B_i) for many pairs of convex polygons at once, with A's directions.
+    """Exact d(A_i, B_i) for many pairs of convex polygons at once, with A's directions."""
+    return padded_pair_distances(pad(polys_a), pad(polys_b))
+
+
+def padded_pair_distances(pa: Padded, pb: Padded) -> tuple[Array, Array]:
+    """Exact d(A_i, B_i) for padded pairs of convex polygons, with A's directions.
 
     Overlapping pairs use the separating axis theorem (exact for convex polygons: the edge
     normals of A and B are those of the Minkowski difference); disjoint pairs the nearest
     vertex-edge feature pair.
     """
-    pa, pb = pad(polys_a), pad(polys_b)
     va, vb = pa.start, pb.start  # (P, K, 2)
     axes = np.concatenate([pa.normal, pb.normal], axis=1)  # (P, 2K, 2)
     proj_a = np.einsum("pad,pkd->pak", axes, va)
@@ -448,6 +483,5 @@ def disk_object_distances(
     multi = [j for j, obj in enumerate(objects) if len(obj) > 1]
     for j in multi:
         for i in np.nonzero(out[:, j] < 0)[0]:
-            disk = Disk((float(centers[i, 0]), float(centers[i, 1])), radius)
-            out[i, j] = generalized_distance(disk, objects[j]).distance
+            out[i, j] = disk_union_distance(centers[i], radius, pad(objects[j])).distance
     return out

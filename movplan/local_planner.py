@@ -17,7 +17,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .events import ObjectMoved, ShoveAsideCall, Sink, SlideProgress
-from .geometry import Array, Disk, generalized_distance
+from .geometry import (
+    Array,
+    Padded,
+    disk_union_distance,
+    pad,
+    union_union_distance,
+)
 from .params import PlanParams
 from .world import World
 
@@ -109,8 +115,8 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
         )
         if length == dist:
             cands[0] = goal
-        d_new = _robot_d(world, near, cands)
         floor = np.maximum(np.minimum(d_cur, 0.0), -tol) - 1e-12
+        d_new = _robot_d(world, near, cands, float(floor.min()) if len(floor) else 0.0)
         ok = (d_new >= floor).all(axis=1) if len(near) else np.ones(len(cands), bool)
         ok &= world.robot_border_penetration(cands) <= 1e-12
         closer = np.hypot(*(goal - cands).T) < dist - 1e-12
@@ -125,20 +131,24 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     return path, reached
 
 
-def _robot_d(world: World, idx: Array, centers: Array) -> Array:
+def _robot_d(world: World, idx: Array, centers: Array, refine_above: float = -np.inf) -> Array:
     if not len(idx):
         return np.zeros((len(centers), 0))
-    return world.robot_distances(centers)[:, idx]
+    return world.robot_distances(centers, idx, refine_above)
 
 
-def _box(parts: list[Array]) -> tuple[Array, Array]:
-    pts = np.concatenate(parts)
+def _box(pd: Padded) -> tuple[Array, Array]:
+    pts = pd.start.reshape(-1, 2)
     return pts.min(axis=0), pts.max(axis=0)
+
+
+def _gd(a: Padded, b: Padded) -> float:
+    return union_union_distance(a, b).distance
 
 
 def shove_aside(
     world: World,
-    w_shape: list[Array],
+    w_shape: Padded,
     targets: list[int],
     depth: int,
     chain: tuple[int, ...],
@@ -157,9 +167,8 @@ def shove_aside(
     all_clear = True
     from_object = world.ids[chain[-1]] if chain else None
     ctx.max_depth = max(ctx.max_depth, depth)
-    disk = Disk(_pt(robot), world.radius)
     for b in targets:
-        if generalized_distance(world.parts(b), w_shape).distance > 0:
+        if _gd(world.padded(b), w_shape) > 0:
             continue
         ctx.shove_calls += 1
         outcome = "separated"
@@ -169,7 +178,7 @@ def shove_aside(
             outcome = "over_capacity"
         elif depth >= prm.max_shove_depth:
             outcome = "too_deep"
-        w_pts = tuple(_pt(p) for part in w_shape for p in part)
+        w_pts = tuple(_pt(p) for p in w_shape.start[0, : w_shape.count[0]])
         if outcome != "separated":
             ctx.sink.emit(
                 ShoveAsideCall(ctx.tick(), depth, world.ids[b], from_object, w_pts, outcome)
@@ -180,7 +189,7 @@ def shove_aside(
         weight_here = chain_weight + float(world.weight[b])
         headings = SHOVE_ANGLES[: prm.shove_headings]
         for _ in range(prm.max_shove_steps):
-            sep = generalized_distance(world.parts(b), w_shape)
+            sep = union_union_distance(world.padded(b), w_shape)
             if sep.distance > 0:
                 break
             grad = np.array(sep.direction)
@@ -188,14 +197,13 @@ def shove_aside(
             for a in headings:
                 heading = _rotate(grad, a)
                 new = world.offsets[b] + prm.shove_step * heading
-                why, colliders = _step_check(world, b, new, chain, disk, tol)
+                why, colliders = _step_check(world, b, new, chain, robot, tol)
                 if why:
                     outcome = why
                     continue
                 # off the gradient, a step must still climb d(B, W)
                 if a != 0.0 and (
-                    generalized_distance(world.parts(b, new), w_shape).distance
-                    <= sep.distance + 1e-12
+                    _gd(world.padded(b, new), w_shape) <= sep.distance + 1e-12
                 ):
                     continue
                 chosen = (new, heading, colliders)
@@ -212,7 +220,7 @@ def shove_aside(
                 piece = [new.copy()]
                 shove_aside(
                     world,
-                    world.parts(b),
+                    world.padded(b),
                     colliders,
                     depth + 1,
                     (*chain, b),
@@ -223,7 +231,7 @@ def shove_aside(
                 still = [
                     c
                     for c in colliders
-                    if generalized_distance(world.parts(b), world.parts(c)).distance < 0
+                    if _gd(world.padded(b), world.padded(c)) < 0
                 ]
                 if still:
                     outcome = f"blocked_by:{world.ids[still[0]]}"
@@ -234,7 +242,7 @@ def shove_aside(
         else:
             outcome = "step_budget"
         _flush(world, b, piece, ctx)
-        if generalized_distance(world.parts(b), w_shape).distance <= 0:
+        if _gd(world.padded(b), w_shape) <= 0:
             all_clear = False
             if outcome == "separated":
                 outcome = "not_separated"
@@ -248,25 +256,27 @@ def _rotate(v: Array, angle: float) -> Array:
 
 
 def _step_check(
-    world: World, b: int, new: Array, chain: tuple[int, ...], disk: Disk, tol: float
+    world: World, b: int, new: Array, chain: tuple[int, ...], robot: Array, tol: float
 ) -> tuple[str, list[int]]:
     """Why object ``b`` may not move to offset ``new`` ("" if it may), and the movable
     objects it would then penetrate (within the tolerance), which must give way."""
-    parts_new = world.parts(b, new)
+    parts_new = world.padded(b, new)
     lo, hi = _box(parts_new)
     if world.border_penetration(lo, hi) > tol:
         return "blocked_by_border", []
     r = world.radius
-    c = np.asarray(disk.center)
-    if (lo <= c + r).all() and (hi >= c - r).all():
-        if generalized_distance(disk, parts_new).distance < -tol:
-            return "blocked_by_robot", []
+    if (
+        (lo <= robot + r).all()
+        and (hi >= robot - r).all()
+        and disk_union_distance(robot, r, parts_new).distance < -tol
+    ):
+        return "blocked_by_robot", []
     colliders = []
     for other in world.near(lo, hi, 0.0):
         o = int(other)
         if o == b or (chain and o == chain[-1]):
             continue
-        d = generalized_distance(parts_new, world.parts(o)).distance
+        d = _gd(parts_new, world.padded(o))
         if d < 0:
             if d < -tol or not world.movable[o] or o in chain:
                 return f"blocked_by:{world.ids[o]}", []
@@ -328,16 +338,17 @@ def local_move(world: World, start: Array, goal: Array, ctx: Context) -> LocalRe
             break
         rounds += 1
         rect = sweep_rectangle(pos, goal, w.radius)
+        rect_pad = pad([rect])
         lo, hi = rect.min(axis=0), rect.max(axis=0)
         targets = [
             int(i)
             for i in w.near(lo, hi, 0.0)
-            if generalized_distance(w.parts(int(i)), rect).distance <= 0
+            if _gd(w.padded(int(i)), rect_pad) <= 0
         ]
         if not targets:
             outcome = "blocked_without_obstacle"
             break
-        shove_aside(w, [rect], targets, 0, (), 0.0, pos, ctx)
+        shove_aside(w, rect_pad, targets, 0, (), 0.0, pos, ctx)
         pos, reached, n = run_slide(pos)
         steps += n
         if not reached and n <= prm.min_advance_steps:

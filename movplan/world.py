@@ -10,7 +10,14 @@ import dataclasses
 
 import numpy as np
 
-from .geometry import Array, Disk, Padded, generalized_distance, pad, point_signed_distances
+from .geometry import (
+    Array,
+    Padded,
+    disk_union_distance,
+    pad,
+    point_signed_distances,
+    translate,
+)
 from .scene import Scene
 
 
@@ -27,6 +34,8 @@ class World:
         )
         self.base_bounds = np.array([o.bounds() for o in scene.objects]).reshape(-1, 4)
         self._padded = pad([p for o in scene.objects for p in o.parts]) if self.n else None
+        k = self._padded.start.shape[1] if self._padded is not None else 4
+        self.pads = [pad(list(o.parts), k) for o in scene.objects]
         self.offsets = np.zeros((self.n, 2)) if offsets is None else np.array(offsets, float)
         self.ws_min = np.array(scene.workspace.min, dtype=np.float64)
         self.ws_max = np.array(scene.workspace.max, dtype=np.float64)
@@ -42,17 +51,29 @@ class World:
         o = self.offsets[i] if offset is None else offset
         return [p + o for p in self.base_parts[i]]
 
+    def padded(self, i: int, offset: Array | None = None) -> Padded:
+        """Object ``i``'s parts, padded for the vectorised distance, at ``offset``."""
+        return translate(self.pads[i], self.offsets[i] if offset is None else offset)
+
     def bounds(self) -> Array:
         """(n, 4) bounding boxes at the current offsets."""
         return self.base_bounds + np.hstack([self.offsets, self.offsets])
 
-    def shifted(self) -> Padded:
-        """All parts, padded, at the current offsets."""
+    def shifted(self, mask: Array | None = None) -> Padded:
+        """All parts (or those selected by ``mask``), padded, at the current offsets."""
         assert self._padded is not None
-        shift = self.offsets[self.part_owner][:, None, :]
-        start = self._padded.start + shift
-        offset = np.einsum("pkd,pkd->pk", self._padded.normal, start)
-        return dataclasses.replace(self._padded, start=start, offset=offset)
+        pd = self._padded
+        owner = self.part_owner
+        if mask is not None:
+            pd = Padded(
+                pd.start[mask], pd.unit[mask], pd.length[mask], pd.normal[mask],
+                pd.offset[mask], pd.count[mask],
+            )
+            owner = owner[mask]
+        shift = self.offsets[owner][:, None, :]
+        start = pd.start + shift
+        offset = np.einsum("pkd,pkd->pk", pd.normal, start)
+        return dataclasses.replace(pd, start=start, offset=offset)
 
     def near(self, lo: Array, hi: Array, margin: float) -> Array:
         """Indices of objects whose boxes come within ``margin`` of the box [lo, hi]."""
@@ -65,20 +86,30 @@ class World:
         )
         return np.nonzero(hit)[0]
 
-    def robot_distances(self, centers: Array) -> Array:
-        """d(R at each centre, object i) for all objects, (N, n); per part, then exact for the
-        rare overlaps of multi-part objects."""
+    def robot_distances(
+        self, centers: Array, idx: Array | None = None, refine_above: float = -np.inf
+    ) -> Array:
+        """d(R at each centre, object) for the objects ``idx`` (default all), (N, len(idx)).
+
+        Per part first; a multi-part object's union can be deeper than each part, so entries
+        with an overlap above ``refine_above`` are recomputed exactly. Callers that only ask
+        "is it below some floor" pass the floor: deeper entries stay deeper than it anyway.
+        """
         pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
-        if not self.n:
+        objs = np.arange(self.n) if idx is None else np.asarray(idx, dtype=np.int64)
+        if not len(objs):
             return np.zeros((len(pts), 0))
-        per_part = point_signed_distances(pts, self.shifted()) - self.radius
-        first = np.searchsorted(self.part_owner, np.arange(self.n))
+        mask = np.isin(self.part_owner, objs)
+        shifted = self.shifted(mask)
+        per_part = point_signed_distances(pts, shifted) - self.radius
+        owner = self.part_owner[mask]
+        first = np.searchsorted(owner, objs)
         out = np.minimum.reduceat(per_part, first, axis=1)
-        for j in range(self.n):
+        for col, j in enumerate(objs):
             if len(self.base_parts[j]) > 1:
-                for i in np.nonzero(out[:, j] < 0)[0]:
-                    disk = Disk((float(pts[i, 0]), float(pts[i, 1])), self.radius)
-                    out[i, j] = generalized_distance(disk, self.parts(j)).distance
+                rows = np.nonzero((out[:, col] < 0) & (out[:, col] > refine_above))[0]
+                for i in rows:
+                    out[i, col] = disk_union_distance(pts[i], self.radius, self.padded(j)).distance
         return out
 
     def border_penetration(self, lo: Array, hi: Array) -> float:

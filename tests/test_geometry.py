@@ -1,0 +1,137 @@
+"""The generalized distance against an independent oracle (shapely predicates, distances)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from movplan.geometry import (
+    Disk,
+    convex_pair_distances,
+    disk_object_distances,
+    generalized_distance,
+)
+
+from .conftest import convex_polygons
+
+unions = st.lists(convex_polygons(center=1.5, size=1.5), min_size=1, max_size=3)
+disks = st.builds(
+    Disk,
+    st.tuples(st.floats(-4, 4), st.floats(-4, 4)),
+    st.floats(0.1, 1.5),
+)
+DIRECTIONS = [(math.cos(a), math.sin(a)) for a in np.linspace(0, 2 * math.pi, 72, endpoint=False)]
+
+
+def geom(parts: list[np.ndarray]) -> shapely.Geometry:
+    return shapely.union_all([shapely.Polygon(p) for p in parts])
+
+
+def overlap_area(a: shapely.Geometry, b: shapely.Geometry) -> float:
+    return float(shapely.area(shapely.intersection(a, b)))
+
+
+def disk_overlaps(d: Disk, parts: list[np.ndarray], t: tuple[float, float] = (0.0, 0.0)) -> float:
+    """How far inside the union the disk reaches: r minus the centre's distance (> 0 overlaps)."""
+    c = shapely.Point(d.center[0] + t[0], d.center[1] + t[1])
+    g = geom(parts)
+    inside = shapely.contains(g, c)
+    dist = float(shapely.distance(c, g.boundary)) if inside else float(shapely.distance(c, g))
+    return d.radius + dist if inside else d.radius - dist
+
+
+@settings(max_examples=300, deadline=None)
+@given(unions, unions)
+def test_polygon_unions_sign_distance_and_minimality(a: list, b: list) -> None:
+    sep = generalized_distance(a, b)
+    ga, gb = geom(a), geom(b)
+    area = overlap_area(ga, gb)
+    if area > 1e-7:
+        assert sep.distance < 0
+    if sep.distance > 1e-9:
+        # disjoint: the separation distance itself
+        assert math.isclose(sep.distance, float(shapely.distance(ga, gb)), abs_tol=1e-7)
+        assert area == 0.0
+    if sep.distance < -1e-6:
+        depth = -sep.distance
+        u = np.array(sep.direction)
+        moved = shapely.affinity.translate(ga, *(u * depth))
+        # translating by the reported vector makes them touch
+        assert overlap_area(moved, gb) < 1e-6 * max(1.0, ga.area)
+        assert float(shapely.distance(moved, gb)) < 1e-6
+        # and no shorter translation in any sampled direction separates them
+        for dx, dy in DIRECTIONS:
+            shorter = shapely.affinity.translate(ga, dx * depth * 0.98, dy * depth * 0.98)
+            assert overlap_area(shorter, gb) > 0.0
+
+
+@settings(max_examples=300, deadline=None)
+@given(unions, unions)
+def test_symmetry(a: list, b: list) -> None:
+    ab, ba = generalized_distance(a, b), generalized_distance(b, a)
+    assert math.isclose(ab.distance, ba.distance, rel_tol=1e-9, abs_tol=1e-9)
+
+
+@settings(max_examples=400, deadline=None)
+@given(disks, unions)
+def test_disk_against_unions(d: Disk, parts: list) -> None:
+    sep = generalized_distance(d, parts)
+    reach = disk_overlaps(d, parts)
+    # sign agrees with intersection, and the value is exact when apart
+    assert math.isclose(sep.distance, -reach, abs_tol=1e-7) or sep.distance < 0 < reach
+    if sep.distance < -1e-6:
+        depth = -sep.distance
+        u = np.array(sep.direction)
+        assert abs(disk_overlaps(d, parts, tuple(u * depth))) < 1e-6
+        for dx, dy in DIRECTIONS:
+            assert disk_overlaps(d, parts, (dx * depth * 0.98, dy * depth * 0.98)) > 0
+    # the disk is the first argument: the reverse order flips the direction only
+    rev = generalized_distance(parts, d)
+    assert math.isclose(rev.distance, sep.distance, abs_tol=1e-12)
+    assert np.allclose(rev.direction, -np.array(sep.direction))
+
+
+@settings(max_examples=100, deadline=None)
+@given(disks, unions)
+def test_direction_increases_distance(d: Disk, parts: list) -> None:
+    sep = generalized_distance(d, parts)
+    h = 1e-4
+    c = np.array(d.center) + h * np.array(sep.direction)
+    after = generalized_distance(Disk((c[0], c[1]), d.radius), parts).distance
+    assert after >= sep.distance + 0.5 * h or abs(sep.distance) < 1e-3
+
+
+def test_l_shape_union_is_deeper_than_any_part() -> None:
+    # the robot in the inner corner of an L: leaving one bar lands it in the other
+    bar = np.array([[0, 0], [3, 0], [3, 1], [0, 1]], float)
+    post = np.array([[0, 1], [1, 1], [1, 3], [0, 3]], float)
+    d = Disk((0.8, 0.8), 0.5)
+    per_part = max(-generalized_distance(d, p).distance for p in (bar, post))
+    exact = -generalized_distance(d, [bar, post]).distance
+    assert math.isclose(exact, math.hypot(0.7, 0.7), rel_tol=1e-12)
+    assert exact > per_part
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.lists(unions, min_size=1, max_size=5), st.floats(0.2, 1.0), st.integers(0, 2**31))
+def test_batched_disk_matches_single_calls(objects: list, r: float, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    centers = rng.uniform(-4, 4, size=(40, 2))
+    batch = disk_object_distances(centers, r, objects)
+    for i, c in enumerate(centers):
+        for j, obj in enumerate(objects):
+            single = generalized_distance(Disk((c[0], c[1]), r), obj).distance
+            assert math.isclose(batch[i, j], single, rel_tol=1e-9, abs_tol=1e-9)
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.lists(st.tuples(convex_polygons(), convex_polygons()), min_size=1, max_size=10))
+def test_batched_pairs_match_single_calls(pairs: list) -> None:
+    d, u = convex_pair_distances([a for a, _ in pairs], [b for _, b in pairs])
+    for k, (a, b) in enumerate(pairs):
+        s = generalized_distance(a, b)
+        assert math.isclose(d[k], s.distance, abs_tol=1e-12)
