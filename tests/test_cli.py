@@ -1,0 +1,83 @@
+"""The command line: exit codes, one-line errors, never a traceback."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from .conftest import SCENES
+
+
+def movplan(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "movplan", *args], capture_output=True, text=True, timeout=300
+    )
+
+
+def test_scene_check_good_files() -> None:
+    r = movplan("scene", "check", str(SCENES / "paper"))
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines() == [
+        "OK fig2 (5 objects)",
+        "OK fig3 (6 objects)",
+        "OK fig4 (5 objects)",
+        "OK fig5 (6 objects)",
+    ]
+
+
+def test_scene_check_reports_each_problem_and_exits_2(tmp_path: Path) -> None:
+    doc = json.loads((SCENES / "examples" / "doorway.json").read_text())
+    doc["robot"]["radius"] = -1
+    doc["objects"][1]["weight"] = 0
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(doc))
+    r = movplan("scene", "check", str(SCENES / "paper" / "fig2.json"), str(bad))
+    assert r.returncode == 2
+    lines = r.stdout.splitlines()
+    assert lines[0] == "OK fig2 (5 objects)"
+    assert f"{bad}: robot.radius: must be > 0, got -1" in lines
+    assert f"{bad}: objects[1].weight: must be > 0, got 0" in lines
+    assert "Traceback" not in r.stdout + r.stderr
+
+
+def test_plan_exit_codes() -> None:
+    ok = movplan("plan", str(SCENES / "paper" / "fig2.json"))
+    assert ok.returncode == 0, ok.stderr
+    assert "status     success" in ok.stdout
+    fail = movplan("plan", str(SCENES / "paper" / "fig5.json"))
+    assert fail.returncode == 1
+    assert "status     no_path" in fail.stdout or "budget_exhausted" in fail.stdout
+
+
+def test_plan_json_output() -> None:
+    r = movplan("plan", str(SCENES / "paper" / "fig4.json"), "--json")
+    assert r.returncode == 0
+    out = json.loads(r.stdout)
+    assert out["status"] == "success"
+    assert out["plan"][0]["kind"] == "robot"
+    assert set(out["cost"]) == {"robot_length", "work", "total"}
+
+
+def test_bad_input_is_one_line_and_exit_2(tmp_path: Path) -> None:
+    cases = [
+        ("plan", str(tmp_path / "missing.json")),
+        ("plan", str(SCENES / "paper" / "fig2.json"), "--cell-size", "-1"),
+        ("plan", str(SCENES / "paper" / "fig2.json"), "--bogus"),
+        ("plan", str(SCENES / "paper" / "fig2.json"), "--seed", "abc"),
+        ("plan",),
+    ]
+    for args in cases:
+        r = movplan(*args)
+        assert r.returncode == 2, (args, r.stderr)
+        assert len(r.stderr.strip().splitlines()) == 1, (args, r.stderr)
+        assert r.stderr.startswith("movplan: ")
+        assert "Traceback" not in r.stderr
+
+
+def test_help_on_every_command() -> None:
+    for args in [(), ("plan",), ("scene",), ("scene", "check"), ("bench",)]:
+        r = movplan(*args, "--help")
+        assert r.returncode == 0, args
+        assert "Usage" in r.stdout

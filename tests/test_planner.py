@@ -1,0 +1,179 @@
+"""The planner reproduces the paper's examples and keeps every invariant."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from movplan import MemorySink, PlanParams, load_scene, parse_scene, plan, resolve_params
+from movplan.check import check_plan
+from movplan.events import CandidateSequence, EdgeDeleted, ShoveAsideCall, SubgoalSampled
+from movplan.global_planner import PlanResult
+
+from .conftest import PAPER, SCENES
+
+
+def run(name: str, **overrides: Any) -> tuple[Any, PlanResult, MemorySink, PlanParams]:
+    scene = load_scene(SCENES / "paper" / f"{name}.json")
+    params = resolve_params(scene.planner, **overrides)
+    sink = MemorySink()
+    return scene, plan(scene, params, sink), sink, params
+
+
+def moved(result: PlanResult, oid: str) -> float:
+    return math.hypot(*result.final_offsets[oid])
+
+
+def test_fig2_pushes_the_lighter_triangle_not_the_heavy_rectangle() -> None:
+    scene, result, _, params = run("fig2")
+    assert result.status == "success"
+    assert moved(result, "rectangle") == 0.0
+    assert moved(result, "triangle") > 0.0
+    robot_x = [x for m in result.motions if m.kind == "robot" for x, _ in m.path]
+    # the right corridor lies between the middle and right walls (x in [7, 10])
+    assert max(robot_x) > 7.0
+    assert check_plan(scene, result, params) == []
+
+
+def test_fig3_s_shaped_path_keeps_the_heavy_l_shapes_nearly_still() -> None:
+    scene, result, _, params = run("fig3")
+    assert result.status == "success"
+    assert "at most 0.1" in scene.description
+    for oid in ("l-top", "l-bottom"):
+        assert moved(result, oid) <= 0.1
+    ys = [y for m in result.motions if m.kind == "robot" for _, y in m.path]
+    xs = [x for m in result.motions if m.kind == "robot" for x, _ in m.path]
+    # S-shaped: under the hanging L (y < 2.5 near x = 4), over the standing one (y > 5.5 at x = 8)
+    at = dict(zip(np.round(xs, 1), ys, strict=False))
+    assert min(y for x, y in zip(xs, ys, strict=True) if 3.3 <= x <= 4.7) < 2.5
+    assert max(y for x, y in zip(xs, ys, strict=True) if 7.3 <= x <= 8.7) > 5.5
+    assert at
+    assert check_plan(scene, result, params) == []
+
+
+def test_fig4_passes_between_square_and_l_shape_with_two_shoves() -> None:
+    scene, result, sink, params = run("fig4")
+    assert result.status == "success"
+    assert result.counters["shove_aside_calls"] == 2
+    shoved = {e.object_id for e in sink.of(ShoveAsideCall)}
+    assert shoved == {"square", "l-shape"}
+    assert moved(result, "triangle") == 0.0
+    # where the robot crosses the barrier (y = 5) it is between the L (x < 3.3) and the square
+    crossing = [x for m in result.motions if m.kind == "robot" for x, y in m.path if 4.9 < y < 5.1]
+    assert crossing
+    assert all(3.3 < x < 4.0 + 0.3 for x in crossing)
+    assert check_plan(scene, result, params) == []
+
+
+def test_fig5_fails_cleanly_within_the_budget() -> None:
+    scene, result, _, params = run("fig5")
+    assert result.status in {"no_path", "budget_exhausted", "success"}
+    assert result.counters["local_calls"] <= params.max_local_calls
+    if result.status != "success":
+        assert result.motions == ()
+    assert check_plan(scene, result, params) == []
+
+
+@pytest.mark.parametrize("path", PAPER, ids=lambda p: p.stem)
+def test_same_scene_params_and_seed_give_identical_runs(path: Any) -> None:
+    scene = load_scene(path)
+    a, b = MemorySink(), MemorySink()
+    ra, rb = plan(scene, sink=a), plan(scene, sink=b)
+    assert ra == rb  # planning_time_s is excluded from equality
+    assert a.events == b.events
+
+
+def test_another_seed_samples_other_subgoals() -> None:
+    _, _, a, _ = run("fig2")
+    _, _, b, _ = run("fig2", seed=1)
+    pa = [e.position for e in a.of(SubgoalSampled)]
+    pb = [e.position for e in b.of(SubgoalSampled)]
+    assert pa[:2] == pb[:2]  # s and t
+    assert pa[2:] != pb[2:]
+
+
+def test_budget_exhausted_is_reported() -> None:
+    _, result, _, params = run("fig5", max_local_calls=3)
+    assert result.status == "budget_exhausted"
+    assert result.counters["local_calls"] == 3
+
+
+def test_failed_edges_are_deleted_and_candidates_change() -> None:
+    _, result, sink, _ = run("fig5")
+    deleted = sink.of(EdgeDeleted)
+    cands = sink.of(CandidateSequence)
+    assert len(deleted) == result.counters["deletions"] > 0
+    assert len({c.nodes for c in cands}) == len(cands)
+
+
+def test_no_path_when_an_immovable_wall_seals_the_goal() -> None:
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "sealed",
+        "workspace": {"min": [0, 0], "max": [6, 6]},
+        "robot": {"radius": 0.3, "start": [1, 1], "goal": [5, 5]},
+        "objects": [{"id": "wall", "movable": False, "parts": [[[0, 3], [6, 3], [6, 3.5], [0, 3.5]]]}],
+    }
+    result = plan(parse_scene(doc))
+    assert result.status == "no_path"
+
+
+def test_interrupt_ends_with_status_interrupted() -> None:
+    scene = load_scene(SCENES / "paper" / "fig2.json")
+    calls = iter(range(100))
+    result = plan(scene, cancel=lambda: next(calls) >= 2)
+    assert result.status == "interrupted"
+
+
+@st.composite
+def random_scenes(draw: st.DrawFn) -> dict[str, Any]:
+    seed = draw(st.integers(0, 2**31 - 1))
+    rng = np.random.default_rng(seed)
+    objects = []
+    placed: list[tuple[float, float, float]] = []
+    for i in range(draw(st.integers(2, 10))):
+        for _ in range(20):
+            cx, cy = rng.uniform(1.5, 6.5, size=2)
+            s = rng.uniform(0.3, 0.8)
+            if all(math.hypot(cx - x, cy - y) > (s + t) * 1.5 for x, y, t in placed) and math.hypot(
+                cx - 1, cy - 1
+            ) > s * 1.5 + 0.5 and math.hypot(cx - 7, cy - 7) > s * 1.5 + 0.5:
+                break
+        else:
+            continue
+        placed.append((cx, cy, s))
+        n = int(rng.integers(3, 7))
+        ang = np.sort(rng.uniform(0, 2 * math.pi, size=n))
+        poly = [[float(cx + s * math.cos(a)), float(cy + s * math.sin(a))] for a in ang]
+        movable = bool(rng.random() < 0.75)
+        obj: dict[str, Any] = {"id": f"o{i}", "parts": [poly]}
+        if movable:
+            obj["weight"] = float(rng.uniform(0.5, 5))
+        else:
+            obj["movable"] = False
+        objects.append(obj)
+    return {
+        "format": "movplan.scene/1",
+        "name": f"random-{seed}",
+        "workspace": {"min": [0, 0], "max": [8, 8]},
+        "robot": {"radius": 0.35, "start": [1, 1], "goal": [7, 7], "push_capacity": 8},
+        "objects": objects,
+        "planner": {"cell_size": 1.0, "seed": seed % 1000, "max_local_calls": 60},
+    }
+
+
+@settings(
+    max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True
+)
+@given(random_scenes())
+def test_invariants_hold_on_random_scenes(doc: dict[str, Any]) -> None:
+    scene = parse_scene(doc)
+    params = resolve_params(scene.planner)
+    result = plan(scene, params)
+    assert result.status in {"success", "no_path", "budget_exhausted"}
+    assert check_plan(scene, result, params) == []

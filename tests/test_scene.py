@@ -1,0 +1,169 @@
+"""The scene loader: bundled scenes load and match the schema; bad scenes, built in code,
+give every problem with its JSON path."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import numpy as np
+import pytest
+
+from movplan import SceneError, load_scene, parse_scene
+
+from .conftest import SCENES
+
+BUNDLED = sorted(SCENES.rglob("*.json"))
+
+GOOD: dict[str, Any] = {
+    "format": "movplan.scene/1",
+    "name": "doorway",
+    "workspace": {"min": [0, 0], "max": [10, 8]},
+    "robot": {"radius": 0.4, "start": [2, 2], "goal": [8, 6], "push_capacity": 20},
+    "objects": [
+        {
+            "id": "wall",
+            "movable": False,
+            "parts": [[[0, 3.5], [4, 3.5], [4, 4.5], [0, 4.5]], [[6, 3.5], [10, 3.5], [10, 4.5], [6, 4.5]]],
+        },
+        {"id": "crate", "weight": 2.0, "parts": [[[4.2, 3.3], [5.8, 3.3], [5.8, 4.7], [4.2, 4.7]]]},
+    ],
+    "planner": {"cell_size": 0.8, "samples_per_cell": 8, "seed": 0},
+}
+
+
+def schema() -> dict[str, Any]:
+    text = resources.files("movplan").joinpath("schemas/scene-1.schema.json").read_text()
+    return json.loads(text)
+
+
+def problems_of(doc: Any) -> list[str]:
+    with pytest.raises(SceneError) as info:
+        parse_scene(doc, "test")
+    return info.value.problems
+
+
+def with_change(path: str, value: Any) -> dict[str, Any]:
+    doc = copy.deepcopy(GOOD)
+    keys = path.replace("]", "").replace("[", ".").split(".")
+    node: Any = doc
+    for k in keys[:-1]:
+        node = node[int(k)] if isinstance(node, list) else node[k]
+    last = keys[-1]
+    if value is DELETE:
+        del node[last]
+    elif isinstance(node, list):
+        node[int(last)] = value
+    else:
+        node[last] = value
+    return doc
+
+
+DELETE = object()
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: str(p.relative_to(SCENES)))
+def test_bundled_scenes_load_and_match_the_schema(path: Path) -> None:
+    jsonschema.validate(json.loads(path.read_text()), schema())
+    scene = load_scene(path)
+    assert scene.objects
+    assert scene.description
+
+
+def test_the_schema_is_itself_valid() -> None:
+    jsonschema.Draft202012Validator.check_schema(schema())
+
+
+def test_good_scene_normalises_winding() -> None:
+    doc = with_change("objects[1].parts[0]", [[4.2, 3.3], [4.2, 4.7], [5.8, 4.7], [5.8, 3.3]])
+    scene = parse_scene(doc)
+    poly = scene.object("crate").parts[0]
+    x, y = poly[:, 0], poly[:, 1]
+    assert float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)) > 0
+    assert scene.object("wall").weight == math.inf
+    assert scene.robot.push_capacity == 20
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "expected"),
+    [
+        ("format", "movplan.scene/9", "format: unknown format version"),
+        ("format", "other", "format: not a movplan scene"),
+        ("format", DELETE, "format: missing"),
+        ("name", 3, "name: expected a non-empty string"),
+        ("workspace.max", [-1, 8], "workspace.max: must exceed workspace.min"),
+        ("workspace.min", [0, "a"], "workspace.min: point coordinates must be numbers"),
+        ("robot.radius", -0.4, "robot.radius: must be > 0"),
+        ("robot.radius", True, "robot.radius: expected a number, got bool"),
+        ("robot.radius", float("nan"), "robot.radius: must be finite"),
+        ("robot.start", [float("inf"), 1], "robot.start: point coordinates must be finite"),
+        ("robot.start", [2.0, 4.0], "robot.start: inside immovable object 'wall'"),
+        ("robot.goal", [9.9, 6], "robot.goal: robot disk lies outside the workspace"),
+        ("robot.push_capacity", -1, "robot.push_capacity: must be >= 0"),
+        ("objects[1].weight", 0, "objects[1].weight: must be > 0"),
+        ("objects[1].weight", DELETE, "objects[1].weight: missing"),
+        ("objects[0].weight", 5, "objects[0].weight: an immovable object takes no weight"),
+        ("objects[1].id", "wall", "objects[1].id: duplicate id 'wall'"),
+        ("objects[1].parts[0]", [[0, 0], [1, 1]], "objects[1].parts[0]: polygon needs at least 3"),
+        ("objects[1].parts[0]", [[4, 1], [5, 1], [6, 1]], "objects[1].parts[0]: polygon has zero area"),
+        (
+            "objects[1].parts[0]",
+            [[4.2, 3.3], [5.8, 3.3], [5.0, 4.0], [5.8, 4.7], [4.2, 4.7]],
+            "objects[1].parts[0]: polygon is not convex",
+        ),
+        (
+            "objects[1].parts[0]",
+            [[5, 2], [5.6, 3.8], [4.0, 2.7], [6.0, 2.7], [4.4, 3.8]],
+            "objects[1].parts[0]: polygon is self-intersecting",
+        ),
+        ("objects[1].parts[0]", [[4, 1], [5, 1], [4, 1], [5, 2]], "polygon repeats a vertex"),
+        ("objects[1].parts", [], "objects[1].parts: expected a non-empty list"),
+        ("objects[1].movable", "yes", "objects[1].movable: expected true or false"),
+        ("objects[1].colour", "red", "objects[1].colour: unknown field"),
+        ("planner.cell_sise", 1, "planner.cell_sise: unknown parameter"),
+        (
+            "objects[1].parts[0]",
+            [[3.0, 3.6], [5.8, 3.6], [5.8, 4.4], [3.0, 4.4]],
+            "objects[1]: overlaps object 'wall'",
+        ),
+        ("objects[1].parts[0]", [[9, 1], [11, 1], [11, 2]], "objects[1].parts: extends outside"),
+    ],
+)
+def test_each_problem_is_named_with_its_path(path: str, value: Any, expected: str) -> None:
+    probs = problems_of(with_change(path, value))
+    assert any(expected in p for p in probs), probs
+
+
+def test_every_problem_is_reported_at_once() -> None:
+    doc = with_change("robot.radius", -1)
+    doc["objects"][1]["weight"] = -2
+    doc["objects"][0]["parts"][0] = [[0, 0], [1, 1]]
+    probs = problems_of(doc)
+    assert len(probs) >= 3
+    assert {p.split(":")[0] for p in probs} >= {
+        "robot.radius",
+        "objects[1].weight",
+        "objects[0].parts[0]",
+    }
+
+
+def test_not_an_object_and_not_json(tmp_path: Path) -> None:
+    assert problems_of([1, 2]) == ["(root): expected a JSON object"]
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "movplan.scene/1",')
+    with pytest.raises(SceneError, match="not valid JSON at line 1"):
+        load_scene(bad)
+    with pytest.raises(SceneError, match="cannot read"):
+        load_scene(tmp_path / "missing.json")
+
+
+def test_digest_is_stable_and_content_sensitive() -> None:
+    a = parse_scene(copy.deepcopy(GOOD))
+    b = parse_scene(copy.deepcopy(GOOD))
+    c = parse_scene(with_change("objects[1].weight", 3.0))
+    assert a.digest() == b.digest() != c.digest()
