@@ -100,23 +100,20 @@ class Padded:
 
 
 def pad(polys: Sequence[Array], k_max: int | None = None) -> Padded:
-    k_max = max(max(len(p) for p in polys), k_max or 0)
-    n = len(polys)
-    start = np.empty((n, k_max, 2))
-    end = np.empty((n, k_max, 2))
-    for i, p in enumerate(polys):
-        k = len(p)
-        start[i, :k] = p
-        end[i, :k] = np.roll(p, -1, axis=0)
-        start[i, k:] = p[0]
-        end[i, k:] = p[1 % k]
-    edge = end - start
+    counts = np.fromiter((len(p) for p in polys), dtype=np.int64, count=len(polys))
+    k = max(int(counts.max()), k_max or 0)
+    flat = np.concatenate([np.asarray(p, dtype=np.float64) for p in polys])
+    first = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    j = np.arange(k)
+    real = j[None, :] < counts[:, None]
+    start_i = first[:, None] + np.where(real, j[None, :], 0)
+    end_i = first[:, None] + np.where(real, (j[None, :] + 1) % counts[:, None], 1)
+    start = flat[start_i]
+    edge = flat[end_i] - start
     length = np.hypot(edge[..., 0], edge[..., 1])
-    safe = np.where(length > 0, length, 1.0)
-    unit = edge / safe[..., None]
+    unit = edge / np.where(length > 0, length, 1.0)[..., None]
     normal = np.stack([unit[..., 1], -unit[..., 0]], axis=-1)
     offset = np.einsum("pkd,pkd->pk", normal, start)
-    counts = np.array([len(p) for p in polys], dtype=np.int64)
     return Padded(start, unit, length, normal, offset, counts)
 
 
@@ -136,35 +133,43 @@ def unpad(pd: Padded) -> list[Array]:
     return [pd.start[i, : pd.count[i]] for i in range(len(pd.count))]
 
 
-def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 20) -> Array:
+def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 18) -> Array:
     """Signed Euclidean distance of each point to each convex polygon, shape (N, P).
 
-    Negative inside (minus the distance to the boundary), exact everywhere.
+    Negative inside (minus the distance to the boundary), exact everywhere. Each point is
+    put in every edge's frame by two small matrix products: ``s`` across the edge (its
+    maximum is the inside distance) and ``t`` along it, so the distance to the segment is
+    ``hypot(t - clip(t, 0, L), s)``.
     """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     n = len(pts)
     p_count, k = polys.offset.shape
     out = np.empty((n, p_count))
+    if not n or not p_count:
+        return out
+    unit = polys.unit.reshape(-1, 2)
+    normal = polys.normal.reshape(-1, 2)
+    start = polys.start.reshape(-1, 2)
+    frame_t = unit.T.copy()
+    frame_s = normal.T.copy()
+    bias_t = np.einsum("kd,kd->k", start, unit)
+    bias_s = polys.offset.reshape(-1)
+    length = polys.length.reshape(-1)
     rows = max(1, chunk // max(1, p_count * k))
-    ax, ay = polys.start[..., 0], polys.start[..., 1]
-    ux, uy = polys.unit[..., 0], polys.unit[..., 1]
-    nx, ny = polys.normal[..., 0], polys.normal[..., 1]
     for lo in range(0, n, rows):
-        px = pts[lo : lo + rows, 0][:, None, None]
-        py = pts[lo : lo + rows, 1][:, None, None]
-        dx = px - ax
-        dy = py - ay
-        s = (dx * nx + dy * ny).max(axis=2)
-        t = dx * ux
-        t += dy * uy
-        np.clip(t, 0.0, polys.length, out=t)
-        dx -= t * ux
-        dy -= t * uy
-        dx *= dx
-        dy *= dy
-        dx += dy
-        outside = np.sqrt(dx.min(axis=2))
-        out[lo : lo + rows] = np.where(s <= 0.0, s, outside)
+        block = pts[lo : lo + rows]
+        s = block @ frame_s
+        s -= bias_s
+        t = block @ frame_t
+        t -= bias_t
+        inside = s.reshape(-1, p_count, k).max(axis=2)
+        c = np.clip(t, 0.0, length)
+        t -= c
+        t *= t
+        s *= s
+        t += s
+        outside = np.sqrt(t.reshape(-1, p_count, k).min(axis=2))
+        out[lo : lo + rows] = np.where(inside <= 0.0, inside, outside)
     return out
 
 
@@ -418,6 +423,37 @@ def convex_pair_distances(
     return padded_pair_distances(pad(polys_a), pad(polys_b))
 
 
+def _sat(pa: Padded, pb: Padded) -> tuple[Array, Array, Array, Array]:
+    """Separating-axis overlaps of padded pairs: per pair the smallest overlap over all
+    edge normals (> 0 iff the interiors meet, and then the exact penetration depth), the
+    axis index, and the overlaps for moving A along +n and -n."""
+    axes = np.concatenate([pa.normal, pb.normal], axis=1)  # (P, 2K, 2)
+    proj_a = np.einsum("pad,pkd->pak", axes, pa.start)
+    proj_b = np.einsum("pad,pkd->pak", axes, pb.start)
+    plus = proj_b.max(axis=2) - proj_a.min(axis=2)  # move A along +n by this much
+    minus = proj_a.max(axis=2) - proj_b.min(axis=2)  # or along -n by this much
+    overlap = np.minimum(plus, minus)
+    best_axis = np.argmin(overlap, axis=1)
+    rows = np.arange(len(best_axis))
+    return overlap[rows, best_axis], axes[rows, best_axis], plus[rows, best_axis], minus[
+        rows, best_axis
+    ]
+
+
+def union_overlap(pa: Padded, pb: Padded) -> float:
+    """A bound on the overlap of two unions that settles most contact questions cheaply.
+
+    Returns the largest pairwise penetration depth: > 0 iff the unions' interiors meet (and
+    then the union's depth is at least this), 0 when they only touch, < 0 when apart.
+    """
+    na, nb = len(pa.count), len(pb.count)
+    if na == 1 and nb == 1:
+        return float(_sat(pa, pb)[0][0])
+    ia = np.repeat(np.arange(na), nb)
+    ib = np.tile(np.arange(nb), na)
+    return float(_sat(take(pa, ia), take(pb, ib))[0].max())
+
+
 def padded_pair_distances(pa: Padded, pb: Padded) -> tuple[Array, Array]:
     """Exact d(A_i, B_i) for padded pairs of convex polygons, with A's directions.
 
@@ -425,21 +461,19 @@ def padded_pair_distances(pa: Padded, pb: Padded) -> tuple[Array, Array]:
     normals of A and B are those of the Minkowski difference); disjoint pairs the nearest
     vertex-edge feature pair.
     """
-    va, vb = pa.start, pb.start  # (P, K, 2)
-    axes = np.concatenate([pa.normal, pb.normal], axis=1)  # (P, 2K, 2)
-    proj_a = np.einsum("pad,pkd->pak", axes, va)
-    proj_b = np.einsum("pad,pkd->pak", axes, vb)
-    min_a, max_a = proj_a.min(axis=2), proj_a.max(axis=2)
-    min_b, max_b = proj_b.min(axis=2), proj_b.max(axis=2)
-    plus = max_b - min_a  # move A along +n by this much
-    minus = max_a - min_b  # or along -n by this much
-    overlap = np.minimum(plus, minus)
-    best_axis = np.argmin(overlap, axis=1)
-    rows = np.arange(len(va))
-    depth = overlap[rows, best_axis]
-    n_best = axes[rows, best_axis]
-    sign = np.where(plus[rows, best_axis] <= minus[rows, best_axis], 1.0, -1.0)
+    depth, n_best, plus, minus = _sat(pa, pb)
+    sign = np.where(plus <= minus, 1.0, -1.0)
     sat_dir = n_best * sign[:, None]
+    overlapping = depth > 0
+    d = -depth
+    u = sat_dir.copy()
+    apart = np.nonzero(~overlapping)[0]
+    if not len(apart):
+        return d, u
+    # disjoint pairs: the nearest vertex-edge feature pair gives distance and direction
+    qa, qb = take(pa, apart), take(pb, apart)
+    rows = np.arange(len(apart))
+    va, vb = qa.start, qb.start
 
     def vertex_edge(v: Array, poly: Padded) -> tuple[Array, Array]:
         rel = v[:, :, None, :] - poly.start[:, None, :, :]  # (P, Kv, Ke, 2)
@@ -451,16 +485,16 @@ def padded_pair_distances(pa: Padded, pb: Padded) -> tuple[Array, Array]:
         k = np.argmin(dist, axis=1)
         return dist[rows, k], diff.reshape(len(v), -1, 2)[rows, k]
 
-    da, diff_a = vertex_edge(va, pb)  # A's vertices to B's edges: A moves along +diff
-    db, diff_b = vertex_edge(vb, pa)  # B's vertices to A's edges: A moves along -diff
+    da, diff_a = vertex_edge(va, qb)  # A's vertices to B's edges: A moves along +diff
+    db, diff_b = vertex_edge(vb, qa)  # B's vertices to A's edges: A moves along -diff
     use_a = da <= db
     dist = np.where(use_a, da, db)
     vec = np.where(use_a[:, None], diff_a, -diff_b)
     norm = np.hypot(vec[:, 0], vec[:, 1])
-    apart_dir = np.where((norm > 0)[:, None], vec / np.where(norm > 0, norm, 1.0)[:, None], sat_dir)
-    overlapping = depth > 0
-    d = np.where(overlapping, -depth, dist)
-    u = np.where(overlapping[:, None], sat_dir, apart_dir)
+    d[apart] = dist
+    u[apart] = np.where(
+        (norm > 0)[:, None], vec / np.where(norm > 0, norm, 1.0)[:, None], sat_dir[apart]
+    )
     return d, u
 
 

@@ -80,15 +80,12 @@ def node_costs(world: World, centers: Array) -> tuple[Array, Array]:
     f(v) = -sum_i min(0, w_i d(B_i, R)): the least work that clears the robot at v. A centre
     is inadmissible when the disk leaves the workspace or overlaps an immovable object.
     """
-    if world.n:
-        d = world.robot_distances(centers)
-    else:
-        d = np.zeros((len(centers), 0))
+    d = world.robot_overlaps(centers)
     mov = world.movable
     f = -np.minimum(0.0, d[:, mov] * world.weight[mov]).sum(axis=1)
     ok = world.robot_border_penetration(centers) <= 0.0
     if (~mov).any():
-        ok &= (d[:, ~mov] >= 0.0).all(axis=1)
+        ok &= (d[:, ~mov] >= 0.0).all(axis=1)  # overlaps only: d < 0 means inside
     return f, ok
 
 

@@ -22,6 +22,7 @@ from .geometry import (
     Padded,
     disk_union_distance,
     pad,
+    union_overlap,
     union_union_distance,
 )
 from .params import PlanParams
@@ -97,7 +98,8 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     # every accepted step shortens the distance to the goal, so the robot stays in this disk
     span = float(np.hypot(*(goal - pos)))
     near = world.near(goal - span, goal + span, world.radius + prm.step)
-    d_cur = _robot_d(world, near, cur[None, :])[0]
+    dist_fn = world.robot_distance_fn(near)
+    d_cur = dist_fn(cur[None, :], -np.inf)[0]
     reached = False
     for _ in range(prm.max_slide_steps):
         gap = goal - cur
@@ -107,34 +109,30 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
             break
         length = min(prm.step, dist)
         heading = math.atan2(gap[1], gap[0])
-        cands = np.array(
-            [
-                cur + length * np.array([math.cos(heading + a), math.sin(heading + a)])
-                for a in SLIDE_ANGLES
-            ]
-        )
-        if length == dist:
-            cands[0] = goal
         floor = np.maximum(np.minimum(d_cur, 0.0), -tol) - 1e-12
-        d_new = _robot_d(world, near, cands, float(floor.min()) if len(floor) else 0.0)
-        ok = (d_new >= floor).all(axis=1) if len(near) else np.ones(len(cands), bool)
-        ok &= world.robot_border_penetration(cands) <= 1e-12
-        closer = np.hypot(*(goal - cands).T) < dist - 1e-12
-        pick = np.nonzero(ok & closer)[0]
-        if not len(pick):
+        refine = float(floor.min()) if len(floor) else 0.0
+        # straight at the goal first; the hill-climbing headings only when that is blocked
+        chosen = None
+        for angles in (SLIDE_ANGLES[:1], SLIDE_ANGLES[1:]):
+            cands = cur + length * np.array(
+                [[math.cos(heading + a), math.sin(heading + a)] for a in angles]
+            )
+            if angles[0] == 0.0 and length == dist:
+                cands[0] = goal
+            d_new = dist_fn(cands, refine)
+            ok = (d_new >= floor).all(axis=1)
+            ok &= world.robot_border_penetration(cands) <= 1e-12
+            ok &= np.hypot(*(goal - cands).T) < dist - 1e-12
+            pick = np.nonzero(ok)[0]
+            if len(pick):
+                chosen = (cands[int(pick[0])].copy(), d_new[int(pick[0])])
+                break
+        if chosen is None:
             break
-        k = int(pick[0])
-        cur = cands[k].copy()
-        d_cur = d_new[k]
+        cur, d_cur = chosen
         path.append(cur)
     ctx.sink.emit(SlideProgress(ctx.tick(), _pt(pos), _pt(cur), len(path) - 1, reached))
     return path, reached
-
-
-def _robot_d(world: World, idx: Array, centers: Array, refine_above: float = -np.inf) -> Array:
-    if not len(idx):
-        return np.zeros((len(centers), 0))
-    return world.robot_distances(centers, idx, refine_above)
 
 
 def _box(pd: Padded) -> tuple[Array, Array]:
@@ -168,7 +166,7 @@ def shove_aside(
     from_object = world.ids[chain[-1]] if chain else None
     ctx.max_depth = max(ctx.max_depth, depth)
     for b in targets:
-        if _gd(world.padded(b), w_shape) > 0:
+        if union_overlap(world.padded(b), w_shape) < 0:
             continue
         ctx.shove_calls += 1
         outcome = "separated"
@@ -231,7 +229,7 @@ def shove_aside(
                 still = [
                     c
                     for c in colliders
-                    if _gd(world.padded(b), world.padded(c)) < 0
+                    if union_overlap(world.padded(b), world.padded(c)) > 0
                 ]
                 if still:
                     outcome = f"blocked_by:{world.ids[still[0]]}"
@@ -242,7 +240,7 @@ def shove_aside(
         else:
             outcome = "step_budget"
         _flush(world, b, piece, ctx)
-        if _gd(world.padded(b), w_shape) <= 0:
+        if union_overlap(world.padded(b), w_shape) >= 0:
             all_clear = False
             if outcome == "separated":
                 outcome = "not_separated"
@@ -276,7 +274,12 @@ def _step_check(
         o = int(other)
         if o == b or (chain and o == chain[-1]):
             continue
-        d = _gd(parts_new, world.padded(o))
+        bound = union_overlap(parts_new, world.padded(o))
+        if bound <= 0:
+            continue
+        # the union is at least as deep as its deepest pair: only a shallow contact needs
+        # the exact depth to tell "give way" from "blocked"
+        d = -bound if bound > tol else _gd(parts_new, world.padded(o))
         if d < 0:
             if d < -tol or not world.movable[o] or o in chain:
                 return f"blocked_by:{world.ids[o]}", []
@@ -343,7 +346,7 @@ def local_move(world: World, start: Array, goal: Array, ctx: Context) -> LocalRe
         targets = [
             int(i)
             for i in w.near(lo, hi, 0.0)
-            if _gd(w.padded(int(i)), rect_pad) <= 0
+            if union_overlap(w.padded(int(i)), rect_pad) >= 0
         ]
         if not targets:
             outcome = "blocked_without_obstacle"

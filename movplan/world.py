@@ -7,6 +7,7 @@ is one (n, 2) array of offsets; geometry is shifted on demand.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 import numpy as np
 
@@ -95,21 +96,72 @@ class World:
         with an overlap above ``refine_above`` are recomputed exactly. Callers that only ask
         "is it below some floor" pass the floor: deeper entries stay deeper than it anyway.
         """
-        pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
+        return self.robot_distance_fn(idx)(centers, refine_above)
+
+    def robot_distance_fn(
+        self, idx: Array | None = None
+    ) -> Callable[[Array, float], Array]:
+        """``robot_distances`` with the geometry of objects ``idx`` frozen at the current
+        offsets: for callers (slide) that query many positions while nothing moves."""
         objs = np.arange(self.n) if idx is None else np.asarray(idx, dtype=np.int64)
         if not len(objs):
-            return np.zeros((len(pts), 0))
+            return lambda c, r=-np.inf: np.zeros((len(np.reshape(c, (-1, 2))), 0))
         mask = np.isin(self.part_owner, objs)
         shifted = self.shifted(mask)
-        per_part = point_signed_distances(pts, shifted) - self.radius
-        owner = self.part_owner[mask]
-        first = np.searchsorted(owner, objs)
-        out = np.minimum.reduceat(per_part, first, axis=1)
-        for col, j in enumerate(objs):
-            if len(self.base_parts[j]) > 1:
+        first = np.searchsorted(self.part_owner[mask], objs)
+        multi = [
+            (col, j, self.padded(int(j)))
+            for col, j in enumerate(objs)
+            if len(self.base_parts[j]) > 1
+        ]
+        radius = self.radius
+
+        def distances(centers: Array, refine_above: float = -np.inf) -> Array:
+            pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
+            per_part = point_signed_distances(pts, shifted) - radius
+            out: Array = np.minimum.reduceat(per_part, first, axis=1)
+            for col, _j, pd in multi:
                 rows = np.nonzero((out[:, col] < 0) & (out[:, col] > refine_above))[0]
                 for i in rows:
-                    out[i, col] = disk_union_distance(pts[i], self.radius, self.padded(j)).distance
+                    out[i, col] = disk_union_distance(pts[i], radius, pd).distance
+            return out
+
+        return distances
+
+    def robot_overlaps(self, centers: Array, block: float = 4.0) -> Array:
+        """d(R, object) clipped at 0 from above, (N, n): only overlaps are computed.
+
+        Robot positions are bucketed into square blocks; each block meets only the parts
+        whose boxes reach it, so a large scene costs what its neighbourhoods cost. Exact:
+        entries left at 0 are parts the disk cannot reach.
+        """
+        pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
+        out = np.zeros((len(pts), self.n))
+        if not self.n or not len(pts):
+            return out
+        assert self._padded is not None
+        r = self.radius
+        starts = self._padded.start + self.offsets[self.part_owner][:, None, :]
+        part_lo = starts.min(axis=1) - r
+        part_hi = starts.max(axis=1) + r
+        key = np.floor((pts - pts.min(axis=0)) / block).astype(np.int64)
+        order = np.lexsort((key[:, 1], key[:, 0]))
+        keys = key[order]
+        cut = np.nonzero(np.any(np.diff(keys, axis=0) != 0, axis=1))[0] + 1
+        for rows in np.split(order, cut):
+            bp = pts[rows]
+            lo, hi = bp.min(axis=0), bp.max(axis=0)
+            mask = (
+                (part_lo[:, 0] <= hi[0])
+                & (part_hi[:, 0] >= lo[0])
+                & (part_lo[:, 1] <= hi[1])
+                & (part_hi[:, 1] >= lo[1])
+            )
+            if not mask.any():
+                continue
+            objs = np.unique(self.part_owner[mask])
+            d = self.robot_distances(bp, objs)
+            out[np.ix_(rows, objs)] = np.minimum(d, 0.0)
         return out
 
     def border_penetration(self, lo: Array, hi: Array) -> float:
