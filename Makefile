@@ -16,8 +16,8 @@ demo: $(STAMP)
 	$(BIN)/movplan plan scenes/paper/fig2.json
 
 lint: $(STAMP)
-	$(BIN)/ruff check movplan recorder replay tests benchmarks
-	$(BIN)/ruff format --check movplan recorder replay tests benchmarks
+	$(BIN)/ruff check movplan recorder replay tests
+	$(BIN)/ruff format --check movplan recorder replay tests
 	$(BIN)/mypy
 
 test: lint

@@ -40,7 +40,7 @@ def _median_time(fn: Callable[[], object], repeats: int) -> float:
 
 
 def _random_convex(rng: np.random.Generator, n: int, scale: float = 1.0) -> list[np.ndarray]:
-    out = []
+    out: list[np.ndarray] = []
     while len(out) < n:
         pts = rng.normal(size=(int(rng.integers(3, 9)), 2)) * scale
         hull = convex_hull(pts)
@@ -59,28 +59,38 @@ def bench_distance(repeats: int, quick: bool) -> None:
     padded = pad(polys)
     t = _median_time(lambda: point_signed_distances(pts, padded), repeats)
     pairs = n_pts * len(polys)
-    print(f"disk-polygon, batched     {pairs / t / 1e6:8.2f} M pairs/s   ({pairs:,} pairs, "
-          f"{padded.start.shape[1]}-vertex padding)")
+    print(
+        f"disk-polygon, batched     {pairs / t / 1e6:8.2f} M pairs/s   ({pairs:,} pairs, "
+        f"{padded.start.shape[1]}-vertex padding)"
+    )
     geoms = np.array([shapely.Polygon(p) for p in polys])
     sp = shapely.points(pts[:2000])
     ts = _median_time(lambda: shapely.distance(sp[:, None], geoms[None, :]), repeats)
-    print(f"  shapely.distance (point-polygon, not a penetration depth) "
-          f"{2000 * len(polys) / ts / 1e6:8.2f} M pairs/s")
+    print(
+        f"  shapely.distance (point-polygon, not a penetration depth) "
+        f"{2000 * len(polys) / ts / 1e6:8.2f} M pairs/s"
+    )
     n_single = 200 if quick else 2000
     centers = pts[:n_single]
     single = _median_time(
-        lambda: [generalized_distance(Disk((c[0], c[1]), 0.5), polys[i % 100])
-                 for i, c in enumerate(centers)],
+        lambda: [
+            generalized_distance(Disk((c[0], c[1]), 0.5), polys[i % 100])
+            for i, c in enumerate(centers)
+        ],
         repeats,
     )
     print(f"disk-polygon, single call {single / n_single * 1e6:8.1f} us/call")
     n_pairs = 5_000 if quick else 100_000
     a = _random_convex(rng, n_pairs, 1.0)
-    b = [p + rng.normal(size=2) * 0.8 - (p.mean(axis=0) - a[i].mean(axis=0))
-         for i, p in enumerate(_random_convex(rng, n_pairs, 1.0))]
+    b = [
+        p + rng.normal(size=2) * 0.8 - (p.mean(axis=0) - a[i].mean(axis=0))
+        for i, p in enumerate(_random_convex(rng, n_pairs, 1.0))
+    ]
     tp = _median_time(lambda: convex_pair_distances(a, b), repeats)
-    print(f"polygon-polygon, batched  {n_pairs / tp / 1e3:8.1f} k pairs/s  ({n_pairs:,} pairs, "
-          "about half overlapping)")
+    print(
+        f"polygon-polygon, batched  {n_pairs / tp / 1e3:8.1f} k pairs/s  ({n_pairs:,} pairs, "
+        "about half overlapping)"
+    )
     sub = min(n_pairs, 2000)
     tps = _median_time(lambda: [generalized_distance(a[i], b[i]) for i in range(sub)], repeats)
     print(f"polygon-polygon, single   {tps / sub * 1e6:8.1f} us/call")
@@ -97,14 +107,18 @@ def bench_planning(repeats: int, quick: bool) -> None:
         scene = load_scene(path)
         res = plan(scene)
         t = _median_time(lambda s=scene: plan(s), repeats)  # type: ignore[misc]
-        print(f"  {scene.name:<24} {t * 1000:8.1f} ms   {res.status:<16} "
-              f"local calls {res.counters['local_calls']}")
+        print(
+            f"  {scene.name:<24} {t * 1000:8.1f} ms   {res.status:<16} "
+            f"local calls {res.counters['local_calls']}"
+        )
     size, movable = (20.0, 30) if quick else (50.0, 200)
     wh = parse_scene(make_warehouse(size, movable, seed=0))
     res = plan(wh)
     t = _median_time(lambda: plan(wh), max(1, repeats // 2) if not quick else 1)
-    print(f"  {wh.name:<24} {t * 1000:8.1f} ms   {res.status:<16} "
-          f"local calls {res.counters['local_calls']}, cells {res.counters['subgoals']}")
+    print(
+        f"  {wh.name:<24} {t * 1000:8.1f} ms   {res.status:<16} "
+        f"local calls {res.counters['local_calls']}, cells {res.counters['subgoals']}"
+    )
 
 
 def _grid_graph(n: int, rng: np.random.Generator) -> SubgoalGraph:
@@ -149,15 +163,19 @@ def bench_repair(repeats: int, quick: bool) -> None:
         inc_times.append(t_inc)
         full_times.append(t_full)
     ti, tf = statistics.median(inc_times), statistics.median(full_times)
-    print(f"  incremental repair {ti * 1000:8.1f} ms   full recomputation {tf * 1000:8.1f} ms"
-          f"   speed-up {tf / ti:5.1f}x   distances identical")
+    print(
+        f"  incremental repair {ti * 1000:8.1f} ms   full recomputation {tf * 1000:8.1f} ms"
+        f"   speed-up {tf / ti:5.1f}x   distances identical"
+    )
 
 
 def bench_scale(repeats: int, quick: bool) -> None:
     print("\nscale series: random warehouses (planning time, median)")
-    sizes = [(10.0, 10), (20.0, 40), (30.0, 80)] if quick else [
-        (10.0, 10), (20.0, 40), (30.0, 80), (40.0, 140), (50.0, 200)
-    ]
+    sizes = (
+        [(10.0, 10), (20.0, 40), (30.0, 80)]
+        if quick
+        else [(10.0, 10), (20.0, 40), (30.0, 80), (40.0, 140), (50.0, 200)]
+    )
     xs, ys = [], []
     for size, movable in sizes:
         sc: Scene = parse_scene(make_warehouse(size, movable, seed=1))
@@ -167,8 +185,10 @@ def bench_scale(repeats: int, quick: bool) -> None:
         cells = res.counters["subgoals"]
         xs.append(math.log(cells))
         ys.append(math.log(t))
-        print(f"  {size:4.0f} m  {movable:4d} crates  {cells:6d} subgoals  {t * 1000:8.1f} ms  "
-              f"{res.status}")
+        print(
+            f"  {size:4.0f} m  {movable:4d} crates  {cells:6d} subgoals  {t * 1000:8.1f} ms  "
+            f"{res.status}"
+        )
     slope = float(np.polyfit(xs, ys, 1)[0])
     print(f"  fitted growth: time ~ subgoals^{slope:.2f}")
 

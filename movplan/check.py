@@ -13,6 +13,7 @@ scene's initial state, re-checking each at a finer step than the planner took:
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterable, Sequence
 
@@ -32,7 +33,7 @@ _SLACK = 1e-7
 def _samples(path: Sequence[tuple[float, float]], max_step: float) -> Iterable[Array]:
     pts = np.asarray(path, dtype=np.float64)
     yield pts[0]
-    for a, b in zip(pts, pts[1:], strict=False):
+    for a, b in itertools.pairwise(pts):
         n = max(1, math.ceil(float(np.hypot(*(b - a))) / max_step))
         for k in range(1, n + 1):
             yield a + (b - a) * (k / n)
@@ -78,8 +79,9 @@ def check_motions(
         if not world.movable[i]:
             problems.append(f"{where}: immovable object {m.id!r} moved")
         if float(np.hypot(*(start - world.offsets[i]))) > 1e-9:
-            problems.append(f"{where}: starts at offset {tuple(start)}, object is at "
-                            f"{tuple(world.offsets[i])}")
+            problems.append(
+                f"{where}: starts at offset {tuple(start)}, object is at {tuple(world.offsets[i])}"
+            )
         bad = False
         for off in _samples(m.path, params.shove_step / refine):
             pd = world.padded(i, off)

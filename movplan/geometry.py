@@ -435,9 +435,12 @@ def _sat(pa: Padded, pb: Padded) -> tuple[Array, Array, Array, Array]:
     overlap = np.minimum(plus, minus)
     best_axis = np.argmin(overlap, axis=1)
     rows = np.arange(len(best_axis))
-    return overlap[rows, best_axis], axes[rows, best_axis], plus[rows, best_axis], minus[
-        rows, best_axis
-    ]
+    return (
+        overlap[rows, best_axis],
+        axes[rows, best_axis],
+        plus[rows, best_axis],
+        minus[rows, best_axis],
+    )
 
 
 def union_overlap(pa: Padded, pb: Padded) -> float:

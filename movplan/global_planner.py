@@ -74,7 +74,7 @@ class SubgoalLayout:
     admissible: NDArray[np.int64]
 
 
-def node_costs(world: World, centers: Array) -> tuple[Array, Array]:
+def node_costs(world: World, centers: Array) -> tuple[Array, NDArray[np.bool_]]:
     """f at each centre, and whether the robot may stand there at all.
 
     f(v) = -sum_i min(0, w_i d(B_i, R)): the least work that clears the robot at v. A centre

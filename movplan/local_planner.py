@@ -200,9 +200,7 @@ def shove_aside(
                     outcome = why
                     continue
                 # off the gradient, a step must still climb d(B, W)
-                if a != 0.0 and (
-                    _gd(world.padded(b, new), w_shape) <= sep.distance + 1e-12
-                ):
+                if a != 0.0 and (_gd(world.padded(b, new), w_shape) <= sep.distance + 1e-12):
                     continue
                 chosen = (new, heading, colliders)
                 break
@@ -227,9 +225,7 @@ def shove_aside(
                     ctx,
                 )
                 still = [
-                    c
-                    for c in colliders
-                    if union_overlap(world.padded(b), world.padded(c)) > 0
+                    c for c in colliders if union_overlap(world.padded(b), world.padded(c)) > 0
                 ]
                 if still:
                     outcome = f"blocked_by:{world.ids[still[0]]}"
@@ -344,9 +340,7 @@ def local_move(world: World, start: Array, goal: Array, ctx: Context) -> LocalRe
         rect_pad = pad([rect])
         lo, hi = rect.min(axis=0), rect.max(axis=0)
         targets = [
-            int(i)
-            for i in w.near(lo, hi, 0.0)
-            if union_overlap(w.padded(int(i)), rect_pad) >= 0
+            int(i) for i in w.near(lo, hi, 0.0) if union_overlap(w.padded(int(i)), rect_pad) >= 0
         ]
         if not targets:
             outcome = "blocked_without_obstacle"

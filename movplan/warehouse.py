@@ -59,7 +59,9 @@ def make_warehouse(size: float = 50.0, movable: int = 200, seed: int = 0) -> dic
         cx += float(rng.uniform(-0.15, 0.15)) * slot
         cy += float(rng.uniform(-0.15, 0.15)) * slot
         half = 0.45 * slot
-        if any(x0 - half < cx < x1 + half and y0 - half < cy < y1 + half for x0, y0, x1, y1 in taken):
+        if any(
+            x0 - half < cx < x1 + half and y0 - half < cy < y1 + half for x0, y0, x1, y1 in taken
+        ):
             continue
         if min(math.dist((cx, cy), start), math.dist((cx, cy), goal)) < slot + 1.0:
             continue
@@ -91,7 +93,11 @@ def make_warehouse(size: float = 50.0, movable: int = 200, seed: int = 0) -> dic
             ]
             parts = [[[round(p, 4) for p in v] for v in part] for part in parts]
         objects.append(
-            {"id": f"crate-{placed}", "weight": round(float(rng.uniform(0.5, 6.0)), 2), "parts": parts}
+            {
+                "id": f"crate-{placed}",
+                "weight": round(float(rng.uniform(0.5, 6.0)), 2),
+                "parts": parts,
+            }
         )
         placed += 1
     return {

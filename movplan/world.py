@@ -10,6 +10,7 @@ import dataclasses
 from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .geometry import (
     Array,
@@ -60,15 +61,19 @@ class World:
         """(n, 4) bounding boxes at the current offsets."""
         return self.base_bounds + np.hstack([self.offsets, self.offsets])
 
-    def shifted(self, mask: Array | None = None) -> Padded:
+    def shifted(self, mask: NDArray[np.bool_] | None = None) -> Padded:
         """All parts (or those selected by ``mask``), padded, at the current offsets."""
         assert self._padded is not None
         pd = self._padded
         owner = self.part_owner
         if mask is not None:
             pd = Padded(
-                pd.start[mask], pd.unit[mask], pd.length[mask], pd.normal[mask],
-                pd.offset[mask], pd.count[mask],
+                pd.start[mask],
+                pd.unit[mask],
+                pd.length[mask],
+                pd.normal[mask],
+                pd.offset[mask],
+                pd.count[mask],
             )
             owner = owner[mask]
         shift = self.offsets[owner][:, None, :]
@@ -76,7 +81,7 @@ class World:
         offset = np.einsum("pkd,pkd->pk", pd.normal, start)
         return dataclasses.replace(pd, start=start, offset=offset)
 
-    def near(self, lo: Array, hi: Array, margin: float) -> Array:
+    def near(self, lo: Array, hi: Array, margin: float) -> NDArray[np.intp]:
         """Indices of objects whose boxes come within ``margin`` of the box [lo, hi]."""
         b = self.bounds()
         hit = (
@@ -88,7 +93,7 @@ class World:
         return np.nonzero(hit)[0]
 
     def robot_distances(
-        self, centers: Array, idx: Array | None = None, refine_above: float = -np.inf
+        self, centers: Array, idx: NDArray[np.integer] | None = None, refine_above: float = -np.inf
     ) -> Array:
         """d(R at each centre, object) for the objects ``idx`` (default all), (N, len(idx)).
 
@@ -99,13 +104,17 @@ class World:
         return self.robot_distance_fn(idx)(centers, refine_above)
 
     def robot_distance_fn(
-        self, idx: Array | None = None
+        self, idx: NDArray[np.integer] | None = None
     ) -> Callable[[Array, float], Array]:
         """``robot_distances`` with the geometry of objects ``idx`` frozen at the current
         offsets: for callers (slide) that query many positions while nothing moves."""
         objs = np.arange(self.n) if idx is None else np.asarray(idx, dtype=np.int64)
         if not len(objs):
-            return lambda c, r=-np.inf: np.zeros((len(np.reshape(c, (-1, 2))), 0))
+
+            def nothing(centers: Array, refine_above: float = -np.inf) -> Array:
+                return np.zeros((len(np.reshape(centers, (-1, 2))), 0))
+
+            return nothing
         mask = np.isin(self.part_owner, objs)
         shifted = self.shifted(mask)
         first = np.searchsorted(self.part_owner[mask], objs)

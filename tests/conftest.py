@@ -19,18 +19,16 @@ def convex_polygons(draw: st.DrawFn, center: float = 3.0, size: float = 2.0) -> 
     """A random convex polygon: the hull of random points, with a real area."""
     n = draw(st.integers(3, 8))
     coords = draw(
-        st.lists(
-            st.tuples(st.floats(-size, size), st.floats(-size, size)), min_size=n, max_size=n
-        )
+        st.lists(st.tuples(st.floats(-size, size), st.floats(-size, size)), min_size=n, max_size=n)
     )
     cx = draw(st.floats(-center, center))
     cy = draw(st.floats(-center, center))
-    hull = convex_hull(np.array(coords) + [cx, cy])
+    hull = convex_hull([*np.array(coords), cx, cy])
     if len(hull) < 3:
-        hull = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]) + [cx, cy]
+        hull = [*np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), cx, cy]
     x, y = hull[:, 0], hull[:, 1]
     area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
     if area < 0.05:
-        hull = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]) + [cx, cy]
+        hull = [*np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), cx, cy]
     # drop vertices that are nearly collinear: they are legal but make the oracle fragile
     return hull

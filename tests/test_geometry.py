@@ -131,7 +131,7 @@ def test_batched_disk_matches_single_calls(objects: list, r: float, seed: int) -
 @settings(max_examples=50, deadline=None)
 @given(st.lists(st.tuples(convex_polygons(), convex_polygons()), min_size=1, max_size=10))
 def test_batched_pairs_match_single_calls(pairs: list) -> None:
-    d, u = convex_pair_distances([a for a, _ in pairs], [b for _, b in pairs])
+    d, _u = convex_pair_distances([a for a, _ in pairs], [b for _, b in pairs])
     for k, (a, b) in enumerate(pairs):
         s = generalized_distance(a, b)
         assert math.isclose(d[k], s.distance, abs_tol=1e-12)

@@ -98,7 +98,7 @@ def test_another_seed_samples_other_subgoals() -> None:
 
 
 def test_budget_exhausted_is_reported() -> None:
-    _, result, _, params = run("fig5", max_local_calls=3)
+    _, result, _, _params = run("fig5", max_local_calls=3)
     assert result.status == "budget_exhausted"
     assert result.counters["local_calls"] == 3
 
@@ -117,7 +117,9 @@ def test_no_path_when_an_immovable_wall_seals_the_goal() -> None:
         "name": "sealed",
         "workspace": {"min": [0, 0], "max": [6, 6]},
         "robot": {"radius": 0.3, "start": [1, 1], "goal": [5, 5]},
-        "objects": [{"id": "wall", "movable": False, "parts": [[[0, 3], [6, 3], [6, 3.5], [0, 3.5]]]}],
+        "objects": [
+            {"id": "wall", "movable": False, "parts": [[[0, 3], [6, 3], [6, 3.5], [0, 3.5]]]}
+        ],
     }
     result = plan(parse_scene(doc))
     assert result.status == "no_path"
@@ -140,9 +142,11 @@ def random_scenes(draw: st.DrawFn) -> dict[str, Any]:
         for _ in range(20):
             cx, cy = rng.uniform(1.5, 6.5, size=2)
             s = rng.uniform(0.3, 0.8)
-            if all(math.hypot(cx - x, cy - y) > (s + t) * 1.5 for x, y, t in placed) and math.hypot(
-                cx - 1, cy - 1
-            ) > s * 1.5 + 0.5 and math.hypot(cx - 7, cy - 7) > s * 1.5 + 0.5:
+            if (
+                all(math.hypot(cx - x, cy - y) > (s + t) * 1.5 for x, y, t in placed)
+                and math.hypot(cx - 1, cy - 1) > s * 1.5 + 0.5
+                and math.hypot(cx - 7, cy - 7) > s * 1.5 + 0.5
+            ):
                 break
         else:
             continue
@@ -177,3 +181,13 @@ def test_invariants_hold_on_random_scenes(doc: dict[str, Any]) -> None:
     result = plan(scene, params)
     assert result.status in {"success", "no_path", "budget_exhausted"}
     assert check_plan(scene, result, params) == []
+
+
+def test_pure_gradient_shove_is_kept_as_the_papers_mode() -> None:
+    # shove_headings=1 is the paper's steepest-ascent step alone; on Fig. 2 the triangle's
+    # steepest way out of W runs into the robot, which the heading search gets around
+    scene, result, _, params = run("fig2", shove_headings=1)
+    assert result.status == "no_path"
+    assert check_plan(scene, result, params) == []
+    _, default, _, _ = run("fig2")
+    assert default.status == "success"

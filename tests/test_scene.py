@@ -29,7 +29,10 @@ GOOD: dict[str, Any] = {
         {
             "id": "wall",
             "movable": False,
-            "parts": [[[0, 3.5], [4, 3.5], [4, 4.5], [0, 4.5]], [[6, 3.5], [10, 3.5], [10, 4.5], [6, 4.5]]],
+            "parts": [
+                [[0, 3.5], [4, 3.5], [4, 4.5], [0, 4.5]],
+                [[6, 3.5], [10, 3.5], [10, 4.5], [6, 4.5]],
+            ],
         },
         {"id": "crate", "weight": 2.0, "parts": [[[4.2, 3.3], [5.8, 3.3], [5.8, 4.7], [4.2, 4.7]]]},
     ],
@@ -110,7 +113,11 @@ def test_good_scene_normalises_winding() -> None:
         ("objects[0].weight", 5, "objects[0].weight: an immovable object takes no weight"),
         ("objects[1].id", "wall", "objects[1].id: duplicate id 'wall'"),
         ("objects[1].parts[0]", [[0, 0], [1, 1]], "objects[1].parts[0]: polygon needs at least 3"),
-        ("objects[1].parts[0]", [[4, 1], [5, 1], [6, 1]], "objects[1].parts[0]: polygon has zero area"),
+        (
+            "objects[1].parts[0]",
+            [[4, 1], [5, 1], [6, 1]],
+            "objects[1].parts[0]: polygon has zero area",
+        ),
         (
             "objects[1].parts[0]",
             [[4.2, 3.3], [5.8, 3.3], [5.0, 4.0], [5.8, 4.7], [4.2, 4.7]],

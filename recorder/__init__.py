@@ -1,0 +1,1 @@
+"""Event sinks that record planner runs: MCAP files and rerun streams."""
