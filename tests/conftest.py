@@ -23,12 +23,12 @@ def convex_polygons(draw: st.DrawFn, center: float = 3.0, size: float = 2.0) -> 
     )
     cx = draw(st.floats(-center, center))
     cy = draw(st.floats(-center, center))
-    hull = convex_hull([*np.array(coords), cx, cy])
+    shift = np.array([cx, cy])
+    hull = convex_hull(np.array(coords) + shift)
     if len(hull) < 3:
-        hull = [*np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), cx, cy]
+        hull = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]) + shift
     x, y = hull[:, 0], hull[:, 1]
     area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
     if area < 0.05:
-        hull = [*np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), cx, cy]
-    # drop vertices that are nearly collinear: they are legal but make the oracle fragile
+        hull = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]) + shift
     return hull
