@@ -14,15 +14,20 @@ SCENES = ROOT / "scenes"
 PAPER = sorted((SCENES / "paper").glob("fig*.json"))
 
 
+def coord(size: float) -> st.SearchStrategy[float]:
+    # subnormal coordinates break the oracle (GEOS), not the code under test
+    return st.floats(-size, size, allow_subnormal=False)
+
+
 @st.composite
 def convex_polygons(draw: st.DrawFn, center: float = 3.0, size: float = 2.0) -> np.ndarray:
     """A random convex polygon: the hull of random points, with a real area."""
     n = draw(st.integers(3, 8))
     coords = draw(
-        st.lists(st.tuples(st.floats(-size, size), st.floats(-size, size)), min_size=n, max_size=n)
+        st.lists(st.tuples(coord(size), coord(size)), min_size=n, max_size=n)
     )
-    cx = draw(st.floats(-center, center))
-    cy = draw(st.floats(-center, center))
+    cx = draw(coord(center))
+    cy = draw(coord(center))
     shift = np.array([cx, cy])
     hull = convex_hull(np.array(coords) + shift)
     if len(hull) < 3:

@@ -21,7 +21,7 @@ from .conftest import convex_polygons
 unions = st.lists(convex_polygons(center=1.5, size=1.5), min_size=1, max_size=3)
 disks = st.builds(
     Disk,
-    st.tuples(st.floats(-4, 4), st.floats(-4, 4)),
+    st.tuples(st.floats(-4, 4, allow_subnormal=False), st.floats(-4, 4, allow_subnormal=False)),
     st.floats(0.1, 1.5),
 )
 DIRECTIONS = [(math.cos(a), math.sin(a)) for a in np.linspace(0, 2 * math.pi, 72, endpoint=False)]
