@@ -457,6 +457,18 @@ def union_overlap(pa: Padded, pb: Padded) -> float:
     return float(_sat(take(pa, ia), take(pb, ib))[0].max())
 
 
+def union_depth_upper(pa: Padded, pb: Padded) -> float:
+    """An upper bound on the overlap depth of two unions: the separating-axis depth of their
+    convex hulls over every part's edge normals. Moving A that far along the best of those
+    normals puts all of A's projection past all of B's, so every pair is apart."""
+    axes = np.concatenate([pa.normal.reshape(-1, 2), pb.normal.reshape(-1, 2)])
+    proj_a = pa.start.reshape(-1, 2) @ axes.T
+    proj_b = pb.start.reshape(-1, 2) @ axes.T
+    plus = proj_b.max(axis=0) - proj_a.min(axis=0)
+    minus = proj_a.max(axis=0) - proj_b.min(axis=0)
+    return float(max(0.0, float(np.minimum(plus, minus).min())))
+
+
 def padded_pair_distances(pa: Padded, pb: Padded) -> tuple[Array, Array]:
     """Exact d(A_i, B_i) for padded pairs of convex polygons, with A's directions.
 

@@ -22,6 +22,7 @@ from .geometry import (
     Padded,
     disk_union_distance,
     pad,
+    union_depth_upper,
     union_overlap,
     union_union_distance,
 )
@@ -275,7 +276,12 @@ def _step_check(
             continue
         # the union is at least as deep as its deepest pair: only a shallow contact needs
         # the exact depth to tell "give way" from "blocked"
-        d = -bound if bound > tol else _gd(parts_new, world.padded(o))
+        if bound > tol:
+            d = -bound
+        elif union_depth_upper(parts_new, world.padded(o)) <= tol:
+            d = -bound  # somewhere in [-tol, 0): a contact that only asks the other to move
+        else:
+            d = _gd(parts_new, world.padded(o))
         if d < 0:
             if d < -tol or not world.movable[o] or o in chain:
                 return f"blocked_by:{world.ids[o]}", []

@@ -23,9 +23,7 @@ def coord(size: float) -> st.SearchStrategy[float]:
 def convex_polygons(draw: st.DrawFn, center: float = 3.0, size: float = 2.0) -> np.ndarray:
     """A random convex polygon: the hull of random points, with a real area."""
     n = draw(st.integers(3, 8))
-    coords = draw(
-        st.lists(st.tuples(coord(size), coord(size)), min_size=n, max_size=n)
-    )
+    coords = draw(st.lists(st.tuples(coord(size), coord(size)), min_size=n, max_size=n))
     cx = draw(coord(center))
     cy = draw(coord(center))
     shift = np.array([cx, cy])

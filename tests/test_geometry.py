@@ -135,3 +135,18 @@ def test_batched_pairs_match_single_calls(pairs: list) -> None:
     for k, (a, b) in enumerate(pairs):
         s = generalized_distance(a, b)
         assert math.isclose(d[k], s.distance, abs_tol=1e-12)
+
+
+@settings(max_examples=200, deadline=None)
+@given(unions, unions)
+def test_cheap_overlap_bounds_bracket_the_exact_depth(a: list, b: list) -> None:
+    from movplan.geometry import pad, union_depth_upper, union_overlap
+
+    pa, pb = pad(a), pad(b)
+    exact = -generalized_distance(a, b).distance
+    lower = union_overlap(pa, pb)
+    # the sign of the cheap bound is the sign of the exact answer
+    assert (lower > 1e-9) == (exact > 1e-9) or abs(exact) < 1e-9
+    if exact > 0:
+        assert lower <= exact + 1e-9
+        assert exact <= union_depth_upper(pa, pb) + 1e-9
