@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from .errors import MovplanError, ParamsError, SceneError
-from .global_planner import PlanResult, plan
+from .global_planner import PlanResult, motion_to_json, plan
 from .params import resolve_params
 from .scene import iter_scene_files, load_scene
 
@@ -92,10 +92,22 @@ def plan_cmd(
         float | None, typer.Option(help="Largest penetration allowed in contact.")
     ] = None,
     shove_step: Annotated[float | None, typer.Option(help="shove_aside's step length.")] = None,
+    shove_headings: Annotated[
+        int | None, typer.Option(help="shove_aside headings per step (1: the paper's gradient).")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Record the run to this MCAP file.")
+    ] = None,
+    rrd: Annotated[Path | None, typer.Option(help="Record a rerun .rrd file.")] = None,
+    spawn: Annotated[bool, typer.Option(help="Stream to a new local rerun viewer.")] = False,
+    connect: Annotated[
+        str | None, typer.Option(help="Stream to a running rerun viewer at this gRPC URL.")
+    ] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite existing log files.")] = False,
     json_out: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")] = False,
 ) -> None:
-    """Plan a path and print a summary. Exit 0 on success, 1 when no path was found or the
-    budget ran out, 2 on bad input."""
+    """Plan a path and print a summary. Exit 0 on success, 1 when no path was found, the
+    budget ran out or the run was interrupted, 2 on bad input."""
     try:
         sc = load_scene(scene)
         params = resolve_params(
@@ -107,6 +119,7 @@ def plan_cmd(
             step=step,
             contact_tolerance=contact_tolerance,
             shove_step=shove_step,
+            shove_headings=shove_headings,
         )
     except SceneError as exc:
         first = exc.problems[0] if exc.problems else ""
@@ -116,7 +129,30 @@ def plan_cmd(
     except ParamsError as exc:
         _fail(f"bad parameter {exc}")
         return
-    result = plan(sc, params)
+    targets = [
+        t
+        for t in (
+            ("file", str(rrd)) if rrd else None,
+            ("spawn", None) if spawn else None,
+            ("connect", connect) if connect else None,
+        )
+        if t
+    ]
+    if len(targets) > 1:
+        _fail("choose one rerun target: --rrd, --spawn or --connect")
+    if out is None and not targets:
+        result = plan(sc, params)
+    else:
+        from recorder.record import record_plan
+
+        result = record_plan(
+            sc,
+            params,
+            out,
+            targets[0] if targets else None,
+            force=force,
+            progress=sys.stderr.isatty(),
+        )
     if json_out:
         typer.echo(json.dumps(result_to_json(result), indent=2))
     else:
@@ -127,12 +163,7 @@ def plan_cmd(
 def result_to_json(result: PlanResult) -> dict[str, object]:
     return {
         "status": result.status,
-        "plan": [
-            {"kind": "robot", "path": [list(p) for p in m.path]}
-            if m.kind == "robot"
-            else {"kind": "object", "id": m.id, "path": [list(p) for p in m.path]}
-            for m in result.motions
-        ],
+        "plan": [motion_to_json(m) for m in result.motions],
         "final_offsets": {k: list(v) for k, v in result.final_offsets.items()},
         "cost": result.cost.to_dict(),
         "counters": result.counters,

@@ -7,10 +7,14 @@ strings, lists) so one generic encoder serves every event type.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol
 
 Point = tuple[float, float]
+
+
+#: version of the event vocabulary and of the log format built on it
+LOG_FORMAT = "movplan.log/1"
 
 
 @dataclass(frozen=True, slots=True)
@@ -18,6 +22,28 @@ class Event:
     topic: ClassVar[str] = "/event"
     #: logical time: advances with the planner's work, never with the wall clock
     step: int
+
+
+@dataclass(frozen=True, slots=True)
+class RunManifest(Event):
+    """First message of every run: what produced it and from what."""
+
+    topic: ClassVar[str] = "/run/manifest"
+    log_format: str
+    movplan_version: str
+    scene_name: str
+    scene_digest: str
+    params: dict[str, Any]
+    seed: int
+    libraries: dict[str, str]
+
+
+@dataclass(frozen=True, slots=True)
+class SceneLoaded(Event):
+    """The scene as loaded, in the same JSON structure as the scene file."""
+
+    topic: ClassVar[str] = "/scene"
+    document: dict[str, Any]
 
 
 @dataclass(frozen=True, slots=True)
@@ -64,10 +90,23 @@ class CandidateSequence(Event):
 
 
 @dataclass(frozen=True, slots=True)
+class LocalMoveStarted(Event):
+    """L is called on ``edge`` from the state associated with its first node."""
+
+    topic: ClassVar[str] = "/local/start"
+    edge: tuple[int, int]
+    start: Point
+    goal: Point
+
+
+@dataclass(frozen=True, slots=True)
 class LocalMoveAttempt(Event):
+    """The end of one call of L: the state it reached is kept only when ``outcome`` is
+    ``"reached"``."""
+
     topic: ClassVar[str] = "/local/attempt"
     edge: tuple[int, int]
-    outcome: str  # "reached" or the reason it failed
+    outcome: str
     slide_steps: int
     shove_rounds: int
     robot_length: float
@@ -77,8 +116,7 @@ class LocalMoveAttempt(Event):
 @dataclass(frozen=True, slots=True)
 class SlideProgress(Event):
     topic: ClassVar[str] = "/local/slide"
-    start: Point
-    end: Point
+    path: tuple[Point, ...]
     steps: int
     reached: bool
 
@@ -96,10 +134,11 @@ class ShoveAsideCall(Event):
 
 @dataclass(frozen=True, slots=True)
 class ObjectMoved(Event):
+    """One object's motion, as offsets from its scene position."""
+
     topic: ClassVar[str] = "/local/object_move"
     object_id: str
-    start: Point
-    end: Point
+    path: tuple[Point, ...]
     path_length: float
     weight: float
 
@@ -119,27 +158,42 @@ class SubgoalPromoted(Event):
 
 
 @dataclass(frozen=True, slots=True)
-class PlanFinished(Event):
+class RunResult(Event):
+    """Last message of every run. ``plan`` holds the ordered motions, each
+    ``{"kind": "robot", "path": [[x, y], ...]}`` or ``{"kind": "object", "id": ID,
+    "path": [[dx, dy], ...]}``."""
+
     topic: ClassVar[str] = "/result"
     status: str
-    counters: dict[str, int] = field(default_factory=dict)
-    cost: dict[str, float] = field(default_factory=dict)
+    plan: tuple[dict[str, Any], ...]
+    final_offsets: dict[str, Point]
+    cost: dict[str, float]
+    counters: dict[str, int]
+    subgoals: tuple[int, ...]
+    #: wall clock: the one field two identical runs do not share
+    planning_time_s: float
+    wall_clock_fields: ClassVar[tuple[str, ...]] = ("planning_time_s",)
 
 
 EVENT_TYPES: tuple[type[Event], ...] = (
+    RunManifest,
+    SceneLoaded,
     GridBuilt,
     SubgoalSampled,
     EdgesAdded,
     DijkstraRun,
     CandidateSequence,
+    LocalMoveStarted,
     LocalMoveAttempt,
     SlideProgress,
     ShoveAsideCall,
     ObjectMoved,
     EdgeDeleted,
     SubgoalPromoted,
-    PlanFinished,
+    RunResult,
 )
+BY_TOPIC: dict[str, type[Event]] = {t.topic: t for t in EVENT_TYPES}
+BY_NAME: dict[str, type[Event]] = {t.__name__: t for t in EVENT_TYPES}
 
 
 class Sink(Protocol):

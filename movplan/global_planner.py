@@ -9,20 +9,25 @@ import itertools
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .dijkstra import DijkstraStats, SubgoalGraph
 from .events import (
+    LOG_FORMAT,
     CandidateSequence,
     DijkstraRun,
     EdgeDeleted,
     EdgesAdded,
     GridBuilt,
     LocalMoveAttempt,
+    LocalMoveStarted,
     NullSink,
-    PlanFinished,
+    RunManifest,
+    RunResult,
+    SceneLoaded,
     Sink,
     SubgoalPromoted,
     SubgoalSampled,
@@ -174,6 +179,19 @@ def plan(
     world0 = World(scene)
     ctx = Context(prm, out, scene.robot.push_capacity)
 
+    out.emit(
+        RunManifest(
+            ctx.tick(),
+            LOG_FORMAT,
+            _version(),
+            scene.name,
+            scene.digest(),
+            prm.to_dict(),
+            prm.seed,
+            _libraries(),
+        )
+    )
+    out.emit(SceneLoaded(ctx.tick(), scene.document))
     layout = sample_subgoals(scene, world0, prm, rng)
     out.emit(
         GridBuilt(
@@ -229,6 +247,11 @@ def plan(
             counters["local_calls"] += 1
             world = world0.copy()
             world.offsets = states[u].copy()
+            out.emit(
+                LocalMoveStarted(
+                    ctx.tick(), (u, v), _pt(layout.positions[u]), _pt(layout.positions[v])
+                )
+            )
             res = local_move(world, layout.positions[u], layout.positions[v], ctx)
             out.emit(
                 LocalMoveAttempt(
@@ -283,5 +306,42 @@ def plan(
     result = PlanResult(
         status, tuple(motions), offsets, cost, counters, tuple(chain), time.perf_counter() - t0
     )
-    out.emit(PlanFinished(ctx.tick(), status, dict(counters), cost.to_dict()))
+    out.emit(
+        RunResult(
+            ctx.tick(),
+            result.status,
+            tuple(motion_to_json(m) for m in result.motions),
+            result.final_offsets,
+            cost.to_dict(),
+            dict(counters),
+            result.subgoals,
+            result.planning_time_s,
+        )
+    )
     return result
+
+
+def motion_to_json(m: Motion) -> dict[str, Any]:
+    """A motion in the log's ``/result`` contract."""
+    path = [list(p) for p in m.path]
+    if m.kind == "robot":
+        return {"kind": "robot", "path": path}
+    return {"kind": "object", "id": m.id, "path": path}
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+def _libraries() -> dict[str, str]:
+    import platform
+
+    import shapely
+
+    return {
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "shapely": shapely.__version__,
+    }

@@ -132,7 +132,7 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
             break
         cur, d_cur = chosen
         path.append(cur)
-    ctx.sink.emit(SlideProgress(ctx.tick(), _pt(pos), _pt(cur), len(path) - 1, reached))
+    ctx.sink.emit(SlideProgress(ctx.tick(), tuple(_pt(p) for p in path), len(path) - 1, reached))
     return path, reached
 
 
@@ -294,7 +294,7 @@ def _flush(world: World, b: int, piece: list[Array], ctx: Context) -> None:
         return
     m = Motion("object", tuple(_pt(p) for p in piece), world.ids[b], float(world.weight[b]))
     ctx.motions.append(m)
-    ctx.sink.emit(ObjectMoved(ctx.tick(), m.id or "", m.path[0], m.path[-1], m.length, m.weight))
+    ctx.sink.emit(ObjectMoved(ctx.tick(), m.id or "", m.path, m.length, m.weight))
 
 
 @dataclass(frozen=True, slots=True)

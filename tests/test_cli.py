@@ -67,6 +67,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path: Path) -> None:
         ("plan", str(SCENES / "paper" / "fig2.json"), "--bogus"),
         ("plan", str(SCENES / "paper" / "fig2.json"), "--seed", "abc"),
         ("plan",),
+        ("plan", str(SCENES / "paper" / "fig2.json"), "--rrd", str(tmp_path / "a.rrd"), "--spawn"),
     ]
     for args in cases:
         r = movplan(*args)

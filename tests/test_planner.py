@@ -14,6 +14,7 @@ from movplan import MemorySink, PlanParams, load_scene, parse_scene, plan, resol
 from movplan.check import check_plan
 from movplan.events import CandidateSequence, EdgeDeleted, ShoveAsideCall, SubgoalSampled
 from movplan.global_planner import PlanResult
+from movplan.testing import assert_runs_equal, first_difference
 
 from .conftest import PAPER, SCENES
 
@@ -85,7 +86,8 @@ def test_same_scene_params_and_seed_give_identical_runs(path: Any) -> None:
     a, b = MemorySink(), MemorySink()
     ra, rb = plan(scene, sink=a), plan(scene, sink=b)
     assert ra == rb  # planning_time_s is excluded from equality
-    assert a.events == b.events
+    assert_runs_equal(a.events, b.events)
+    assert first_difference(a.events, b.events) is None
 
 
 def test_another_seed_samples_other_subgoals() -> None:

@@ -1,0 +1,138 @@
+"""The MCAP sink: one topic per event type, JSON messages with a JSON Schema per topic.
+
+The log format (``movplan.log/1``, see :data:`movplan.events.LOG_FORMAT`):
+
+- profile ``movplan``; a metadata record ``movplan`` with ``log_format``;
+- one channel per event type, topic ``Event.topic``, message encoding ``json``, schema
+  ``movplan.<Event>`` (encoding ``jsonschema``);
+- ``sequence`` counts messages from 0 with no gaps; ``log_time`` and ``publish_time`` are the
+  event's logical step in milliseconds, never the wall clock, so identical runs give
+  identical files except for the wall-clock fields (``/result`` ``planning_time_s``);
+- ``/run/manifest`` is the first message, ``/scene`` the second, ``/result`` the last.
+
+Format history:
+    movplan.log/1 -- first version.
+
+The file is written under a temporary name beside the target and renamed only by
+:meth:`McapSink.close`: a run that dies never leaves a file that looks complete.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from types import TracebackType
+
+import mcap
+from mcap.writer import CompressionType, Writer
+
+import movplan
+from movplan.codec import encode, schema_bytes
+from movplan.events import LOG_FORMAT, Event
+
+from .errors import WriterError
+
+#: log_time units per logical step: one millisecond, so timelines read well in viewers
+NS_PER_STEP = 1_000_000
+
+
+def _mcap_version() -> str:
+    return getattr(mcap, "__version__", "unknown")
+
+
+class McapSink:
+    """Write events to an MCAP file; a context manager that finishes or discards it."""
+
+    def __init__(
+        self,
+        path: str | Path,
+        *,
+        force: bool = False,
+        compression: str = "zstd",
+        chunk_size: int = 1 << 20,
+    ) -> None:
+        self.path = Path(path)
+        self.force = force
+        if self.path.exists() and not force:
+            raise WriterError(f"{self.path}: exists; pass --force to overwrite it")
+        if self.path.is_dir():
+            raise WriterError(f"{self.path}: is a directory")
+        self.tmp = self.path.with_name(f".{self.path.name}.partial-{os.getpid()}")
+        try:
+            self._file = open(self.tmp, "wb")  # noqa: SIM115 -- closed in close()/abort()
+        except OSError as exc:
+            raise WriterError(f"{self.path}: cannot write: {exc.strerror}") from None
+        kind = {
+            "zstd": CompressionType.ZSTD,
+            "lz4": CompressionType.LZ4,
+            "none": CompressionType.NONE,
+        }
+        self._writer = Writer(self._file, compression=kind[compression], chunk_size=chunk_size)
+        self._writer.start(
+            profile="movplan", library=f"movplan {movplan.__version__}; mcap {_mcap_version()}"
+        )
+        self._writer.add_metadata("movplan", {"log_format": LOG_FORMAT})
+        self._channels: dict[str, int] = {}
+        self.sequence = 0
+        self.closed = False
+
+    def _channel(self, event: Event) -> int:
+        name = type(event).__name__
+        ch = self._channels.get(name)
+        if ch is None:
+            sid = self._writer.register_schema(
+                name=f"movplan.{name}", encoding="jsonschema", data=schema_bytes(name)
+            )
+            ch = self._writer.register_channel(
+                topic=event.topic, message_encoding="json", schema_id=sid
+            )
+            self._channels[name] = ch
+        return ch
+
+    def emit(self, event: Event) -> None:
+        t = event.step * NS_PER_STEP
+        self._writer.add_message(
+            self._channel(event),
+            log_time=t,
+            data=encode(event),
+            publish_time=t,
+            sequence=self.sequence,
+        )
+        self.sequence += 1
+
+    def close(self) -> Path:
+        """Finish the file and move it to its name; return that name."""
+        if self.closed:
+            return self.path
+        self._writer.finish()  # type: ignore[no-untyped-call]
+        self._file.close()
+        self.closed = True
+        if self.path.exists() and not self.force:
+            self.tmp.unlink()
+            raise WriterError(f"{self.path}: appeared while planning; not overwritten")
+        os.replace(self.tmp, self.path)
+        return self.path
+
+    def abort(self) -> None:
+        """Discard the unfinished file."""
+        if self.closed:
+            return
+        self.closed = True
+        try:
+            self._file.close()
+        finally:
+            self.tmp.unlink(missing_ok=True)
+
+    def __enter__(self) -> McapSink:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()

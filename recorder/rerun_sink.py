@@ -1,0 +1,364 @@
+"""The rerun sink: a planner run as a rerun recording, on a ``step`` timeline.
+
+What it shows, under ``/world`` (y up as in the paper: the view's y is the world's -y):
+the border; objects outlined and shaded by weight (immovable black, darker is heavier) and
+moved by transforms as they are shoved; start and goal; the subgoals coloured by node cost f
+(green cheap, red dear); the graph's edges, deleted ones in red; the current candidate
+sequence; the swept rectangle W while shove_aside runs; the robot disk and its trail. Cost and
+counters are time series under ``/stats``; stage events a text log under ``/log``.
+
+The same drawing code serves the live sink and the replay of a log (``replay`` package).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import uuid
+from pathlib import Path
+from typing import Any
+
+import rerun as rr
+import rerun.blueprint as rrb
+
+from movplan.events import (
+    CandidateSequence,
+    DijkstraRun,
+    EdgeDeleted,
+    EdgesAdded,
+    Event,
+    GridBuilt,
+    LocalMoveAttempt,
+    LocalMoveStarted,
+    ObjectMoved,
+    RunManifest,
+    RunResult,
+    SceneLoaded,
+    ShoveAsideCall,
+    SlideProgress,
+    SubgoalPromoted,
+    SubgoalSampled,
+)
+
+from .errors import WriterError
+
+Point = tuple[float, float]
+
+
+def _v(p: Point | list[float]) -> list[float]:
+    """World to view: the view is y-down, the paper's figures y-up."""
+    return [float(p[0]), -float(p[1])]
+
+
+def _closed(poly: list[Any]) -> list[list[float]]:
+    pts = [_v(p) for p in poly]
+    return [*pts, pts[0]]
+
+
+def weight_shade(weight: float, max_weight: float) -> list[int]:
+    """Grey by weight, darker heavier; immovable objects black."""
+    if not math.isfinite(weight):
+        return [0, 0, 0, 255]
+    level = int(215 - 150 * min(1.0, weight / max(max_weight, 1e-9)))
+    return [level, level, level, 255]
+
+
+def cost_colour(f: float, f_max: float) -> list[int]:
+    x = 0.0 if f_max <= 0 else min(1.0, f / f_max)
+    return [int(40 + 215 * x), int(180 - 150 * x), 60, 255]
+
+
+def blueprint() -> rrb.Blueprint:
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial2DView(origin="/world", name="workspace"),
+            rrb.Vertical(
+                rrb.TimeSeriesView(origin="/stats", name="cost and counters"),
+                rrb.TextLogView(origin="/log", name="stages"),
+                row_shares=[1, 1],
+            ),
+            column_shares=[3, 2],
+        ),
+        collapse_panels=True,
+    )
+
+
+class RerunDrawer:
+    """Turns events into rerun archetypes on a given recording stream."""
+
+    def __init__(self, rec: rr.RecordingStream) -> None:
+        self.rec = rec
+        self.positions: dict[int, Point] = {}
+        self.costs: dict[int, float] = {}
+        self.edges: list[tuple[int, int, float]] = []
+        self.deleted: list[tuple[int, int]] = []
+        self.promoted: list[int] = [0]
+        self.counts = {"local_calls": 0, "deletions": 0, "shove_aside_calls": 0}
+        self.robot_length = 0.0
+        self.work = 0.0
+        self.radius = 0.0
+
+    def log(self, path: str, *args: Any, static: bool = False) -> None:
+        self.rec.log(path, *args, static=static)
+
+    def text(self, msg: str, level: str = "INFO") -> None:
+        self.log("/log", rr.TextLog(msg, level=level))
+
+    def draw(self, ev: Event) -> None:
+        self.rec.set_time("step", sequence=ev.step)
+        handler = getattr(self, f"on_{type(ev).__name__}", None)
+        if handler is not None:
+            handler(ev)
+
+    def on_RunManifest(self, ev: RunManifest) -> None:
+        self.text(
+            f"run of {ev.scene_name} ({ev.scene_digest[:19]}), seed {ev.seed}, "
+            f"movplan {ev.movplan_version}"
+        )
+
+    def on_SceneLoaded(self, ev: SceneLoaded) -> None:
+        doc = ev.document
+        lo, hi = doc["workspace"]["min"], doc["workspace"]["max"]
+        border = [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]
+        self.log(
+            "/world/border",
+            rr.LineStrips2D([_closed(border)], colors=[[0, 0, 0, 255]], radii=0.06),
+            static=True,
+        )
+        weights = [o["weight"] for o in doc["objects"] if o.get("movable", True)]
+        w_max = max(weights, default=1.0)
+        for o in doc["objects"]:
+            w = o["weight"] if o.get("movable", True) else math.inf
+            shade = weight_shade(w, w_max)
+            label = o["id"] if not math.isfinite(w) else f"{o['id']} (w {w:g})"
+            self.log(
+                f"/world/objects/{o['id']}/shape",
+                rr.LineStrips2D(
+                    [_closed(p) for p in o["parts"]],
+                    colors=[shade],
+                    radii=0.07 if not math.isfinite(w) else 0.045,
+                    labels=[label] + [""] * (len(o["parts"]) - 1),
+                ),
+                static=True,
+            )
+            self.log(f"/world/objects/{o['id']}", rr.Transform3D(translation=[0.0, 0.0, 0.0]))
+        robot = doc["robot"]
+        self.radius = float(robot["radius"])
+        self.log(
+            "/world/start_goal",
+            rr.Points2D(
+                [_v(robot["start"]), _v(robot["goal"])],
+                radii=0.12,
+                colors=[[30, 120, 255, 255], [255, 140, 0, 255]],
+                labels=["s", "t"],
+            ),
+            static=True,
+        )
+        self._robot(tuple(robot["start"]))
+
+    def _robot(self, p: Point) -> None:
+        self.log(
+            "/world/robot",
+            rr.Ellipses2D(
+                centers=[_v(p)],
+                half_sizes=[[self.radius, self.radius]],
+                colors=[[30, 120, 255, 255]],
+                line_radii=0.04,
+            ),
+        )
+
+    def on_GridBuilt(self, ev: GridBuilt) -> None:
+        self.text(f"grid {ev.nx} x {ev.ny} cells of {ev.cell_size:g}")
+
+    def on_SubgoalSampled(self, ev: SubgoalSampled) -> None:
+        self.positions[ev.node] = ev.position
+        self.costs[ev.node] = ev.node_cost
+
+    def on_EdgesAdded(self, ev: EdgesAdded) -> None:
+        self.edges = list(ev.edges)
+        nodes = sorted(self.positions)
+        f_max = max(self.costs.values(), default=0.0)
+        self.log(
+            "/world/graph/subgoals",
+            rr.Points2D(
+                [_v(self.positions[n]) for n in nodes],
+                radii=0.06,
+                colors=[cost_colour(self.costs[n], f_max) for n in nodes],
+            ),
+        )
+        self.log(
+            "/world/graph/edges",
+            rr.LineStrips2D(
+                [[_v(self.positions[u]), _v(self.positions[v])] for u, v, _ in ev.edges],
+                colors=[[150, 150, 150, 90]],
+                radii=0.01,
+            ),
+        )
+        self.text(f"subgoal graph: {len(nodes)} nodes, {len(ev.edges)} edges")
+
+    def on_DijkstraRun(self, ev: DijkstraRun) -> None:
+        self.text(f"Dijkstra ({ev.kind}): settled {ev.settled}, changed {len(ev.changed)}")
+
+    def on_CandidateSequence(self, ev: CandidateSequence) -> None:
+        self.log(
+            "/world/candidate",
+            rr.LineStrips2D(
+                [[_v(self.positions[n]) for n in ev.nodes]], colors=[[40, 90, 230, 255]], radii=0.05
+            ),
+        )
+        self.text(f"candidate sequence of {len(ev.nodes)} subgoals, cost {ev.cost:.3f}")
+
+    def on_LocalMoveStarted(self, ev: LocalMoveStarted) -> None:
+        self._robot(ev.start)
+        self.counts["local_calls"] += 1
+        self._stats()
+
+    def on_SlideProgress(self, ev: SlideProgress) -> None:
+        if len(ev.path) > 1:
+            self.log(
+                "/world/robot_trail",
+                rr.LineStrips2D(
+                    [[_v(p) for p in ev.path]], colors=[[30, 120, 255, 200]], radii=0.025
+                ),
+            )
+        self._robot(ev.path[-1])
+
+    def on_ShoveAsideCall(self, ev: ShoveAsideCall) -> None:
+        self.counts["shove_aside_calls"] += 1
+        if ev.from_object is None:
+            self.log(
+                "/world/W",
+                rr.LineStrips2D(
+                    [_closed(list(ev.w))], colors=[[255, 120, 0, 255]], radii=0.03, labels=["W"]
+                ),
+            )
+        self.text(
+            f"shove_aside depth {ev.depth}: {ev.object_id} away from "
+            f"{ev.from_object or 'W'}: {ev.outcome}",
+            "DEBUG",
+        )
+
+    def on_ObjectMoved(self, ev: ObjectMoved) -> None:
+        dx, dy = ev.path[-1]
+        self.log(f"/world/objects/{ev.object_id}", rr.Transform3D(translation=[dx, -dy, 0.0]))
+
+    def on_LocalMoveAttempt(self, ev: LocalMoveAttempt) -> None:
+        self.log("/world/W", rr.Clear(recursive=False))
+        if ev.outcome == "reached":
+            self.robot_length += ev.robot_length
+            self.work += ev.work
+        self.text(
+            f"L {ev.edge[0]} -> {ev.edge[1]}: {ev.outcome} ({ev.slide_steps} slide steps, "
+            f"{ev.shove_rounds} shove rounds)",
+            "INFO" if ev.outcome == "reached" else "WARN",
+        )
+
+    def on_EdgeDeleted(self, ev: EdgeDeleted) -> None:
+        self.deleted.append(ev.edge)
+        self.counts["deletions"] += 1
+        self.log(
+            "/world/graph/deleted",
+            rr.LineStrips2D(
+                [[_v(self.positions[u]), _v(self.positions[v])] for u, v in self.deleted],
+                colors=[[220, 30, 30, 255]],
+                radii=0.03,
+            ),
+        )
+        self._stats()
+
+    def on_SubgoalPromoted(self, ev: SubgoalPromoted) -> None:
+        self.promoted.append(ev.node)
+        self.log(
+            "/world/graph/reached",
+            rr.Points2D(
+                [_v(self.positions[n]) for n in self.promoted],
+                radii=0.09,
+                colors=[[30, 120, 255, 255]],
+            ),
+        )
+        self._stats()
+
+    def _stats(self) -> None:
+        for k, v in self.counts.items():
+            self.log(f"/stats/counters/{k}", rr.Scalars(float(v)))
+        self.log("/stats/cost/robot_length", rr.Scalars(self.robot_length))
+        self.log("/stats/cost/work", rr.Scalars(self.work))
+
+    def on_RunResult(self, ev: RunResult) -> None:
+        paths = [[_v(p) for p in m["path"]] for m in ev.plan if m["kind"] == "robot"]
+        if paths:
+            self.log("/world/plan", rr.LineStrips2D(paths, colors=[[200, 0, 120, 255]], radii=0.04))
+        for oid, (dx, dy) in ev.final_offsets.items():
+            self.log(f"/world/objects/{oid}", rr.Transform3D(translation=[dx, -dy, 0.0]))
+        self.log("/stats/cost/total", rr.Scalars(float(ev.cost["total"])))
+        self.text(
+            f"result: {ev.status}, cost {ev.cost['total']:.3f} (robot {ev.cost['robot_length']:.3f}"
+            f" + work {ev.cost['work']:.3f})",
+            "INFO" if ev.status == "success" else "WARN",
+        )
+
+
+def recording_id(digest: str, seed: int) -> str:
+    """The same scene and seed give the same recording id, so re-runs line up in the viewer."""
+    return str(uuid.uuid5(uuid.NAMESPACE_URL, f"movplan:{digest}:{seed}"))
+
+
+class RerunSink:
+    """A planner sink drawing into rerun. ``target`` is ``("file", path)``,
+    ``("spawn", None)``, ``("connect", url)`` or ``("memory", None)`` (for tests)."""
+
+    def __init__(self, target: tuple[str, str | None], *, force: bool = False) -> None:
+        self.kind, self.where = target
+        self.force = force
+        self.rec: rr.RecordingStream | None = None
+        self.drawer: RerunDrawer | None = None
+        self.tmp: Path | None = None
+        self._memory: Any = None
+        if self.kind == "file":
+            path = Path(str(self.where))
+            if path.exists() and not force:
+                raise WriterError(f"{path}: exists; pass --force to overwrite it")
+
+    def _open(self, rid: str) -> None:
+        rec = rr.RecordingStream("movplan", recording_id=rid, send_properties=False)
+        rr.set_log_time_enabled(False, recording=rec)
+        bp = blueprint()
+        if self.kind == "file":
+            path = Path(str(self.where))
+            self.tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
+            rec.save(self.tmp, default_blueprint=bp)
+        elif self.kind == "spawn":
+            rec.spawn(default_blueprint=bp)
+        elif self.kind == "connect":
+            rec.connect_grpc(str(self.where), default_blueprint=bp)
+        elif self.kind == "memory":
+            self._memory = rec.memory_recording()
+        else:
+            raise WriterError(f"unknown rerun target {self.kind!r}")
+        self.rec = rec
+        self.drawer = RerunDrawer(rec)
+
+    def emit(self, event: Event) -> None:
+        if self.rec is None:
+            if isinstance(event, RunManifest):
+                self._open(recording_id(event.scene_digest, event.seed))
+            else:
+                self._open(str(uuid.uuid4()))
+        assert self.drawer is not None
+        self.drawer.draw(event)
+
+    def close(self) -> None:
+        if self.rec is None:
+            return
+        self.rec.flush()
+        self.rec.disconnect()
+        if self.kind == "file" and self.tmp is not None:
+            os.replace(self.tmp, Path(str(self.where)))
+        self.rec = None
+
+    def abort(self) -> None:
+        if self.rec is not None:
+            self.rec.disconnect()
+            self.rec = None
+        if self.tmp is not None:
+            self.tmp.unlink(missing_ok=True)
