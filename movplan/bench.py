@@ -96,14 +96,14 @@ def bench_distance(repeats: int, quick: bool) -> None:
     print(f"polygon-polygon, single   {tps / sub * 1e6:8.1f} us/call")
 
 
-def _paper_scenes() -> list[Path]:
+def paper_scenes() -> list[Path]:
     root = Path(str(resources.files("movplan"))).parent / "scenes" / "paper"
     return sorted(root.glob("fig*.json"))
 
 
 def bench_planning(repeats: int, quick: bool) -> None:
     print("\nplanning, in-process, no sink (median of", repeats, "runs)")
-    for path in _paper_scenes():
+    for path in paper_scenes():
         scene = load_scene(path)
         res = plan(scene)
         t = _median_time(lambda s=scene: plan(s), repeats)  # type: ignore[misc]

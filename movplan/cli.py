@@ -178,9 +178,12 @@ def bench_cmd(
     quick: Annotated[bool, typer.Option(help="Smaller inputs, for a smoke run.")] = False,
 ) -> None:
     """Benchmarks: generalized distance throughput, planning times, Dijkstra repair."""
+    from recorder.bench import bench_sinks
+
     from .bench import run_all
 
     run_all(repeats=repeats, quick=quick)
+    bench_sinks(repeats, quick)
 
 
 def _is_click_error(exc: BaseException) -> bool:

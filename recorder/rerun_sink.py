@@ -69,9 +69,10 @@ def cost_colour(f: float, f_max: float) -> list[int]:
 
 
 def blueprint() -> rrb.Blueprint:
+    # a white page, as in the paper's figures, so black means immovable
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial2DView(origin="/world", name="workspace"),
+            rrb.Spatial2DView(origin="/world", name="workspace", background=[255, 255, 255]),
             rrb.Vertical(
                 rrb.TimeSeriesView(origin="/stats", name="cost and counters"),
                 rrb.TextLogView(origin="/log", name="stages"),
@@ -79,6 +80,7 @@ def blueprint() -> rrb.Blueprint:
             ),
             column_shares=[3, 2],
         ),
+        rrb.TimePanel(timeline="step", play_state="following"),
         collapse_panels=True,
     )
 
@@ -97,6 +99,8 @@ class RerunDrawer:
         self.robot_length = 0.0
         self.work = 0.0
         self.radius = 0.0
+        self._named = False
+        self._w_shown = False
 
     def log(self, path: str, *args: Any, static: bool = False) -> None:
         self.rec.log(path, *args, static=static)
@@ -141,7 +145,6 @@ class RerunDrawer:
                 ),
                 static=True,
             )
-            self.log(f"/world/objects/{o['id']}", rr.Transform3D(translation=[0.0, 0.0, 0.0]))
         robot = doc["robot"]
         self.radius = float(robot["radius"])
         self.log(
@@ -209,9 +212,8 @@ class RerunDrawer:
         self.text(f"candidate sequence of {len(ev.nodes)} subgoals, cost {ev.cost:.3f}")
 
     def on_LocalMoveStarted(self, ev: LocalMoveStarted) -> None:
-        self._robot(ev.start)
+        # the robot is drawn where the slide that follows ends: no extra call here
         self.counts["local_calls"] += 1
-        self._stats()
 
     def on_SlideProgress(self, ev: SlideProgress) -> None:
         if len(ev.path) > 1:
@@ -243,7 +245,9 @@ class RerunDrawer:
         self.log(f"/world/objects/{ev.object_id}", rr.Transform3D(translation=[dx, -dy, 0.0]))
 
     def on_LocalMoveAttempt(self, ev: LocalMoveAttempt) -> None:
-        self.log("/world/W", rr.Clear(recursive=False))
+        if self._w_shown:
+            self.log("/world/W", rr.Clear(recursive=False))
+            self._w_shown = False
         if ev.outcome == "reached":
             self.robot_length += ev.robot_length
             self.work += ev.work
@@ -252,6 +256,7 @@ class RerunDrawer:
             f"{ev.shove_rounds} shove rounds)",
             "INFO" if ev.outcome == "reached" else "WARN",
         )
+        self._stats()
 
     def on_EdgeDeleted(self, ev: EdgeDeleted) -> None:
         self.deleted.append(ev.edge)
@@ -279,10 +284,13 @@ class RerunDrawer:
         self._stats()
 
     def _stats(self) -> None:
-        for k, v in self.counts.items():
-            self.log(f"/stats/counters/{k}", rr.Scalars(float(v)))
-        self.log("/stats/cost/robot_length", rr.Scalars(self.robot_length))
-        self.log("/stats/cost/work", rr.Scalars(self.work))
+        # one row per series group: rerun's per-call cost, not the data, is what adds up
+        if not self._named:
+            self.log("/stats/counters", rr.SeriesLines(names=list(self.counts)), static=True)
+            self.log("/stats/cost", rr.SeriesLines(names=["robot_length", "work"]), static=True)
+            self._named = True
+        self.log("/stats/counters", rr.Scalars([float(v) for v in self.counts.values()]))
+        self.log("/stats/cost", rr.Scalars([self.robot_length, self.work]))
 
     def on_RunResult(self, ev: RunResult) -> None:
         paths = [[_v(p) for p in m["path"]] for m in ev.plan if m["kind"] == "robot"]
@@ -290,7 +298,9 @@ class RerunDrawer:
             self.log("/world/plan", rr.LineStrips2D(paths, colors=[[200, 0, 120, 255]], radii=0.04))
         for oid, (dx, dy) in ev.final_offsets.items():
             self.log(f"/world/objects/{oid}", rr.Transform3D(translation=[dx, -dy, 0.0]))
-        self.log("/stats/cost/total", rr.Scalars(float(ev.cost["total"])))
+        self.robot_length = float(ev.cost["robot_length"])
+        self.work = float(ev.cost["work"])
+        self._stats()
         self.text(
             f"result: {ev.status}, cost {ev.cost['total']:.3f} (robot {ev.cost['robot_length']:.3f}"
             f" + work {ev.cost['work']:.3f})",
