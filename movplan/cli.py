@@ -172,6 +172,110 @@ def result_to_json(result: PlanResult) -> dict[str, object]:
     }
 
 
+def _read(path: Path, recover: bool = False):  # type: ignore[no-untyped-def]
+    from replay.errors import ReaderError
+    from replay.reader import read_log
+
+    try:
+        return read_log(path, recover=recover)
+    except ReaderError as exc:
+        _fail(str(exc))
+
+
+@app.command("validate")
+def validate_cmd(
+    log: Annotated[Path, typer.Argument(help="A movplan MCAP log.")],
+    recover: Annotated[
+        bool, typer.Option(help="Salvage and check the messages before any damage.")
+    ] = False,
+    rerun_planner: Annotated[
+        bool, typer.Option(help="Also re-run the planner and require the same event stream.")
+    ] = False,
+    json_out: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+) -> None:
+    """Check a recorded run from its log alone. Exit 0 when every check holds, 1 on any
+    violation (or a partial log), 2 when the file is damaged or not a movplan log."""
+    from replay.validate import validate
+
+    data = _read(log, recover)
+    report = validate(data, rerun_planner=rerun_planner)
+    if json_out:
+        typer.echo(
+            json.dumps(
+                {
+                    "ok": report.ok,
+                    "partial": report.partial,
+                    "damage": data.damage,
+                    "messages": report.messages,
+                    "violations": [{"seq": v.seq, "message": v.message} for v in report.violations],
+                },
+                indent=2,
+            )
+        )
+    else:
+        for v in report.violations:
+            typer.echo(str(v))
+        n = len(report.violations)
+        if report.partial:
+            typer.echo(
+                f"PARTIAL: {log}: {n} violation(s) in the {report.messages} messages "
+                f"before the damage ({data.damage})"
+            )
+        else:
+            verdict = "OK" if report.ok else f"{n} violation(s)"
+            typer.echo(f"{verdict}: {log} ({report.messages} messages)")
+    raise typer.Exit(0 if report.ok else 1)
+
+
+@app.command("info")
+def info_cmd(
+    log: Annotated[Path, typer.Argument(help="A movplan MCAP log.")],
+    json_out: Annotated[bool, typer.Option("--json", help="Print as JSON.")] = False,
+) -> None:
+    """Manifest, status, cost, message counts per topic and span of a log."""
+    from replay.info import format_summary, summarize
+
+    info = summarize(_read(log))
+    typer.echo(json.dumps(info, indent=2) if json_out else format_summary(info))
+
+
+@app.command("replay")
+def replay_cmd(
+    log: Annotated[Path, typer.Argument(help="A movplan MCAP log.")],
+    rrd: Annotated[Path | None, typer.Option(help="Write a rerun .rrd file.")] = None,
+    spawn: Annotated[bool, typer.Option(help="Show it in a new local rerun viewer.")] = False,
+    connect: Annotated[
+        str | None, typer.Option(help="Send it to a running rerun viewer at this gRPC URL.")
+    ] = None,
+    until: Annotated[
+        int | None, typer.Option(help="Stop after the event with this sequence number.")
+    ] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite an existing .rrd file.")] = False,
+) -> None:
+    """The rerun view of a run, rebuilt from its log alone."""
+    from recorder.errors import WriterError
+    from replay.view import replay_to_rerun
+
+    targets = [
+        t
+        for t in (
+            ("file", str(rrd)) if rrd else None,
+            ("spawn", None) if spawn else None,
+            ("connect", connect) if connect else None,
+        )
+        if t
+    ]
+    if len(targets) != 1:
+        _fail("choose one target: --rrd FILE, --spawn or --connect URL")
+    data = _read(log)
+    try:
+        n = replay_to_rerun(data, targets[0], until=until, force=force)
+    except WriterError as exc:
+        _fail(str(exc))
+        return
+    typer.echo(f"replayed {n} of {len(data.messages)} events")
+
+
 @app.command("bench")
 def bench_cmd(
     repeats: Annotated[int, typer.Option(help="Runs per figure; medians are quoted.")] = 5,

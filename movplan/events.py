@@ -130,6 +130,9 @@ class ShoveAsideCall(Event):
     from_object: str | None
     w: tuple[Point, ...]
     outcome: str
+    #: weight of the recursion chain with this object in it (what push_capacity bounds);
+    #: calls are emitted when they end, so a call's inner calls come before it
+    chain_weight: float
 
 
 @dataclass(frozen=True, slots=True)

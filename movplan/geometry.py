@@ -443,6 +443,11 @@ def _sat(pa: Padded, pb: Padded) -> tuple[Array, Array, Array, Array]:
     )
 
 
+def pair_overlaps(pa: Padded, pb: Padded) -> Array:
+    """Per padded pair: > 0 (the exact penetration depth) iff the convex interiors meet."""
+    return _sat(pa, pb)[0]
+
+
 def union_overlap(pa: Padded, pb: Padded) -> float:
     """A bound on the overlap of two unions that settles most contact questions cheaply.
 
@@ -467,6 +472,56 @@ def union_depth_upper(pa: Padded, pb: Padded) -> float:
     plus = proj_b.max(axis=0) - proj_a.min(axis=0)
     minus = proj_a.max(axis=0) - proj_b.min(axis=0)
     return float(max(0.0, float(np.minimum(plus, minus).min())))
+
+
+def escape_bounds(pa: Padded, pb: Padded, shifts: Array) -> Array:
+    """Upper bounds on the overlap depth of union A moved by each of ``shifts`` with union B.
+
+    For every direction u among the parts' edge normals, the exact length of translation
+    along u that frees A from all of B is found by clipping the ray against each pair's
+    Minkowski difference (an intersection of half-planes whose normals are the parts'
+    normals) and walking past the overlapping intervals; a fan of 64 headings is added for
+    escapes through corners. The best u bounds the depth from above, and equals it whenever
+    the nearest escape leaves through an edge, the usual case.
+    """
+    na, nb = len(pa.count), len(pb.count)
+    s = np.asarray(shifts, dtype=np.float64).reshape(-1, 2)
+    ia = np.repeat(np.arange(na), nb)
+    ib = np.tile(np.arange(nb), na)
+    # half-planes of each pair's M = B (+) -A: n . x <= max_B(n) - min_A(n), over the
+    # outward normals of B's part and the inward normals of A's part
+    normals = np.concatenate([pb.normal[ib], -pa.normal[ia]], axis=1)  # (P, H, 2)
+    sup_b = np.einsum("phd,pkd->phk", normals, pb.start[ib]).max(axis=2)
+    inf_a = np.einsum("phd,pkd->phk", normals, pa.start[ia]).min(axis=2)
+    h0 = sup_b - inf_a  # (P, H) at zero shift; a shift s of A lowers it by n . s
+    # the edge normals, where most escapes leave, and a fan of headings between them for
+    # escapes through a corner, which they bound to within 1 / cos(pi / 32)
+    fan = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+    dirs = np.concatenate(
+        [
+            np.unique(np.round(normals.reshape(-1, 2), 12), axis=0),
+            np.stack([np.cos(fan), np.sin(fan)], axis=1),
+        ]
+    )
+    h = h0[None, :, :] - np.einsum("phd,sd->sph", normals, s)  # (S, P, H)
+    nu = np.einsum("phd,ud->puh", normals, dirs)  # (P, U, H)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = h[:, :, None, :] / nu[None, :, :, :]  # (S, P, U, H)
+    pos = nu[None] > 1e-15
+    neg = nu[None] < -1e-15
+    t_hi = np.where(pos, ratio, np.inf).min(axis=3)
+    t_lo = np.where(neg, ratio, -np.inf).max(axis=3)
+    # parallel half-planes the ray never crosses: empty when the origin is outside them
+    blocked = ((~pos & ~neg) & (h[:, :, None, :] < 0)).any(axis=3)
+    t_hi = np.where(blocked, -np.inf, t_hi)
+    lam = np.zeros(t_hi.shape[0:1] + t_hi.shape[2:3])  # (S, U)
+    for _ in range(na * nb):
+        inside = (t_lo < lam[:, None, :]) & (lam[:, None, :] < t_hi) & (t_lo < t_hi)
+        if not inside.any():
+            break
+        lam = np.maximum(lam, np.where(inside, t_hi, -np.inf).max(axis=1))
+    out: Array = lam.min(axis=1)
+    return out
 
 
 def padded_pair_distances(pa: Padded, pb: Padded) -> tuple[Array, Array]:

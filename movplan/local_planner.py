@@ -21,6 +21,7 @@ from .geometry import (
     Array,
     Padded,
     disk_union_distance,
+    escape_bounds,
     pad,
     union_depth_upper,
     union_overlap,
@@ -180,7 +181,16 @@ def shove_aside(
         w_pts = tuple(_pt(p) for p in w_shape.start[0, : w_shape.count[0]])
         if outcome != "separated":
             ctx.sink.emit(
-                ShoveAsideCall(ctx.tick(), depth, world.ids[b], from_object, w_pts, outcome)
+                ShoveAsideCall(
+                    ctx.tick(),
+                    depth,
+                    world.ids[b],
+                    from_object,
+                    w_pts,
+                    outcome,
+                    # an immovable object adds no finite weight: it is simply refused
+                    chain_weight + (float(world.weight[b]) if world.movable[b] else 0.0),
+                )
             )
             all_clear = False
             continue
@@ -241,7 +251,11 @@ def shove_aside(
             all_clear = False
             if outcome == "separated":
                 outcome = "not_separated"
-        ctx.sink.emit(ShoveAsideCall(ctx.tick(), depth, world.ids[b], from_object, w_pts, outcome))
+        ctx.sink.emit(
+            ShoveAsideCall(
+                ctx.tick(), depth, world.ids[b], from_object, w_pts, outcome, weight_here
+            )
+        )
     return all_clear
 
 
@@ -278,7 +292,10 @@ def _step_check(
         # the exact depth to tell "give way" from "blocked"
         if bound > tol:
             d = -bound
-        elif union_depth_upper(parts_new, world.padded(o)) <= tol:
+        elif (
+            union_depth_upper(parts_new, world.padded(o)) <= tol
+            or escape_bounds(parts_new, world.padded(o), np.zeros((1, 2)))[0] <= tol
+        ):
             d = -bound  # somewhere in [-tol, 0): a contact that only asks the other to move
         else:
             d = _gd(parts_new, world.padded(o))

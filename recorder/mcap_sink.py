@@ -49,7 +49,7 @@ class McapSink:
         *,
         force: bool = False,
         compression: str = "zstd",
-        chunk_size: int = 1 << 20,
+        chunk_size: int = 1 << 14,
     ) -> None:
         self.path = Path(path)
         self.force = force
@@ -67,7 +67,14 @@ class McapSink:
             "lz4": CompressionType.LZ4,
             "none": CompressionType.NONE,
         }
-        self._writer = Writer(self._file, compression=kind[compression], chunk_size=chunk_size)
+        # data-section CRCs too, so that a flipped byte anywhere in the file is detected
+        self._writer = Writer(
+            self._file,
+            compression=kind[compression],
+            chunk_size=chunk_size,
+            enable_crcs=True,
+            enable_data_crcs=True,
+        )
         self._writer.start(
             profile="movplan", library=f"movplan {movplan.__version__}; mcap {_mcap_version()}"
         )

@@ -1,0 +1,214 @@
+"""Reading movplan logs: typed events out of an MCAP file, seekable or not, damage reported.
+
+The reader trusts nothing: it checks the MCAP magic, the header's ``movplan`` profile, every
+chunk CRC, the data-section CRC and the summary CRC (so a flipped byte anywhere is found),
+that every schema is a ``movplan.<Event>`` it knows on the topic that event uses, and that
+every message decodes strictly to its event type. Any failure is a :class:`ReaderError` that
+names the byte offset; ``recover=True`` keeps the messages before the damage instead.
+"""
+
+from __future__ import annotations
+
+import io
+import struct
+import zlib
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO
+
+from mcap.records import Channel, DataEnd, Footer, Header, Message, Schema
+from mcap.stream_reader import StreamReader
+
+from movplan.codec import CodecError, decode
+from movplan.events import BY_NAME, LOG_FORMAT, Event, RunManifest
+
+from .errors import ReaderError
+
+MAGIC = b"\x89MCAP0\r\n"
+KNOWN_FORMATS = (LOG_FORMAT,)
+#: no record of ours comes near this; a damaged length field must not ask for gigabytes
+RECORD_SIZE_LIMIT = 256 * 2**20
+
+
+@dataclass(frozen=True, slots=True)
+class LogMessage:
+    """One message: its MCAP sequence, log time, topic, schema name, raw JSON and event."""
+
+    sequence: int
+    log_time: int
+    topic: str
+    schema: str
+    data: bytes
+    event: Event
+    offset: int
+
+
+@dataclass
+class Log:
+    """A log as read: its messages in file order, and whether damage cut it short."""
+
+    source: str
+    messages: list[LogMessage] = field(default_factory=list)
+    partial: bool = False
+    damage: str | None = None
+    library: str = ""
+
+    @property
+    def events(self) -> list[Event]:
+        return [m.event for m in self.messages]
+
+    @property
+    def manifest(self) -> RunManifest | None:
+        ev = self.messages[0].event if self.messages else None
+        return ev if isinstance(ev, RunManifest) else None
+
+
+def _check_summary_crc(data: bytes, source: str) -> None:
+    """The footer's CRC covers the summary section; the stream reader does not check it."""
+    if len(data) < 8 + 29 + 8:
+        raise ReaderError(source, "file too short for an MCAP footer", len(data))
+    if not data.endswith(MAGIC):
+        raise ReaderError(source, "the closing MCAP magic is damaged", len(data) - 8)
+    footer_at = len(data) - 8 - 29
+    opcode, length = struct.unpack_from("<BQ", data, footer_at)
+    if opcode != 0x02 or length != 20:
+        raise ReaderError(source, "no MCAP footer where one must be", footer_at)
+    summary_start, _offset_start, crc = struct.unpack_from("<QQI", data, footer_at + 9)
+    if crc == 0:
+        return
+    begin = summary_start if summary_start else footer_at
+    if begin > footer_at:
+        raise ReaderError(source, "footer points past itself", footer_at)
+    actual = zlib.crc32(data[begin : footer_at + 9 + 16])
+    if actual != crc:
+        raise ReaderError(source, "summary section fails its CRC", begin)
+
+
+def read_log(src: str | Path | IO[bytes], *, recover: bool = False) -> Log:
+    """Read a whole log. Damage raises :class:`ReaderError` unless ``recover``, which keeps the
+    messages before it and marks the log partial."""
+    if isinstance(src, str | Path):
+        source = str(src)
+        try:
+            data = Path(src).read_bytes()
+        except OSError as exc:
+            raise ReaderError(source, f"cannot read: {exc.strerror}", None) from None
+    else:
+        source = getattr(src, "name", "<stream>")
+        data = src.read()
+    return parse_log(data, source, recover=recover)
+
+
+def parse_log(data: bytes, source: str = "<bytes>", *, recover: bool = False) -> Log:
+    if not data:
+        raise ReaderError(source, "empty file", 0)
+    if not data.startswith(MAGIC):
+        raise ReaderError(source, "not an MCAP file (bad magic)", 0)
+    log = Log(source)
+    try:
+        for msg in _iter_messages(data, source, log):
+            log.messages.append(msg)
+        _check_summary_crc(data, source)
+    except ReaderError as exc:
+        if not recover or exc.foreign:
+            raise
+        log.partial = True
+        log.damage = str(exc)
+    return log
+
+
+def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
+    stream = io.BytesIO(data)
+    reader = StreamReader(stream, validate_crcs=True, record_size_limit=RECORD_SIZE_LIMIT)
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    seen_header = False
+    seen_end = False
+    records = reader.records
+    while True:
+        at = stream.tell()
+        try:
+            record = next(records)
+        except StopIteration:
+            break
+        except ReaderError:
+            raise
+        except Exception as exc:  # mcap raises a zoo of types on damage
+            raise ReaderError(source, f"damaged MCAP: {_reason(exc)}", at) from None
+        if isinstance(record, Header):
+            seen_header = True
+            if record.profile != "movplan":
+                raise ReaderError(
+                    source,
+                    f"MCAP from another tool (profile {record.profile!r})",
+                    at,
+                    foreign=True,
+                )
+            log.library = record.library
+        elif not seen_header:
+            raise ReaderError(source, "MCAP without a header", at)
+        elif isinstance(record, Schema):
+            schemas[record.id] = record
+        elif isinstance(record, Channel):
+            channels[record.id] = record
+        elif isinstance(record, Message):
+            yield _message(record, schemas, channels, source, at)
+        elif isinstance(record, DataEnd):
+            seen_end = True
+        elif isinstance(record, Footer):
+            break
+    if not seen_end:
+        raise ReaderError(source, "log ends without its data-end record (truncated)", len(data))
+
+
+def _reason(exc: Exception) -> str:
+    name = type(exc).__name__
+    if name == "EndOfFile" or isinstance(exc, struct.error | EOFError):
+        return "truncated (the file ends inside a record)"
+    if name == "CRCValidationError":
+        return "CRC mismatch (the bytes were altered)"
+    if name == "RecordLengthLimitExceeded":
+        return "implausible record length"
+    if isinstance(exc, UnicodeDecodeError):
+        return "corrupt text in a record"
+    text = str(exc).strip()
+    return f"{name}: {text}" if text else name
+
+
+def _message(
+    record: Message,
+    schemas: dict[int, Schema],
+    channels: dict[int, Channel],
+    source: str,
+    at: int,
+) -> LogMessage:
+    channel = channels.get(record.channel_id)
+    if channel is None:
+        raise ReaderError(source, f"message on unknown channel {record.channel_id}", at)
+    schema = schemas.get(channel.schema_id)
+    if schema is None or not schema.name.startswith("movplan."):
+        raise ReaderError(
+            source, f"topic {channel.topic!r} has no movplan schema", at, foreign=True
+        )
+    name = schema.name.removeprefix("movplan.")
+    cls = BY_NAME.get(name)
+    if cls is None:
+        raise ReaderError(source, f"unknown event type {schema.name!r} (newer log?)", at)
+    if channel.topic != cls.topic or channel.message_encoding != "json":
+        raise ReaderError(source, f"{schema.name} on topic {channel.topic!r}", at)
+    try:
+        event = decode(name, record.data)
+    except CodecError as exc:
+        raise ReaderError(source, f"message {record.sequence}: {exc}", at) from None
+    if isinstance(event, RunManifest) and event.log_format not in KNOWN_FORMATS:
+        raise ReaderError(
+            source,
+            f"log format {event.log_format!r} is not one this reader knows "
+            f"({', '.join(KNOWN_FORMATS)})",
+            at,
+            foreign=True,
+        )
+    return LogMessage(
+        record.sequence, record.log_time, channel.topic, schema.name, record.data, event, at
+    )

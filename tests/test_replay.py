@@ -1,0 +1,257 @@
+"""Replay and validation from the log alone: good runs pass, faults are caught, damage is
+one clear line."""
+
+from __future__ import annotations
+
+import copy
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from movplan import load_scene, plan
+from movplan.events import ObjectMoved, RunResult, SlideProgress
+from replay.errors import ReaderError
+from replay.reader import parse_log, read_log
+from replay.state import Replay
+from replay.validate import validate
+
+from .conftest import SCENES
+from .logtools import good_log, raw_messages, renumber, write_raw
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    tmp = tmp_path_factory.mktemp("logs")
+    return {name: good_log(tmp, name) for name in ("fig2", "fig3", "fig4", "fig5")}
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4", "fig5"])
+def test_good_logs_validate(logs: dict[str, Path], name: str) -> None:
+    report = validate(read_log(logs[name]), rerun_planner=True)
+    assert report.violations == []
+    assert report.ok
+
+
+def test_reading_from_a_non_seekable_stream(logs: dict[str, Path]) -> None:
+    proc = subprocess.Popen(["cat", str(logs["fig4"])], stdout=subprocess.PIPE)
+    assert proc.stdout is not None
+    log = read_log(proc.stdout)
+    proc.wait()
+    assert len(log.messages) == len(read_log(logs["fig4"]).messages)
+
+
+def test_state_at_any_event_rebuilds_the_world(logs: dict[str, Path]) -> None:
+    log = read_log(logs["fig2"])
+    replay = Replay(log.events)
+    first_move = next(i for i, e in enumerate(log.events) if isinstance(e, ObjectMoved))
+    before = replay.state_at(first_move - 1)
+    after = replay.state_at(first_move)
+    assert before.offsets["triangle"] == (0.0, 0.0)
+    assert after.offsets["triangle"] != (0.0, 0.0)
+    end = replay.state_at(len(log.events) - 1)
+    result = log.events[-1]
+    assert isinstance(result, RunResult)
+    assert end.offsets == {k: tuple(v) for k, v in result.final_offsets.items()}
+    assert end.robot == tuple(load_scene(SCENES / "paper" / "fig2.json").robot.goal)
+    assert 1 in end.reached
+    assert end.distances[1] < float("inf")
+    slide = next(i for i, e in enumerate(log.events) if isinstance(e, SlideProgress))
+    assert replay.state_at(slide).robot == log.events[slide].path[-1]  # type: ignore[attr-defined]
+
+
+def violations_of(msgs: list, tmp: Path, name: str = "bad.mcap") -> list[str]:
+    path = tmp / name
+    write_raw(msgs, path)
+    return [str(v) for v in validate(read_log(path)).violations]
+
+
+def test_fault_object_moved_into_an_immovable_one(logs: dict[str, Path], tmp_path: Path) -> None:
+    msgs = raw_messages(logs["fig2"])
+    move = next(m for m in msgs if m["topic"] == "/local/object_move")
+    last = move["data"]["path"][-1]
+    move["data"]["path"].append([last[0] + 1.5, last[1]])  # into wall-right
+    found = violations_of(msgs, tmp_path)
+    assert any("'triangle' penetrates 'wall-right'" in v for v in found), found
+
+
+def test_fault_robot_segment_through_an_object(logs: dict[str, Path], tmp_path: Path) -> None:
+    msgs = raw_messages(logs["fig2"])
+    slide = next(m for m in msgs if m["topic"] == "/local/slide")
+    path = slide["data"]["path"]
+    slide["data"]["path"] = [path[0], [3.5, 5.0], path[0], *path[1:]]  # through the rectangle
+    found = violations_of(msgs, tmp_path)
+    assert any("robot penetrates 'rectangle'" in v for v in found), found
+
+
+def test_fault_missing_object_move_event(logs: dict[str, Path], tmp_path: Path) -> None:
+    msgs = raw_messages(logs["fig2"])
+    i = max(k for k, m in enumerate(msgs) if m["topic"] == "/local/object_move")
+    del msgs[i]
+    found = violations_of(renumber(msgs), tmp_path)
+    assert any("plan is not the reached calls' motions" in v for v in found), found
+    assert any("object moves replay 'triangle'" in v for v in found), found
+
+
+def test_fault_tampered_cost(logs: dict[str, Path], tmp_path: Path) -> None:
+    msgs = raw_messages(logs["fig4"])
+    msgs[-1]["data"]["cost"]["work"] *= 0.5
+    found = violations_of(msgs, tmp_path)
+    assert any("cost.work" in v for v in found), found
+
+
+def test_fault_two_messages_swapped(logs: dict[str, Path], tmp_path: Path) -> None:
+    msgs = raw_messages(logs["fig4"])
+    k = next(i for i, m in enumerate(msgs) if m["topic"] == "/local/start")
+    msgs[k], msgs[k + 1] = msgs[k + 1], msgs[k]
+    found = violations_of(msgs, tmp_path)
+    assert any("sequence broken" in v for v in found), found
+
+
+def test_fault_dropped_candidate_sequence(logs: dict[str, Path], tmp_path: Path) -> None:
+    msgs = raw_messages(logs["fig5"])
+    ks = [i for i, m in enumerate(msgs) if m["topic"] == "/global/candidate"]
+    del msgs[ks[3]]
+    found = violations_of(renumber(msgs), tmp_path)
+    assert any("not on the next edge of the candidate" in v for v in found), found
+
+
+def test_fault_success_without_reaching_the_goal(logs: dict[str, Path], tmp_path: Path) -> None:
+    msgs = raw_messages(logs["fig5"])
+    msgs[-1]["data"]["status"] = "success"
+    found = violations_of(msgs, tmp_path)
+    assert any("claims success" in v for v in found), found
+
+
+def test_rerun_planner_catches_a_changed_parameter(logs: dict[str, Path], tmp_path: Path) -> None:
+    msgs = raw_messages(logs["fig4"])
+    msgs[0]["data"]["params"]["samples_per_cell"] = 9
+    path = tmp_path / "p.mcap"
+    write_raw(msgs, path)
+    found = [str(v) for v in validate(read_log(path), rerun_planner=True).violations]
+    assert any("re-running the planner gives another event stream" in v for v in found), found
+
+
+# ------------------------------------------------------------------------------- damage
+
+
+def test_damaged_files_fuzz(logs: dict[str, Path]) -> None:
+    data = logs["fig4"].read_bytes()
+    rng = np.random.default_rng(7)
+    cuts = sorted({int(x) for x in rng.integers(0, len(data) - 1, size=150)} | {0, 1, 8, 9})
+    for n in cuts:
+        with pytest.raises(ReaderError) as info:
+            parse_log(data[:n], "cut")
+        assert "\n" not in str(info.value)
+        assert info.value.offset is not None
+    for _ in range(200):
+        flipped = bytearray(data)
+        at = int(rng.integers(0, len(data)))
+        flipped[at] ^= 1 << int(rng.integers(0, 8))
+        with pytest.raises(ReaderError) as info:
+            parse_log(bytes(flipped), "flip")
+        assert "\n" not in str(info.value)
+
+
+def test_recover_keeps_the_prefix_and_says_partial(logs: dict[str, Path]) -> None:
+    data = logs["fig5"].read_bytes()
+    log = parse_log(data[: len(data) // 2], "half", recover=True)
+    assert log.partial
+    assert 0 < len(log.messages) < len(read_log(logs["fig5"]).messages)
+    report = validate(log)
+    assert not report.ok
+    assert report.violations == []  # the prefix itself is sound
+
+
+def test_foreign_and_newer_logs(logs: dict[str, Path], tmp_path: Path) -> None:
+    msgs = raw_messages(logs["fig4"])
+    foreign = write_raw(msgs, profile="ros2")
+    with pytest.raises(ReaderError, match="another tool"):
+        parse_log(foreign, "x", recover=True)
+    newer = copy.deepcopy(msgs)
+    newer[0]["data"]["log_format"] = "movplan.log/2"
+    with pytest.raises(ReaderError, match="not one this reader knows"):
+        parse_log(write_raw(newer), "x")
+    with pytest.raises(ReaderError, match="empty file"):
+        parse_log(b"", "x")
+    with pytest.raises(ReaderError, match="not an MCAP file"):
+        parse_log(b"PK\x03\x04 a zip file", "x")
+
+
+def movplan(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "movplan", *args], capture_output=True, text=True, timeout=300
+    )
+
+
+def test_cli_validate_exit_codes(logs: dict[str, Path], tmp_path: Path) -> None:
+    ok = movplan("validate", str(logs["fig2"]))
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    assert ok.stdout.startswith("OK:")
+    msgs = raw_messages(logs["fig2"])
+    msgs[-1]["data"]["cost"]["total"] += 1.0
+    bad = tmp_path / "bad.mcap"
+    write_raw(msgs, bad)
+    r = movplan("validate", str(bad))
+    assert r.returncode == 1
+    assert f"seq {len(msgs) - 1}: cost.total" in r.stdout
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(logs["fig5"].read_bytes()[:30000])
+    r = movplan("validate", str(cut))
+    assert r.returncode == 2
+    assert len(r.stderr.strip().splitlines()) == 1 and "at byte" in r.stderr
+    r = movplan("validate", str(cut), "--recover")
+    assert r.returncode == 1
+    assert "PARTIAL" in r.stdout
+    for junk in (b"", b"hello world"):
+        f = tmp_path / "junk.mcap"
+        f.write_bytes(junk)
+        r = movplan("validate", str(f))
+        assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+def test_cli_info_and_replay(logs: dict[str, Path], tmp_path: Path) -> None:
+    r = movplan("info", str(logs["fig2"]), "--json")
+    assert r.returncode == 0
+    import json
+
+    info = json.loads(r.stdout)
+    assert info["status"] == "success"
+    assert info["topics"]["/run/manifest"] == 1
+    rrd = tmp_path / "replay.rrd"
+    r = movplan("replay", str(logs["fig2"]), "--rrd", str(rrd), "--until", "50")
+    assert r.returncode == 0, r.stderr
+    assert "replayed 51 of" in r.stdout
+    assert rrd.stat().st_size > 1000
+
+
+def test_replay_draws_the_same_as_the_live_sink(logs: dict[str, Path], tmp_path: Path) -> None:
+    from recorder.rerun_sink import RerunDrawer
+
+    calls_live: list[str] = []
+    calls_replay: list[str] = []
+
+    class Spy:
+        def __init__(self, out: list[str]) -> None:
+            self.out = out
+
+        def log(self, path: str, *args: object, static: bool = False) -> None:
+            self.out.append(path)
+
+        def set_time(self, *a: object, **k: object) -> None:
+            pass
+
+    from movplan import MemorySink
+
+    sink = MemorySink()
+    plan(load_scene(SCENES / "paper" / "fig2.json"), sink=sink)
+    live = RerunDrawer(Spy(calls_live))  # type: ignore[arg-type]
+    for e in sink.events:
+        live.draw(e)
+    again = RerunDrawer(Spy(calls_replay))  # type: ignore[arg-type]
+    for e in read_log(logs["fig2"]).events:
+        again.draw(e)
+    assert calls_live == calls_replay
+    assert "/world/graph/subgoals" in calls_live
