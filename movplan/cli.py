@@ -283,11 +283,13 @@ def bench_cmd(
 ) -> None:
     """Benchmarks: generalized distance throughput, planning times, Dijkstra repair."""
     from recorder.bench import bench_sinks
+    from replay.bench import bench_replay
 
     from .bench import run_all
 
     run_all(repeats=repeats, quick=quick)
     bench_sinks(repeats, quick)
+    bench_replay(repeats, quick)
 
 
 def _is_click_error(exc: BaseException) -> bool:

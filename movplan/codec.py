@@ -54,48 +54,145 @@ def to_json(event: Event) -> dict[str, Any]:
     return out
 
 
-def _convert(value: Any, hint: Any, where: str, name: str) -> Any:
+Converter = typing.Callable[[Any, str, str], Any]
+_CONVERTERS: dict[str, Converter] = {}
+
+
+def _converter(hint: Any) -> Converter:
+    """A checking converter for one annotation, built once: decoding is the hot path of
+    reading a log, so the type dispatch happens here rather than per value."""
+    key = repr(hint)
+    found = _CONVERTERS.get(key)
+    if found is None:
+        found = _build(hint)
+        _CONVERTERS[key] = found
+    return found
+
+
+def _build(hint: Any) -> Converter:
     origin = typing.get_origin(hint)
     args = typing.get_args(hint)
     if hint is Any:
-        return value
+        return lambda v, where, name: v
     if origin in (Union, types.UnionType):
-        if value is None and type(None) in args:
-            return None
-        rest = [a for a in args if a is not type(None)]
-        return _convert(value, rest[0], where, name)
+        inner = _converter(next(a for a in args if a is not type(None)))
+        nullable = type(None) in args
+
+        def union(v: Any, where: str, name: str) -> Any:
+            return None if v is None and nullable else inner(v, where, name)
+
+        return union
+    if origin is tuple and len(args) == 2 and args[1] is Ellipsis:
+        if args[0] == tuple[float, float]:
+            return _points
+        if args[0] == tuple[int, int, float]:
+            return _triples
+        item = _converter(args[0])
+
+        def many(v: Any, where: str, name: str) -> Any:
+            if type(v) is not list:
+                raise CodecError(name, where, f"expected an array, got {type(v).__name__}")
+            return tuple(item(x, f"{where}[{i}]", name) for i, x in enumerate(v))
+
+        return many
+    if origin is tuple and args == (int, int):
+        return _int_pair
     if origin is tuple:
-        if not isinstance(value, list):
-            raise CodecError(name, where, f"expected an array, got {type(value).__name__}")
-        if len(args) == 2 and args[1] is Ellipsis:
-            return tuple(_convert(v, args[0], f"{where}[{i}]", name) for i, v in enumerate(value))
-        if len(value) != len(args):
-            raise CodecError(name, where, f"expected {len(args)} items, got {len(value)}")
-        return tuple(
-            _convert(v, a, f"{where}[{i}]", name)
-            for i, (v, a) in enumerate(zip(value, args, strict=True))
-        )
+        items = [_converter(a) for a in args]
+
+        def fixed(v: Any, where: str, name: str) -> Any:
+            if type(v) is not list:
+                raise CodecError(name, where, f"expected an array, got {type(v).__name__}")
+            if len(v) != len(items):
+                raise CodecError(name, where, f"expected {len(items)} items, got {len(v)}")
+            return tuple(
+                c(x, f"{where}[{i}]", name) for i, (c, x) in enumerate(zip(items, v, strict=True))
+            )
+
+        return fixed
     if origin is dict:
-        if not isinstance(value, dict):
-            raise CodecError(name, where, f"expected an object, got {type(value).__name__}")
-        return {k: _convert(v, args[1], f"{where}.{k}", name) for k, v in value.items()}
+        value = _converter(args[1])
+
+        def mapping(v: Any, where: str, name: str) -> Any:
+            if type(v) is not dict:
+                raise CodecError(name, where, f"expected an object, got {type(v).__name__}")
+            return {k: value(x, f"{where}.{k}", name) for k, x in v.items()}
+
+        return mapping
     if hint is float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise CodecError(name, where, f"expected a number, got {type(value).__name__}")
-        return float(value)
+        return _number
     if hint is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise CodecError(name, where, f"expected an integer, got {type(value).__name__}")
-        return value
+
+        def integer(v: Any, where: str, name: str) -> Any:
+            if type(v) is not int:
+                raise CodecError(name, where, f"expected an integer, got {type(v).__name__}")
+            return v
+
+        return integer
     if hint is bool:
-        if not isinstance(value, bool):
-            raise CodecError(name, where, f"expected true or false, got {type(value).__name__}")
-        return value
+
+        def boolean(v: Any, where: str, name: str) -> Any:
+            if type(v) is not bool:
+                raise CodecError(name, where, f"expected true or false, got {type(v).__name__}")
+            return v
+
+        return boolean
     if hint is str:
-        if not isinstance(value, str):
-            raise CodecError(name, where, f"expected a string, got {type(value).__name__}")
-        return value
-    raise CodecError(name, where, f"unsupported field type {hint!r}")
+
+        def string(v: Any, where: str, name: str) -> Any:
+            if type(v) is not str:
+                raise CodecError(name, where, f"expected a string, got {type(v).__name__}")
+            return v
+
+        return string
+    raise CodecError("", "", f"unsupported field type {hint!r}")
+
+
+def _number(v: Any, where: str, name: str) -> float:
+    t = type(v)
+    if t is float:
+        return v  # type: ignore[no-any-return]
+    if t is int:
+        return float(v)
+    raise CodecError(name, where, f"expected a number, got {t.__name__}")
+
+
+def _int_pair(v: Any, where: str, name: str) -> tuple[int, int]:
+    if type(v) is not list or len(v) != 2 or type(v[0]) is not int or type(v[1]) is not int:
+        raise CodecError(name, where, "expected [int, int]")
+    return (v[0], v[1])
+
+
+def _triples(v: Any, where: str, name: str) -> tuple[tuple[int, int, float], ...]:
+    """The graph's edges, (u, v, cost): thousands in one message."""
+    if type(v) is not list:
+        raise CodecError(name, where, f"expected an array, got {type(v).__name__}")
+    out = []
+    for i, e in enumerate(v):
+        if type(e) is not list or len(e) != 3:
+            raise CodecError(name, f"{where}[{i}]", "expected [u, v, cost]")
+        a, b, g = e
+        if type(a) is not int or type(b) is not int or type(g) not in (float, int):
+            raise CodecError(name, f"{where}[{i}]", "expected [int, int, number]")
+        out.append((a, b, float(g)))
+    return tuple(out)
+
+
+def _points(v: Any, where: str, name: str) -> tuple[tuple[float, float], ...]:
+    """Paths are most of a log's bytes: a tight loop for arrays of [x, y]."""
+    if type(v) is not list:
+        raise CodecError(name, where, f"expected an array, got {type(v).__name__}")
+    out = []
+    for i, p in enumerate(v):
+        if type(p) is not list or len(p) != 2:
+            raise CodecError(name, f"{where}[{i}]", "expected a point [x, y]")
+        x, y = p
+        tx, ty = type(x), type(y)
+        if (tx is not float and tx is not int) or (ty is not float and ty is not int):
+            bad = 0 if tx is not float and tx is not int else 1
+            raise CodecError(name, f"{where}[{i}][{bad}]", "expected a number")
+        out.append((float(x), float(y)))
+    return tuple(out)
 
 
 def decode(name: str, data: bytes | str | dict[str, Any]) -> Event:
@@ -112,14 +209,25 @@ def decode(name: str, data: bytes | str | dict[str, Any]) -> Event:
         obj = data
     if not isinstance(obj, dict):
         raise CodecError(name, "", "expected a JSON object")
-    hints = _hints(cls)
-    missing = [k for k in hints if k not in obj]
-    if missing:
-        raise CodecError(name, missing[0], "missing")
-    extra = [k for k in obj if k not in hints]
-    if extra:
-        raise CodecError(name, extra[0], "unknown field")
-    return cls(**{k: _convert(obj[k], h, k, name) for k, h in hints.items()})
+    fields = _decoders(cls)
+    if len(obj) != len(fields) or any(k not in obj for k, _ in fields):
+        hints = _hints(cls)
+        missing = [k for k in hints if k not in obj]
+        if missing:
+            raise CodecError(name, missing[0], "missing")
+        raise CodecError(name, next(k for k in obj if k not in hints), "unknown field")
+    return cls(*[conv(obj[k], k, name) for k, conv in fields])
+
+
+_DECODERS: dict[str, list[tuple[str, Converter]]] = {}
+
+
+def _decoders(cls: type[Event]) -> list[tuple[str, Converter]]:
+    found = _DECODERS.get(cls.__name__)
+    if found is None:
+        found = [(k, _converter(h)) for k, h in _hints(cls).items()]
+        _DECODERS[cls.__name__] = found
+    return found
 
 
 def _schema_of(hint: Any) -> dict[str, Any]:
@@ -146,28 +254,22 @@ def _schema_of(hint: Any) -> dict[str, Any]:
     return {"type": simple[hint]}
 
 
+_PATH = {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/point"}}
+# if/then rather than oneOf: a validator then checks each motion against one branch only
 _MOTION = {
-    "oneOf": [
-        {
-            "type": "object",
-            "required": ["kind", "path"],
-            "additionalProperties": False,
-            "properties": {
-                "kind": {"const": "robot"},
-                "path": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/point"}},
-            },
-        },
-        {
-            "type": "object",
-            "required": ["kind", "id", "path"],
-            "additionalProperties": False,
-            "properties": {
-                "kind": {"const": "object"},
-                "id": {"type": "string"},
-                "path": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/point"}},
-            },
-        },
-    ]
+    "type": "object",
+    "required": ["kind", "path"],
+    "properties": {"kind": {"enum": ["robot", "object"]}},
+    "if": {"properties": {"kind": {"const": "robot"}}},
+    "then": {
+        "additionalProperties": False,
+        "properties": {"kind": {"const": "robot"}, "path": _PATH},
+    },
+    "else": {
+        "required": ["id"],
+        "additionalProperties": False,
+        "properties": {"kind": {"const": "object"}, "id": {"type": "string"}, "path": _PATH},
+    },
 }
 
 
@@ -178,12 +280,7 @@ def _schema_text(name: str) -> str:
     props = {k: _schema_of(h) for k, h in hints.items()}
     props["step"] = {"type": "integer", "minimum": 0}
     defs: dict[str, Any] = {
-        "point": {
-            "type": "array",
-            "prefixItems": [{"type": "number"}] * 2,
-            "minItems": 2,
-            "maxItems": 2,
-        }
+        "point": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
     }
     if name == "RunResult":
         props["plan"] = {"type": "array", "items": _MOTION}

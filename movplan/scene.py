@@ -247,14 +247,6 @@ def _check_object(ck: _Checker, v: object, i: int) -> SceneObject | None:
     return SceneObject(oid, movable, weight, tuple(parts))
 
 
-def _overlap(a: SceneObject, b: SceneObject) -> bool:
-    ax0, ay0, ax1, ay1 = a.bounds()
-    bx0, by0, bx1, by1 = b.bounds()
-    if ax1 <= bx0 or bx1 <= ax0 or ay1 <= by0 or by1 <= ay0:
-        return False
-    return generalized_distance(list(a.parts), list(b.parts)).distance < -1e-9
-
-
 def parse_scene(data: object, source: str = "<scene>") -> Scene:
     """Check a decoded JSON document and build the scene; raise :class:`SceneError` listing
     every problem with its JSON path."""
@@ -341,10 +333,18 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
             x0, y0, x1, y1 = obj.bounds()
             if x0 < wmin[0] or y0 < wmin[1] or x1 > wmax[0] or y1 > wmax[1]:
                 ck.add(f"objects[{index[obj.id]}].parts", "extends outside the workspace")
-    for a_i, a in enumerate(objects):
-        for b in objects[a_i + 1 :]:
-            if _overlap(a, b):
-                ck.add(f"objects[{index[b.id]}]", f"overlaps object {a.id!r}")
+    # boxes first, all pairs at once: only boxes that overlap need the exact distance
+    boxes = np.array([o.bounds() for o in objects]).reshape(-1, 4)
+    hit = (
+        (boxes[:, None, 0] < boxes[None, :, 2])
+        & (boxes[None, :, 0] < boxes[:, None, 2])
+        & (boxes[:, None, 1] < boxes[None, :, 3])
+        & (boxes[None, :, 1] < boxes[:, None, 3])
+    )
+    for a_i, b_i in zip(*np.nonzero(np.triu(hit, k=1)), strict=True):
+        a, b = objects[int(a_i)], objects[int(b_i)]
+        if generalized_distance(list(a.parts), list(b.parts)).distance < -1e-9:
+            ck.add(f"objects[{index[b.id]}]", f"overlaps object {a.id!r}")
     if radius is not None:
         for label, pos in (("start", start), ("goal", goal)):
             if pos is None:

@@ -53,6 +53,8 @@ class Log:
     partial: bool = False
     damage: str | None = None
     library: str = ""
+    #: the JSON Schema each schema name carries in the file
+    schemas: dict[str, bytes] = field(default_factory=dict)
 
     @property
     def events(self) -> list[Event]:
@@ -150,6 +152,7 @@ def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
             raise ReaderError(source, "MCAP without a header", at)
         elif isinstance(record, Schema):
             schemas[record.id] = record
+            log.schemas[record.name] = record.data
         elif isinstance(record, Channel):
             channels[record.id] = record
         elif isinstance(record, Message):

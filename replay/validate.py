@@ -36,6 +36,7 @@ import numpy as np
 from movplan.codec import schema_bytes
 from movplan.errors import MovplanError
 from movplan.events import (
+    BY_NAME,
     CandidateSequence,
     DijkstraRun,
     EdgeDeleted,
@@ -281,7 +282,16 @@ def _structure(log: Log, ck: _Checker) -> None:
         n = sum(isinstance(m.event, kind) for m in msgs)
         if n > 1:
             ck.add(msgs[-1].sequence, f"{n} messages of {kind.topic}, expected one")
+    # the strict decoder has already held every message to exactly the constraints of its
+    # generated schema (types, required and unknown fields, tuple lengths); the contract
+    # topics' schemas say more, so those messages, and one of every other topic, also go
+    # through jsonschema against the schema the file itself carries
+    for name, data in log.schemas.items():
+        short = name.removeprefix("movplan.")
+        if short in BY_NAME and data != schema_bytes(short):
+            ck.add(0, f"the file's schema {name} is not this reader's")
     validators: dict[str, Any] = {}
+    seen: set[str] = set()
     prev_step = -1
     for i, m in enumerate(msgs):
         if m.sequence != i:
@@ -291,13 +301,13 @@ def _structure(log: Log, ck: _Checker) -> None:
         prev_step = m.event.step
         if m.log_time != m.event.step * NS_PER_STEP:
             ck.add(m.sequence, "log_time is not the logical step")
+        if m.schema in seen and not isinstance(m.event, RunManifest | SceneLoaded | RunResult):
+            continue
+        seen.add(m.schema)
         v = validators.get(m.schema)
         if v is None:
-            name = m.schema.removeprefix("movplan.")
-            v = jsonschema.Draft202012Validator(json.loads(schema_bytes(name)))
+            v = jsonschema.Draft202012Validator(json.loads(log.schemas[m.schema]))
             validators[m.schema] = v
-        if m.schema == "movplan.SubgoalSampled":
-            continue  # checked by the strict decoder; thousands of them, all alike
         err = next(iter(v.iter_errors(json.loads(m.data))), None)
         if err is not None:
             ck.add(m.sequence, f"does not match schema {m.schema}: {err.message}")
