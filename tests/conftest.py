@@ -15,8 +15,9 @@ PAPER = sorted((SCENES / "paper").glob("fig*.json"))
 
 
 def coord(size: float) -> st.SearchStrategy[float]:
-    # subnormal coordinates break the oracle (GEOS), not the code under test
-    return st.floats(-size, size, allow_subnormal=False)
+    # coordinates like 1e-124 beside 1.0 break the oracle (GEOS overlay), not the code
+    # under test; micrometre resolution keeps the oracle trustworthy
+    return st.floats(-size, size, allow_subnormal=False).map(lambda x: round(x, 6))
 
 
 @st.composite

@@ -16,12 +16,12 @@ from movplan.geometry import (
     generalized_distance,
 )
 
-from .conftest import convex_polygons
+from .conftest import convex_polygons, coord
 
 unions = st.lists(convex_polygons(center=1.5, size=1.5), min_size=1, max_size=3)
 disks = st.builds(
     Disk,
-    st.tuples(st.floats(-4, 4, allow_subnormal=False), st.floats(-4, 4, allow_subnormal=False)),
+    st.tuples(coord(4), coord(4)),
     st.floats(0.1, 1.5),
 )
 DIRECTIONS = [(math.cos(a), math.sin(a)) for a in np.linspace(0, 2 * math.pi, 72, endpoint=False)]
