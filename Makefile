@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench clean golden bench-scenes
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -16,8 +16,8 @@ demo: $(STAMP)
 	$(BIN)/movplan plan scenes/paper/fig2.json
 
 lint: $(STAMP)
-	$(BIN)/ruff check movplan recorder replay tests
-	$(BIN)/ruff format --check movplan recorder replay tests
+	$(BIN)/ruff check movplan recorder replay tests scenes
+	$(BIN)/ruff format --check movplan recorder replay tests scenes
 	$(BIN)/mypy
 
 test: lint
@@ -28,3 +28,9 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) build *.egg-info
+
+golden: $(STAMP)
+	$(BIN)/python tests/golden/regenerate.py
+
+bench-scenes: $(STAMP)
+	$(BIN)/python scenes/bench/make_bench.py

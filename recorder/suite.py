@@ -1,0 +1,178 @@
+"""``movplan suite``: every scene times every seed, one log per run, and a summary.
+
+Runs go to worker processes on this machine (``workers``); each writes its own log and
+returns its summary row. The summary (``summary.json``, ``summary.csv``) is written whole
+and renamed, and marked ``complete: false`` when the suite was interrupted.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import math
+import re
+import sys
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from movplan.bounds import lower_bound_length
+from movplan.errors import MovplanError
+from movplan.params import resolve_params
+from movplan.scene import load_scene
+from replay.diff import write_summary
+
+from .errors import RecorderError
+from .mcap_sink import McapSink
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``"0..4"`` (inclusive), ``"7"`` or ``"1,3,5"``."""
+    m = re.fullmatch(r"\s*(\d+)\s*\.\.\s*(\d+)\s*", text)
+    if m:
+        lo, hi = int(m.group(1)), int(m.group(2))
+        if hi < lo:
+            raise RecorderError(f"--seeds {text!r}: the range runs backwards")
+        return list(range(lo, hi + 1))
+    try:
+        seeds = [int(x) for x in text.split(",")]
+    except ValueError:
+        raise RecorderError(f"--seeds {text!r}: expected N, N..M or N,M,...") from None
+    if any(s < 0 for s in seeds):
+        raise RecorderError(f"--seeds {text!r}: seeds are >= 0")
+    return seeds
+
+
+def run_one(scene_path: str, seed: int, out_dir: str, force: bool) -> dict[str, Any]:
+    """One run, in whichever process: plan with the seed, record the log, return the row."""
+    scene = load_scene(scene_path)
+    params = resolve_params(scene.planner, seed=seed)
+    log = Path(out_dir) / f"{scene.name}-s{seed}.mcap"
+    from movplan.global_planner import plan
+
+    with McapSink(log, force=force) as sink:
+        result = plan(scene, params, sink)
+    return {
+        "scene": scene.name,
+        "seed": seed,
+        "status": result.status,
+        "cost_total": result.cost.total,
+        "cost_robot_length": result.cost.robot_length,
+        "cost_work": result.cost.work,
+        "time_s": result.planning_time_s,
+        "counters": result.counters,
+        "log": log.name,
+    }
+
+
+def run_suite(
+    scenes: Sequence[Path],
+    seeds: Sequence[int],
+    out_dir: Path,
+    *,
+    workers: int = 1,
+    force: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[list[dict[str, Any]], bool]:
+    """Run the suite; return its rows and whether it completed."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    loaded = {str(p): load_scene(p) for p in scenes}  # bad scenes fail here, before any run
+    names = [s.name for s in loaded.values()]
+    if len(set(names)) != len(names):
+        raise RecorderError("two scene files share a scene name; logs would collide")
+    bounds = {p: lower_bound_length(s) for p, s in loaded.items()}
+    tasks = [(p, seed) for p in loaded for seed in seeds]
+    rows: list[dict[str, Any]] = []
+    complete = True
+
+    def finish(path: str, row: dict[str, Any]) -> None:
+        lb = bounds[path]
+        row["lower_bound"] = lb if math.isfinite(lb) else None
+        ok = row["status"] == "success" and math.isfinite(lb) and lb > 0
+        row["cost_over_bound"] = row["cost_total"] / lb if ok else None
+        rows.append(row)
+        if progress:
+            progress(len(rows), len(tasks))
+
+    try:
+        if workers <= 1:
+            for path, seed in tasks:
+                finish(path, run_one(path, seed, str(out_dir), force))
+        else:
+            with cf.ProcessPoolExecutor(max_workers=workers) as pool:
+                futures = {
+                    pool.submit(run_one, p, s, str(out_dir), force): (p, s) for p, s in tasks
+                }
+                try:
+                    for fut in cf.as_completed(futures):
+                        path, seed = futures[fut]
+                        try:
+                            finish(path, fut.result())
+                        except MovplanError as exc:
+                            finish(path, _failed(loaded[path].name, seed, str(exc)))
+                except KeyboardInterrupt:
+                    for f in futures:
+                        f.cancel()
+                    raise
+    except KeyboardInterrupt:
+        complete = False
+    rows.sort(key=lambda r: (r["scene"], r["seed"]))
+    write_summary(out_dir, rows, complete)
+    return rows, complete
+
+
+def _failed(scene: str, seed: int, reason: str) -> dict[str, Any]:
+    return {
+        "scene": scene,
+        "seed": seed,
+        "status": "failed",
+        "cost_total": math.nan,
+        "cost_robot_length": math.nan,
+        "cost_work": math.nan,
+        "time_s": 0.0,
+        "counters": {},
+        "log": None,
+        "error": reason,
+    }
+
+
+def progress_bar(done: int, total: int) -> None:
+    width = 30
+    filled = int(width * done / max(1, total))
+    sys.stderr.write(f"\rsuite [{'#' * filled}{'.' * (width - filled)}] {done}/{total} runs")
+    if done == total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def format_suite(rows: list[dict[str, Any]], complete: bool) -> str:
+    import statistics
+
+    lines = [
+        f"{'scene':<28} {'seed':>4}  {'status':<16} {'cost':>9} {'bound':>8} "
+        f"{'cost/bound':>10} {'time ms':>8}"
+    ]
+    for r in rows:
+        lb = r.get("lower_bound")
+        cb = r.get("cost_over_bound")
+        lines.append(
+            f"{r['scene']:<28} {r['seed']:>4}  {r['status']:<16} {r['cost_total']:9.3f} "
+            f"{lb if lb is None else round(lb, 3)!s:>8} "
+            f"{'-' if cb is None else f'{cb:.3f}':>10} {r['time_s'] * 1000:8.1f}"
+        )
+    ok = [r for r in rows if r["status"] == "success"]
+    ratios = [r["cost_over_bound"] for r in ok if r.get("cost_over_bound")]
+    times = [r["time_s"] for r in rows]
+    lines += [
+        "",
+        f"runs           {len(rows)}{'' if complete else '  (INCOMPLETE: interrupted)'}",
+        f"success rate   {len(ok) / max(1, len(rows)):.1%}",
+        f"cost / bound   median {statistics.median(ratios):.3f}" if ratios else "cost / bound   -",
+        f"time           median {statistics.median(times) * 1000:.1f} ms, total {sum(times):.2f} s"
+        if times
+        else "time           -",
+    ]
+    return "\n".join(lines)
+
+
+__all__ = ["parse_seeds", "run_suite", "time"]
