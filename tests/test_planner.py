@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from typing import Any
 
@@ -193,3 +194,31 @@ def test_pure_gradient_shove_is_kept_as_the_papers_mode() -> None:
     assert check_plan(scene, result, params) == []
     _, default, _, _ = run("fig2")
     assert default.status == "success"
+
+
+def test_recursive_shove_moves_the_second_crate_and_keeps_invariants() -> None:
+    scene = load_scene(SCENES / "examples" / "chain.json")
+    params = resolve_params(scene.planner)
+    sink = MemorySink()
+    result = plan(scene, params, sink)
+    assert result.status == "success"
+    assert result.counters["deepest_recursion"] >= 1
+    nested = [e for e in sink.of(ShoveAsideCall) if e.depth == 1]
+    assert nested and all(e.from_object is not None for e in nested)
+    assert moved(result, "crate-a") > 0 and moved(result, "crate-b") > 0
+    assert all(e.chain_weight <= scene.robot.push_capacity for e in sink.of(ShoveAsideCall))
+    assert check_plan(scene, result, params) == []
+
+
+def test_push_capacity_refuses_a_chain_too_heavy() -> None:
+    doc = json.loads((SCENES / "examples" / "chain.json").read_text())
+    doc["robot"]["push_capacity"] = 1.5  # one crate, not both
+    scene = parse_scene(doc)
+    sink = MemorySink()
+    result = plan(scene, sink=sink)
+    refused = [e for e in sink.of(ShoveAsideCall) if e.outcome == "over_capacity"]
+    assert refused
+    assert all(e.chain_weight > 1.5 for e in refused)
+    moved_ok = [e for e in sink.of(ShoveAsideCall) if e.outcome not in ("over_capacity",)]
+    assert all(e.chain_weight <= 1.5 for e in moved_ok if e.outcome != "immovable")
+    assert check_plan(scene, result, resolve_params(scene.planner)) == []
