@@ -74,8 +74,8 @@ DELETE = object()
 def test_bundled_scenes_load_and_match_the_schema(path: Path) -> None:
     jsonschema.validate(json.loads(path.read_text()), schema())
     scene = load_scene(path)
-    assert scene.objects
     assert scene.description
+    assert len(scene.objects) == len(json.loads(path.read_text())["objects"])
 
 
 def test_the_schema_is_itself_valid() -> None:
