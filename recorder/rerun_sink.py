@@ -103,7 +103,7 @@ class RerunDrawer:
         self._w_shown = False
 
     def log(self, path: str, *args: Any, static: bool = False) -> None:
-        self.rec.log(path, *args, static=static)
+        self.rec.log(path, args[0], *args[1:], static=static)
 
     def text(self, msg: str, level: str = "INFO") -> None:
         self.log("/log", rr.TextLog(msg, level=level))
@@ -216,14 +216,18 @@ class RerunDrawer:
         self.counts["local_calls"] += 1
 
     def on_SlideProgress(self, ev: SlideProgress) -> None:
-        if len(ev.path) > 1:
-            self.log(
-                "/world/robot_trail",
-                rr.LineStrips2D(
-                    [[_v(p) for p in ev.path]], colors=[[30, 120, 255, 200]], radii=0.025
-                ),
-            )
-        self._robot(ev.path[-1])
+        # the disk and its trail in one call: rerun's per-call cost is what adds up
+        p = ev.path[-1]
+        self.log(
+            "/world/robot",
+            rr.Ellipses2D(
+                centers=[_v(p)],
+                half_sizes=[[self.radius, self.radius]],
+                colors=[[30, 120, 255, 255]],
+                line_radii=0.04,
+            ),
+            rr.LineStrips2D([[_v(q) for q in ev.path]], colors=[[30, 120, 255, 200]], radii=0.025),
+        )
 
     def on_ShoveAsideCall(self, ev: ShoveAsideCall) -> None:
         self.counts["shove_aside_calls"] += 1
@@ -286,11 +290,11 @@ class RerunDrawer:
     def _stats(self) -> None:
         # one row per series group: rerun's per-call cost, not the data, is what adds up
         if not self._named:
-            self.log("/stats/counters", rr.SeriesLines(names=list(self.counts)), static=True)
-            self.log("/stats/cost", rr.SeriesLines(names=["robot_length", "work"]), static=True)
+            names = ["robot_length", "work", *self.counts]
+            self.log("/stats", rr.SeriesLines(names=names), static=True)
             self._named = True
-        self.log("/stats/counters", rr.Scalars([float(v) for v in self.counts.values()]))
-        self.log("/stats/cost", rr.Scalars([self.robot_length, self.work]))
+        values = [self.robot_length, self.work, *(float(v) for v in self.counts.values())]
+        self.log("/stats", rr.Scalars(values))
 
     def on_RunResult(self, ev: RunResult) -> None:
         paths = [[_v(p) for p in m["path"]] for m in ev.plan if m["kind"] == "robot"]
