@@ -53,6 +53,8 @@ class WorldState:
     candidate: tuple[int, ...]
     #: shortest-path distances in the graph as it stood (node costs on entry)
     distances: dict[int, float]
+    #: the shortest-path tree T as it stood: each node's parent (s and unreachable: -1)
+    parents: dict[int, int] = field(default_factory=dict)
 
 
 class Reconstruction:
@@ -133,6 +135,9 @@ class Reconstruction:
         return {e: g for e, g in self.edges.items() if (min(e), max(e)) not in gone}
 
     def distances(self) -> dict[int, float]:
+        return shortest_paths(self.node_cost, self.live_edges(), START)[0]
+
+    def tree(self) -> tuple[dict[int, float], dict[int, int]]:
         return shortest_paths(self.node_cost, self.live_edges(), START)
 
     def chain(self) -> list[int]:
@@ -145,6 +150,7 @@ class Reconstruction:
         return out[::-1]
 
     def snapshot(self) -> WorldState:
+        dist, parents = self.tree() if self.edges else ({}, {})
         return WorldState(
             self.seq,
             self.robot,
@@ -152,13 +158,14 @@ class Reconstruction:
             tuple(self.reached),
             tuple(self.deleted),
             self.candidate,
-            self.distances() if self.edges else {},
+            dist,
+            parents,
         )
 
 
 def shortest_paths(
     node_cost: dict[int, float], edges: dict[tuple[int, int], float], source: int
-) -> dict[int, float]:
+) -> tuple[dict[int, float], dict[int, int]]:
     """Dijkstra with node costs counted on entry: written here again, apart from the
     planner's, so the check does not share the planner's code."""
     adj: dict[int, list[tuple[int, float]]] = {n: [] for n in node_cost}
@@ -166,6 +173,7 @@ def shortest_paths(
         adj.setdefault(u, []).append((v, g))
         adj.setdefault(v, []).append((u, g))
     dist = {n: math.inf for n in adj}
+    parent = dict.fromkeys(adj, -1)
     dist[source] = node_cost.get(source, 0.0)
     heap = [(dist[source], source)]
     while heap:
@@ -176,8 +184,9 @@ def shortest_paths(
             nd = d + g + node_cost[y]
             if nd < dist[y]:
                 dist[y] = nd
+                parent[y] = x
                 heapq.heappush(heap, (nd, y))
-    return dist
+    return dist, parent
 
 
 class Replay:

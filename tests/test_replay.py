@@ -58,6 +58,11 @@ def test_state_at_any_event_rebuilds_the_world(logs: dict[str, Path]) -> None:
     assert end.robot == tuple(load_scene(SCENES / "paper" / "fig2.json").robot.goal)
     assert 1 in end.reached
     assert end.distances[1] < float("inf")
+    # the tree as it stood: following parents from t reaches s
+    node, hops = 1, 0
+    while node != 0 and hops < 10_000:
+        node, hops = end.parents[node], hops + 1
+    assert node == 0
     slide = next(i for i, e in enumerate(log.events) if isinstance(e, SlideProgress))
     assert replay.state_at(slide).robot == log.events[slide].path[-1]  # type: ignore[attr-defined]
 
@@ -225,6 +230,14 @@ def test_cli_info_and_replay(logs: dict[str, Path], tmp_path: Path) -> None:
     assert r.returncode == 0, r.stderr
     assert "replayed 51 of" in r.stdout
     assert rrd.stat().st_size > 1000
+
+
+def test_the_view_is_y_up_like_the_paper() -> None:
+    from recorder.rerun_sink import _v
+
+    low, high = _v((1.0, 0.0)), _v((1.0, 5.0))
+    assert low[0] == high[0] == 1.0
+    assert high[1] < low[1]  # rerun's 2D views grow y downward: higher in the world is up
 
 
 def test_replay_draws_the_same_as_the_live_sink(logs: dict[str, Path], tmp_path: Path) -> None:
