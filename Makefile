@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean golden bench-scenes
+.PHONY: demo test lint bench clean golden bench-scenes figures
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -16,8 +16,8 @@ demo: $(STAMP)
 	$(BIN)/movplan plan scenes/paper/fig2.json
 
 lint: $(STAMP)
-	$(BIN)/ruff check movplan recorder replay tests scenes
-	$(BIN)/ruff format --check movplan recorder replay tests scenes
+	$(BIN)/ruff check movplan recorder replay tests scenes docs
+	$(BIN)/ruff format --check movplan recorder replay tests scenes docs
 	$(BIN)/mypy
 
 test: lint
@@ -34,3 +34,6 @@ golden: $(STAMP)
 
 bench-scenes: $(STAMP)
 	$(BIN)/python scenes/bench/make_bench.py
+
+figures: $(STAMP)
+	$(BIN)/python docs/figures/make_figures.py

@@ -387,6 +387,41 @@ def diff_cmd(
     raise typer.Exit(0 if rd.equivalent else 1)
 
 
+@app.command("render")
+def render_cmd(
+    log: Annotated[Path, typer.Argument(help="A movplan MCAP log.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="The SVG file to write.")],
+    png: Annotated[bool, typer.Option(help="Also write a PNG beside it.")] = False,
+    columns: Annotated[int, typer.Option(help="Frames per row.")] = 3,
+    force: Annotated[bool, typer.Option(help="Overwrite existing files.")] = False,
+) -> None:
+    """A filmstrip of the run in the style of the paper's figures, from the log alone."""
+    from replay.errors import ReplayError
+    from replay.render import rasterise, render_svg
+
+    if columns < 1:
+        _fail(f"--columns must be >= 1, got {columns}")
+    targets = [out] + ([out.with_suffix(".png")] if png else [])
+    for t in targets:
+        if t.exists() and not force:
+            _fail(f"{t}: exists; pass --force to overwrite it")
+    data = _read(log)
+    try:
+        svg = render_svg(data, columns=columns)
+        tmp = out.with_name(f".{out.name}.partial")
+        tmp.write_text(svg)
+        tmp.replace(out)
+        if png:
+            tool = rasterise(str(out), str(out.with_suffix(".png")))
+            typer.echo(f"wrote {out.with_suffix('.png')} ({tool})")
+    except ReplayError as exc:
+        _fail(str(exc))
+    except OSError as exc:
+        _fail(f"{out}: cannot write: {exc.strerror}")
+    frames = svg.count('class="frame"')
+    typer.echo(f"wrote {out} ({frames} frames)")
+
+
 @app.command("bench")
 def bench_cmd(
     repeats: Annotated[int, typer.Option(help="Runs per figure; medians are quoted.")] = 5,

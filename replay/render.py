@@ -1,0 +1,286 @@
+"""``movplan render``: a filmstrip of a run in the style of the paper's figures, from its log.
+
+The first frame shows the start, the goal and the subgoal sequence the global planner chose;
+then one frame per shove_aside along the executed plan, the objects before (dashed outline)
+and after (filled) it, with the robot and the rectangle W; the last frame shows the final
+state with the robot's whole path. Objects are shaded by weight, darker heavier, immovable
+black. Frames run left to right and top to bottom, as in the paper.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from typing import Any
+from xml.sax.saxutils import escape
+
+from movplan.events import (
+    CandidateSequence,
+    LocalMoveAttempt,
+    LocalMoveStarted,
+    ObjectMoved,
+    RunResult,
+    SceneLoaded,
+    ShoveAsideCall,
+    SlideProgress,
+    SubgoalSampled,
+)
+
+from .errors import ReplayError
+from .reader import Log
+
+Point = tuple[float, float]
+
+
+@dataclass
+class Frame:
+    caption: str
+    offsets: dict[str, Point]
+    before: dict[str, Point] | None = None
+    robot: Point | None = None
+    w: tuple[Point, ...] | None = None
+    sequence: list[Point] | None = None
+    path: list[Point] | None = None
+
+
+def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
+    """The scene document and the filmstrip's frames, rebuilt from the log's events."""
+    events = log.events
+    scene = next((e.document for e in events if isinstance(e, SceneLoaded)), None)
+    result = next((e for e in reversed(events) if isinstance(e, RunResult)), None)
+    if scene is None:
+        raise ReplayError(f"{log.source}: no /scene message: nothing to draw")
+    positions = {e.node: e.position for e in events if isinstance(e, SubgoalSampled)}
+    candidates = [e for e in events if isinstance(e, CandidateSequence)]
+    chain = list(result.subgoals) if result is not None and result.subgoals else []
+    if not chain and candidates:
+        chain = list(candidates[-1].nodes)
+    on_chain = set(itertools.pairwise(chain))
+    initial = {o["id"]: (0.0, 0.0) for o in scene["objects"]}
+    status = result.status if result is not None else "unfinished"
+    frames = [
+        Frame(
+            f"step {events[0].step}: s, t and the chosen subgoals ({len(chain)})",
+            dict(initial),
+            robot=tuple(scene["robot"]["start"]),
+            sequence=[positions[n] for n in chain if n in positions],
+        )
+    ]
+    state = dict(initial)
+    stored: dict[int, dict[str, Point]] = {0: dict(initial)}
+    working: dict[str, Point] = dict(initial)
+    mark: dict[str, Point] = dict(initial)
+    robot: Point = tuple(scene["robot"]["start"])
+    attempt: tuple[int, int] | None = None
+    pending: list[Frame] = []
+    for e in events:
+        if isinstance(e, LocalMoveStarted):
+            attempt = e.edge
+            working = dict(stored.get(e.edge[0], initial))
+            mark = dict(working)
+            robot = e.start
+            pending = []
+        elif isinstance(e, SlideProgress):
+            robot = e.path[-1]
+            mark = dict(working)
+        elif isinstance(e, ObjectMoved):
+            working[e.object_id] = e.path[-1]
+        elif isinstance(e, ShoveAsideCall) and e.depth == 0 and attempt is not None:
+            if working != mark and attempt in on_chain:
+                moved = sorted(k for k in working if working[k] != mark[k])
+                pending.append(
+                    Frame(
+                        f"step {e.step}: shove_aside {', '.join(moved)}",
+                        dict(working),
+                        before=dict(mark),
+                        robot=robot,
+                        w=e.w,
+                    )
+                )
+            mark = dict(working)
+        elif isinstance(e, LocalMoveAttempt):
+            if e.outcome == "reached" and attempt is not None:
+                stored[attempt[1]] = dict(working)
+                if attempt in on_chain:
+                    frames.extend(pending)
+                    state = dict(working)
+            pending = []
+    path: list[Point] = []
+    if result is not None:
+        for m in result.plan:
+            if m["kind"] == "robot":
+                path.extend(tuple(p) for p in m["path"])
+        state = {k: tuple(v) for k, v in result.final_offsets.items()}
+    goal = tuple(scene["robot"]["goal"])
+    frames.append(
+        Frame(
+            f"step {events[-1].step}: {status}"
+            + (f", cost {result.cost['total']:.2f}" if result is not None else ""),
+            state,
+            robot=path[-1] if path else (float(goal[0]), float(goal[1])),
+            path=path,
+        )
+    )
+    return scene, frames
+
+
+def _shade(weight: float, w_min: float, w_max: float) -> str:
+    """Grey by weight between the scene's lightest and heaviest, darker heavier; black is
+    kept for immovable objects, so the heaviest movable one stays clearly grey."""
+    if not math.isfinite(weight):
+        return "#000000"
+    x = 0.5 if w_max <= w_min else (weight - w_min) / (w_max - w_min)
+    level = int(205 - 115 * x)
+    return f"#{level:02x}{level:02x}{level:02x}"
+
+
+def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
+    scene, frames = frames_of(log)
+    lo, hi = scene["workspace"]["min"], scene["workspace"]["max"]
+    span_x, span_y = hi[0] - lo[0], hi[1] - lo[1]
+    scale = frame_px / max(span_x, span_y)
+    fw, fh = span_x * scale, span_y * scale
+    pad, cap, legend_h = 14, 34, 72
+    cols = max(1, min(columns, len(frames)))
+    rows = math.ceil(len(frames) / cols)
+    width = cols * (fw + pad) + pad
+    height = legend_h + rows * (fh + cap + pad) + pad
+    movable = [o for o in scene["objects"] if o.get("movable", True)]
+    w_max = max((o["weight"] for o in movable), default=1.0)
+    w_min = min((o["weight"] for o in movable), default=1.0)
+    r = float(scene["robot"]["radius"])
+
+    def xy(p: Any, ox: float, oy: float) -> str:
+        return f"{ox + (p[0] - lo[0]) * scale:.2f},{oy + (hi[1] - p[1]) * scale:.2f}"
+
+    out = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" height="{height:.0f}" '
+        f'viewBox="0 0 {width:.0f} {height:.0f}" font-family="Helvetica, Arial, sans-serif">',
+        f"<title>{escape(scene['name'])}: {len(frames)} frames</title>",
+        f'<rect width="{width:.0f}" height="{height:.0f}" fill="#ffffff"/>',
+        f'<text x="{pad}" y="20" font-size="15" font-weight="bold">{escape(scene["name"])}</text>',
+    ]
+    # legend: every object's shade and weight, heaviest first
+    x = float(pad)
+    items = sorted(
+        scene["objects"],
+        key=lambda o: -(o.get("weight", math.inf) if o.get("movable", True) else math.inf),
+    )
+    for o in items:
+        w = o["weight"] if o.get("movable", True) else math.inf
+        label = f"{o['id']} ({'immovable' if not math.isfinite(w) else f'w {w:g}'})"
+        out.append(
+            f'<rect x="{x}" y="30" width="14" height="14" fill="{_shade(w, w_min, w_max)}" '
+            f'stroke="#000" stroke-width="0.5"/>'
+        )
+        out.append(f'<text x="{x + 18}" y="42" font-size="11">{escape(label)}</text>')
+        x += 26 + 6.2 * len(label)
+    out.append(
+        f'<text x="{pad}" y="{legend_h - 12}" font-size="10" fill="#555">darker is heavier; '
+        "dashed: before shove_aside; orange: W; blue: robot; red dots: chosen subgoals</text>"
+    )
+    for i, f in enumerate(frames):
+        ox = pad + (i % cols) * (fw + pad)
+        oy = legend_h + (i // cols) * (fh + cap + pad)
+        out.append(f'<g class="frame" id="frame-{i}">')
+        out.append(
+            f'<rect x="{ox:.2f}" y="{oy:.2f}" width="{fw:.2f}" height="{fh:.2f}" '
+            'fill="#fafafa" stroke="#000" stroke-width="2"/>'
+        )
+        for o in scene["objects"]:
+            w = o["weight"] if o.get("movable", True) else math.inf
+            for part in o["parts"]:
+                if f.before is not None and f.before.get(o["id"]) != f.offsets.get(o["id"]):
+                    bx, by = f.before[o["id"]]
+                    pts = " ".join(xy((p[0] + bx, p[1] + by), ox, oy) for p in part)
+                    out.append(
+                        f'<polygon points="{pts}" fill="none" stroke="#444" '
+                        'stroke-dasharray="4 3" stroke-width="1"/>'
+                    )
+                dx, dy = f.offsets.get(o["id"], (0.0, 0.0))
+                pts = " ".join(xy((p[0] + dx, p[1] + dy), ox, oy) for p in part)
+                out.append(
+                    f'<polygon points="{pts}" fill="{_shade(w, w_min, w_max)}" '
+                    'stroke="#000" stroke-width="0.8"/>'
+                )
+        if f.w:
+            pts = " ".join(xy(p, ox, oy) for p in f.w)
+            out.append(f'<polygon points="{pts}" fill="none" stroke="#ff7f0e" stroke-width="1.5"/>')
+        if f.sequence:
+            pts = " ".join(xy(p, ox, oy) for p in f.sequence)
+            out.append(
+                f'<polyline points="{pts}" fill="none" stroke="#d62728" '
+                'stroke-width="1" stroke-dasharray="3 2"/>'
+            )
+            for p in f.sequence:
+                cx, cy = xy(p, ox, oy).split(",")
+                out.append(f'<circle cx="{cx}" cy="{cy}" r="2.5" fill="#d62728"/>')
+        if f.path:
+            pts = " ".join(xy(p, ox, oy) for p in f.path)
+            out.append(
+                f'<polyline points="{pts}" fill="none" stroke="#1f5fd6" stroke-width="1.6"/>'
+            )
+        for p, dash in ((scene["robot"]["start"], ""), (scene["robot"]["goal"], "3 2")):
+            cx, cy = xy(p, ox, oy).split(",")
+            out.append(
+                f'<circle cx="{cx}" cy="{cy}" r="{r * scale:.2f}" fill="none" '
+                f'stroke="#1f5fd6" stroke-width="1" stroke-dasharray="{dash}"/>'
+            )
+        if f.robot is not None:
+            cx, cy = xy(f.robot, ox, oy).split(",")
+            out.append(
+                f'<circle cx="{cx}" cy="{cy}" r="{r * scale:.2f}" fill="#1f5fd6" '
+                'fill-opacity="0.55" stroke="#1f5fd6" stroke-width="1.2"/>'
+            )
+        out.append(
+            f'<text x="{ox:.2f}" y="{oy + fh + 15:.2f}" font-size="11">'
+            f"({i + 1}) {escape(f.caption)}</text>"
+        )
+        out.append("</g>")
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+def rasterise(svg_path: str, png_path: str) -> str:
+    """SVG to PNG with whichever rasteriser this machine has; returns the tool's name."""
+    import shutil
+    import subprocess
+    import tempfile
+
+    rsvg = shutil.which("rsvg-convert")
+    if rsvg:
+        subprocess.run([rsvg, "-o", png_path, svg_path], check=True, capture_output=True)
+        return "rsvg-convert"
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser:
+        import re
+        from pathlib import Path
+
+        head = Path(svg_path).read_text()[:400]
+        m = re.search(r'width="(\d+)" height="(\d+)"', head)
+        size = f"{m.group(1)},{m.group(2)}" if m else "1200,900"
+        with tempfile.TemporaryDirectory() as profile:
+            subprocess.run(
+                [
+                    browser,
+                    "--headless",
+                    "--no-sandbox",
+                    "--disable-gpu",
+                    "--disable-quic",
+                    "--no-first-run",
+                    "--disable-background-networking",
+                    "--disable-sync",
+                    "--disable-component-update",
+                    f"--user-data-dir={profile}",
+                    "--hide-scrollbars",
+                    f"--window-size={size}",
+                    f"--screenshot={Path(png_path).resolve()}",
+                    Path(svg_path).resolve().as_uri(),
+                ],
+                check=True,
+                capture_output=True,
+                timeout=120,
+            )
+        return "chromium"
+    raise ReplayError("no rasteriser found for --png (install librsvg2-bin or chromium)")

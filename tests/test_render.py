@@ -1,0 +1,65 @@
+"""The filmstrip: well-formed SVG, one frame per shove_aside along the plan plus the first
+and the last, built from the log alone."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from movplan.events import RunResult
+from replay.reader import read_log
+from replay.render import frames_of, render_svg
+
+from .logtools import good_log
+
+SVG = "{http://www.w3.org/2000/svg}"
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4", "fig5"])
+def test_one_frame_per_shove_plus_first_and_last(name: str, tmp_path: Path) -> None:
+    log = read_log(good_log(tmp_path, name))
+    root = ET.fromstring(render_svg(log))
+    assert root.tag == f"{SVG}svg"
+    frames = [g for g in root.iter(f"{SVG}g") if g.get("class") == "frame"]
+    result = log.events[-1]
+    assert isinstance(result, RunResult)
+    # every shove of these runs lies on the executed plan, except where no plan was found
+    shoves = result.counters["shove_aside_calls"] if result.status == "success" else 0
+    assert len(frames) == shoves + 2
+    captions = ["".join(t.itertext()) for g in frames for t in g.iter(f"{SVG}text")]
+    assert "s, t and the chosen subgoals" in captions[0]
+    assert result.status in captions[-1]
+    assert all("shove_aside" in c for c in captions[1:-1])
+
+
+def test_frames_show_objects_before_and_after(tmp_path: Path) -> None:
+    scene, frames = frames_of(read_log(good_log(tmp_path, "fig2")))
+    shove = frames[1]
+    assert shove.before is not None and shove.w is not None
+    assert shove.before["triangle"] != shove.offsets["triangle"]
+    assert frames[-1].path and frames[-1].path[-1] == tuple(scene["robot"]["goal"])
+
+
+def test_cli_render(tmp_path: Path) -> None:
+    log = good_log(tmp_path, "fig4")
+    out = tmp_path / "fig4.svg"
+    r = subprocess.run(
+        [sys.executable, "-m", "movplan", "render", str(log), "-o", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stderr
+    assert "(4 frames)" in r.stdout
+    ET.parse(out)
+    r = subprocess.run(
+        [sys.executable, "-m", "movplan", "render", str(log), "-o", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 2 and "exists" in r.stderr
