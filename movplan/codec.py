@@ -97,6 +97,8 @@ def _build(hint: Any) -> Converter:
         return many
     if origin is tuple and args == (int, int):
         return _int_pair
+    if origin is tuple and args == (float, float):
+        return _point
     if origin is tuple:
         items = [_converter(a) for a in args]
 
@@ -155,6 +157,19 @@ def _number(v: Any, where: str, name: str) -> float:
     if t is int:
         return float(v)
     raise CodecError(name, where, f"expected a number, got {t.__name__}")
+
+
+def _point(v: Any, where: str, name: str) -> tuple[float, float]:
+    if type(v) is not list:
+        raise CodecError(name, where, f"expected an array, got {type(v).__name__}")
+    if len(v) != 2:
+        raise CodecError(name, where, f"expected 2 items, got {len(v)}")
+    x, y = v
+    tx, ty = type(x), type(y)
+    if (tx is not float and tx is not int) or (ty is not float and ty is not int):
+        bad = 0 if tx is not float and tx is not int else 1
+        raise CodecError(name, f"{where}[{bad}]", "expected a number")
+    return (float(x), float(y))
 
 
 def _int_pair(v: Any, where: str, name: str) -> tuple[int, int]:

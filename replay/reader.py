@@ -17,7 +17,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
 
-from mcap.records import Channel, DataEnd, Footer, Header, Message, Schema
+import zstandard
+from mcap.data_stream import ReadDataStream
+from mcap.records import Channel, Chunk, DataEnd, Footer, Header, Message, Schema
 from mcap.stream_reader import StreamReader
 
 from movplan.codec import CodecError, decode
@@ -122,7 +124,11 @@ def parse_log(data: bytes, source: str = "<bytes>", *, recover: bool = False) ->
 
 def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
     stream = io.BytesIO(data)
-    reader = StreamReader(stream, validate_crcs=True, record_size_limit=RECORD_SIZE_LIMIT)
+    # chunks come to us whole: their records are parsed here with struct, several times
+    # faster than record objects, after the chunk's CRC is checked
+    reader = StreamReader(
+        stream, validate_crcs=True, record_size_limit=RECORD_SIZE_LIMIT, emit_chunks=True
+    )
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     seen_header = False
@@ -155,8 +161,19 @@ def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
             log.schemas[record.name] = record.data
         elif isinstance(record, Channel):
             channels[record.id] = record
+        elif isinstance(record, Chunk):
+            yield from _chunk(record, schemas, channels, source, at, log)
         elif isinstance(record, Message):
-            yield _message(record, schemas, channels, source, at)
+            yield _message(
+                record.channel_id,
+                record.sequence,
+                record.log_time,
+                record.data,
+                schemas,
+                channels,
+                source,
+                at,
+            )
         elif isinstance(record, DataEnd):
             seen_end = True
         elif isinstance(record, Footer):
@@ -179,16 +196,71 @@ def _reason(exc: Exception) -> str:
     return f"{name}: {text}" if text else name
 
 
+_MESSAGE = struct.Struct("<HIQQ")
+_RECORD = struct.Struct("<BQ")
+
+
+def _chunk(
+    chunk: Chunk,
+    schemas: dict[int, Schema],
+    channels: dict[int, Channel],
+    source: str,
+    at: int,
+    log: Log,
+) -> Iterator[LogMessage]:
+    try:
+        if chunk.compression == "zstd":
+            data = zstandard.decompress(chunk.data, chunk.uncompressed_size)
+        elif chunk.compression == "":
+            data = chunk.data
+        else:
+            raise ReaderError(source, f"chunk compression {chunk.compression!r} unsupported", at)
+    except zstandard.ZstdError as exc:
+        raise ReaderError(source, f"damaged MCAP: chunk does not decompress ({exc})", at) from None
+    if chunk.uncompressed_crc != 0 and zlib.crc32(data) != chunk.uncompressed_crc:
+        raise ReaderError(source, "damaged MCAP: CRC mismatch (the bytes were altered)", at)
+    off, end_all = 0, len(data)
+    while off < end_all:
+        if off + 9 > end_all:
+            raise ReaderError(source, "damaged MCAP: truncated record inside a chunk", at)
+        opcode, length = _RECORD.unpack_from(data, off)
+        off += 9
+        end = off + length
+        if end > end_all:
+            raise ReaderError(source, "damaged MCAP: record overruns its chunk", at)
+        if opcode == 0x05:
+            if length < _MESSAGE.size:
+                raise ReaderError(source, "damaged MCAP: short message record", at)
+            channel_id, sequence, log_time, _publish = _MESSAGE.unpack_from(data, off)
+            payload = data[off + _MESSAGE.size : end]
+            yield _message(channel_id, sequence, log_time, payload, schemas, channels, source, at)
+        elif opcode in (0x03, 0x04):
+            try:
+                rs = ReadDataStream(io.BytesIO(data[off:end]))
+                rec: Schema | Channel = Schema.read(rs) if opcode == 0x03 else Channel.read(rs)
+            except Exception as exc:
+                raise ReaderError(source, f"damaged MCAP: {_reason(exc)}", at) from None
+            if isinstance(rec, Schema):
+                schemas[rec.id] = rec
+                log.schemas[rec.name] = rec.data
+            else:
+                channels[rec.id] = rec
+        off = end
+
+
 def _message(
-    record: Message,
+    channel_id: int,
+    sequence: int,
+    log_time: int,
+    payload: bytes,
     schemas: dict[int, Schema],
     channels: dict[int, Channel],
     source: str,
     at: int,
 ) -> LogMessage:
-    channel = channels.get(record.channel_id)
+    channel = channels.get(channel_id)
     if channel is None:
-        raise ReaderError(source, f"message on unknown channel {record.channel_id}", at)
+        raise ReaderError(source, f"message on unknown channel {channel_id}", at)
     schema = schemas.get(channel.schema_id)
     if schema is None or not schema.name.startswith("movplan."):
         raise ReaderError(
@@ -201,9 +273,9 @@ def _message(
     if channel.topic != cls.topic or channel.message_encoding != "json":
         raise ReaderError(source, f"{schema.name} on topic {channel.topic!r}", at)
     try:
-        event = decode(name, record.data)
+        event = decode(name, payload)
     except CodecError as exc:
-        raise ReaderError(source, f"message {record.sequence}: {exc}", at) from None
+        raise ReaderError(source, f"message {sequence}: {exc}", at) from None
     if isinstance(event, RunManifest) and event.log_format not in KNOWN_FORMATS:
         raise ReaderError(
             source,
@@ -212,6 +284,4 @@ def _message(
             at,
             foreign=True,
         )
-    return LogMessage(
-        record.sequence, record.log_time, channel.topic, schema.name, record.data, event, at
-    )
+    return LogMessage(sequence, log_time, channel.topic, schema.name, payload, event, at)
