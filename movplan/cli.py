@@ -282,6 +282,10 @@ def suite_cmd(
     out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the logs and summary.")],
     seeds: Annotated[str, typer.Option(help="Seeds: N, N..M (inclusive) or N,M,...")] = "0",
     workers: Annotated[int, typer.Option(help="Worker processes on this machine.")] = 1,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(help="Run on a Dask cluster at this address (tcp://HOST:PORT) instead."),
+    ] = None,
     force: Annotated[bool, typer.Option(help="Overwrite existing logs.")] = False,
     json_out: Annotated[bool, typer.Option("--json", help="Print the rows as JSON.")] = False,
 ) -> None:
@@ -303,6 +307,7 @@ def suite_cmd(
             workers=workers,
             force=force,
             progress=progress_bar if sys.stderr.isatty() else None,
+            scheduler=scheduler,
         )
     except SceneError as exc:
         _fail(f"{exc.source}: {exc.problems[0]}")
@@ -428,7 +433,7 @@ def bench_cmd(
     quick: Annotated[bool, typer.Option(help="Smaller inputs, for a smoke run.")] = False,
 ) -> None:
     """Benchmarks: generalized distance throughput, planning times, Dijkstra repair."""
-    from recorder.bench import bench_sinks
+    from recorder.bench import bench_sinks, bench_suite
     from replay.bench import bench_replay
 
     from .bench import run_all
@@ -436,6 +441,7 @@ def bench_cmd(
     run_all(repeats=repeats, quick=quick)
     bench_sinks(repeats, quick)
     bench_replay(repeats, quick)
+    bench_suite(quick)
 
 
 def _is_click_error(exc: BaseException) -> bool:

@@ -46,3 +46,43 @@ def bench_sinks(repeats: int, quick: bool) -> None:
                 f"  {sc.name:<24} none {base * 1000:7.1f} ms   mcap {mc_t * 1000:7.1f} ms "
                 f"({mc_t / base:4.2f}x)   rerun {rr_t * 1000:7.1f} ms ({rr_t / base:4.2f}x)"
             )
+
+
+def bench_suite(quick: bool) -> None:
+    """Throughput of the suite runners on the benchmark warehouses, side by side."""
+    import tempfile
+
+    from .suite import run_suite
+
+    root = paper_scenes()[0].parent.parent / "bench"
+    scenes = sorted(root.glob("*.json"))[: 2 if quick else None]
+    seeds = [0, 1] if quick else [0, 1, 2, 3]
+    n = len(scenes) * len(seeds)
+    print(f"\nsuite throughput: {len(scenes)} benchmark warehouses x {len(seeds)} seeds = {n} runs")
+    results = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, kwargs in (
+            ("local, 1 process", {"workers": 1}),
+            ("local, 2 processes", {"workers": 2}),
+        ):
+            t0 = time.perf_counter()
+            run_suite(scenes, seeds, Path(tmp) / label.replace(" ", "").replace(",", ""), **kwargs)  # type: ignore[arg-type]
+            results[label] = time.perf_counter() - t0
+        try:
+            from distributed import LocalCluster
+        except ImportError:
+            print("  (Dask not installed: pip install 'movplan[cluster]' for the cluster figure)")
+        else:
+            with LocalCluster(
+                n_workers=2,
+                threads_per_worker=1,
+                host="127.0.0.1",
+                dashboard_address=None,
+                silence_logs=50,
+            ) as cluster:
+                t0 = time.perf_counter()
+                run_suite(scenes, seeds, Path(tmp) / "cluster", scheduler=cluster.scheduler_address)
+                results["LocalCluster, 2 workers"] = time.perf_counter() - t0
+    base = results["local, 1 process"]
+    for label, t in results.items():
+        print(f"  {label:<26} {n / t:6.2f} runs/s   {t:6.2f} s   ({base / t:4.2f}x one process)")

@@ -43,6 +43,35 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
+def run_remote(document: dict[str, Any], seed: int) -> tuple[dict[str, Any], bytes]:
+    """One run for a cluster worker: no shared disk, so the scene comes as its document and
+    the finished log goes back as bytes with the row; the client writes both."""
+    import tempfile
+
+    from movplan.global_planner import plan
+    from movplan.scene import parse_scene
+
+    scene = parse_scene(document, "<suite>")
+    params = resolve_params(scene.planner, seed=seed)
+    with tempfile.TemporaryDirectory() as tmp:
+        log = Path(tmp) / "run.mcap"
+        with McapSink(log) as sink:
+            result = plan(scene, params, sink)
+        data = log.read_bytes()
+    row = {
+        "scene": scene.name,
+        "seed": seed,
+        "status": result.status,
+        "cost_total": result.cost.total,
+        "cost_robot_length": result.cost.robot_length,
+        "cost_work": result.cost.work,
+        "time_s": result.planning_time_s,
+        "counters": result.counters,
+        "log": f"{scene.name}-s{seed}.mcap",
+    }
+    return row, data
+
+
 def run_one(scene_path: str, seed: int, out_dir: str, force: bool) -> dict[str, Any]:
     """One run, in whichever process: plan with the seed, record the log, return the row."""
     scene = load_scene(scene_path)
@@ -73,6 +102,8 @@ def run_suite(
     workers: int = 1,
     force: bool = False,
     progress: Callable[[int, int], None] | None = None,
+    scheduler: str | None = None,
+    retries: int = 2,
 ) -> tuple[list[dict[str, Any]], bool]:
     """Run the suite; return its rows and whether it completed."""
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -95,7 +126,9 @@ def run_suite(
             progress(len(rows), len(tasks))
 
     try:
-        if workers <= 1:
+        if scheduler is not None:
+            _run_on_cluster(scheduler, loaded, tasks, out_dir, force, retries, finish)
+        elif workers <= 1:
             for path, seed in tasks:
                 finish(path, run_one(path, seed, str(out_dir), force))
         else:
@@ -108,8 +141,9 @@ def run_suite(
                         path, seed = futures[fut]
                         try:
                             finish(path, fut.result())
-                        except MovplanError as exc:
-                            finish(path, _failed(loaded[path].name, seed, str(exc)))
+                        except Exception as exc:  # a run that failed, or a worker that died
+                            reason = str(exc) if isinstance(exc, MovplanError) else repr(exc)
+                            finish(path, _failed(loaded[path].name, seed, reason))
                 except KeyboardInterrupt:
                     for f in futures:
                         f.cancel()
@@ -119,6 +153,60 @@ def run_suite(
     rows.sort(key=lambda r: (r["scene"], r["seed"]))
     write_summary(out_dir, rows, complete)
     return rows, complete
+
+
+def _run_on_cluster(
+    scheduler: str,
+    loaded: dict[str, Any],
+    tasks: list[tuple[str, int]],
+    out_dir: Path,
+    force: bool,
+    retries: int,
+    finish: Callable[[str, dict[str, Any]], None],
+) -> None:
+    """Submit every run to a Dask cluster; write each finished log here, as it arrives."""
+    try:
+        from distributed import Client, as_completed
+    except ImportError:
+        raise RecorderError("--scheduler needs Dask: pip install 'movplan[cluster]'") from None
+    for path, seed in tasks:
+        log = out_dir / f"{loaded[path].name}-s{seed}.mcap"
+        if log.exists() and not force:
+            raise RecorderError(f"{log}: exists; pass --force to overwrite it")
+    try:
+        client = Client(scheduler, timeout="20s")
+    except (OSError, TimeoutError) as exc:
+        raise RecorderError(f"cannot reach the Dask scheduler {scheduler}: {exc}") from None
+    try:
+        futures = {}
+        for path, seed in tasks:
+            fut = client.submit(
+                run_remote,
+                loaded[path].document,
+                seed,
+                retries=retries,
+                pure=False,
+                key=f"movplan-{loaded[path].name}-s{seed}",
+            )
+            futures[fut.key] = (path, seed, fut)
+        try:
+            for fut in as_completed([f for _, _, f in futures.values()]):
+                path, seed, _ = futures[fut.key]
+                try:
+                    row, data = fut.result()
+                except Exception as exc:  # a task that failed after its retries, or lost
+                    finish(path, _failed(loaded[path].name, seed, f"{type(exc).__name__}: {exc}"))
+                    continue
+                target = out_dir / row["log"]
+                tmp = out_dir / f".{row['log']}.partial"
+                tmp.write_bytes(data)
+                tmp.replace(target)
+                finish(path, row)
+        except KeyboardInterrupt:
+            client.cancel([f for _, _, f in futures.values()])
+            raise
+    finally:
+        client.close()
 
 
 def _failed(scene: str, seed: int, reason: str) -> dict[str, Any]:
