@@ -63,3 +63,46 @@ def test_a_failing_task_is_reported_not_dropped(cluster: object, tmp_path: Path)
     assert by_seed[0]["status"] == "success"
     assert by_seed[-1]["status"] == "failed"
     assert "error" in by_seed[-1]
+
+
+def test_ctrl_c_cancels_and_leaves_an_incomplete_summary(cluster: object, tmp_path: Path) -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "runs"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "movplan",
+            "suite",
+            str(SCENES / "bench"),
+            "--seeds",
+            "0..7",
+            "--out",
+            str(out),
+            "--scheduler",
+            cluster.scheduler_address,
+        ],  # type: ignore[attr-defined]
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 120
+    while not (out.exists() and any(p.suffix == ".mcap" for p in out.iterdir())):
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["complete"] is False
+    logs = {p.name for p in out.glob("*.mcap")}
+    assert 0 < len(summary["runs"]) < 40
+    assert {r["log"] for r in summary["runs"] if r["status"] != "failed"} <= logs
+    for name in logs:
+        read_log(out / name)  # every log left behind is finished and readable
