@@ -18,6 +18,7 @@ import uuid
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
@@ -43,6 +44,9 @@ from movplan.events import (
 from .errors import WriterError
 
 Point = tuple[float, float]
+#: text-log lines and stats rows buffered before they go out as columns; small enough that
+#: a live viewer still follows the run
+SERIES_BATCH = 32
 
 
 def _v(p: Point | list[float]) -> list[float]:
@@ -101,15 +105,48 @@ class RerunDrawer:
         self.radius = 0.0
         self._named = False
         self._w_shown = False
+        self._step = 0
+        self._time_set = -1
+        self._texts: list[tuple[int, str, str]] = []
+        self._rows: list[tuple[int, list[float]]] = []
 
     def log(self, path: str, *args: Any, static: bool = False) -> None:
+        # most events draw nothing: move the timeline only for those that do
+        if not static and self._time_set != self._step:
+            self.rec.set_time("step", sequence=self._step)
+            self._time_set = self._step
         self.rec.log(path, args[0], *args[1:], static=static)
 
     def text(self, msg: str, level: str = "INFO") -> None:
-        self.log("/log", rr.TextLog(msg, level=level))
+        self._texts.append((self._step, msg, level))
+        if len(self._texts) >= SERIES_BATCH:
+            self.flush_series()
+
+    def flush_series(self) -> None:
+        """Send the buffered text log and time series as columns: one call for many rows
+        where one ``log`` a row would cost a call each."""
+        if self._texts:
+            steps, texts, levels = zip(*self._texts, strict=True)
+            self.rec.send_columns(
+                "/log",
+                indexes=[rr.TimeColumn("step", sequence=list(steps))],
+                columns=rr.TextLog.columns(text=list(texts), level=list(levels)),
+            )
+            self._texts = []
+        if self._rows:
+            steps, values = zip(*self._rows, strict=True)
+            self.rec.send_columns(
+                "/stats",
+                indexes=[rr.TimeColumn("step", sequence=list(steps))],
+                # each row holds one value per series
+                columns=rr.Scalars.columns(scalars=np.array(values).ravel()).partition(
+                    [len(values[0])] * len(values)
+                ),
+            )
+            self._rows = []
 
     def draw(self, ev: Event) -> None:
-        self.rec.set_time("step", sequence=ev.step)
+        self._step = ev.step
         handler = getattr(self, f"on_{type(ev).__name__}", None)
         if handler is not None:
             handler(ev)
@@ -294,7 +331,9 @@ class RerunDrawer:
             self.log("/stats", rr.SeriesLines(names=names), static=True)
             self._named = True
         values = [self.robot_length, self.work, *(float(v) for v in self.counts.values())]
-        self.log("/stats", rr.Scalars(values))
+        self._rows.append((self._step, values))
+        if len(self._rows) >= SERIES_BATCH:
+            self.flush_series()
 
     def on_RunResult(self, ev: RunResult) -> None:
         paths = [[_v(p) for p in m["path"]] for m in ev.plan if m["kind"] == "robot"]
@@ -310,6 +349,7 @@ class RerunDrawer:
             f" + work {ev.cost['work']:.3f})",
             "INFO" if ev.status == "success" else "WARN",
         )
+        self.flush_series()
 
 
 def recording_id(digest: str, seed: int) -> str:
@@ -364,6 +404,8 @@ class RerunSink:
     def close(self) -> None:
         if self.rec is None:
             return
+        if self.drawer is not None:
+            self.drawer.flush_series()
         self.rec.flush()
         self.rec.disconnect()
         if self.kind == "file" and self.tmp is not None:

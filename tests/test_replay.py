@@ -256,6 +256,9 @@ def test_replay_draws_the_same_as_the_live_sink(logs: dict[str, Path], tmp_path:
         def set_time(self, *a: object, **k: object) -> None:
             pass
 
+        def send_columns(self, path: str, *a: object, **k: object) -> None:
+            self.out.append(f"{path} (columns)")
+
     from movplan import MemorySink
 
     sink = MemorySink()
