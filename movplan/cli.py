@@ -24,6 +24,18 @@ scene_app = typer.Typer(help="Work with scene files.", no_args_is_help=True)
 app.add_typer(scene_app, name="scene")
 
 
+def _rerun_targets(
+    rrd: Path | None, spawn: bool, connect: str | None
+) -> list[tuple[str, str | None]]:
+    """The rerun targets asked for, in the form the rerun sink takes."""
+    asked: list[tuple[str, str | None] | None] = [
+        ("file", str(rrd)) if rrd else None,
+        ("spawn", None) if spawn else None,
+        ("connect", connect) if connect else None,
+    ]
+    return [t for t in asked if t is not None]
+
+
 def _fail(message: str, code: int = 2) -> None:
     typer.echo(f"movplan: {message}", err=True)
     raise typer.Exit(code)
@@ -129,15 +141,7 @@ def plan_cmd(
     except ParamsError as exc:
         _fail(f"bad parameter {exc}")
         return
-    targets = [
-        t
-        for t in (
-            ("file", str(rrd)) if rrd else None,
-            ("spawn", None) if spawn else None,
-            ("connect", connect) if connect else None,
-        )
-        if t
-    ]
+    targets = _rerun_targets(rrd, spawn, connect)
     if len(targets) > 1:
         _fail("choose one rerun target: --rrd, --spawn or --connect")
     if out is None and not targets:
@@ -256,15 +260,7 @@ def replay_cmd(
     from recorder.errors import WriterError
     from replay.view import replay_to_rerun
 
-    targets = [
-        t
-        for t in (
-            ("file", str(rrd)) if rrd else None,
-            ("spawn", None) if spawn else None,
-            ("connect", connect) if connect else None,
-        )
-        if t
-    ]
+    targets = _rerun_targets(rrd, spawn, connect)
     if len(targets) != 1:
         _fail("choose one target: --rrd FILE, --spawn or --connect URL")
     data = _read(log)

@@ -18,6 +18,7 @@ from typing import Any
 
 from movplan.bounds import lower_bound_length
 from movplan.errors import MovplanError
+from movplan.global_planner import PlanResult
 from movplan.params import resolve_params
 from movplan.scene import load_scene
 from replay.diff import write_summary
@@ -58,18 +59,7 @@ def run_remote(document: dict[str, Any], seed: int) -> tuple[dict[str, Any], byt
         with McapSink(log) as sink:
             result = plan(scene, params, sink)
         data = log.read_bytes()
-    row = {
-        "scene": scene.name,
-        "seed": seed,
-        "status": result.status,
-        "cost_total": result.cost.total,
-        "cost_robot_length": result.cost.robot_length,
-        "cost_work": result.cost.work,
-        "time_s": result.planning_time_s,
-        "counters": result.counters,
-        "log": f"{scene.name}-s{seed}.mcap",
-    }
-    return row, data
+    return _row(scene.name, seed, result, f"{scene.name}-s{seed}.mcap"), data
 
 
 def run_one(scene_path: str, seed: int, out_dir: str, force: bool) -> dict[str, Any]:
@@ -81,8 +71,13 @@ def run_one(scene_path: str, seed: int, out_dir: str, force: bool) -> dict[str, 
 
     with McapSink(log, force=force) as sink:
         result = plan(scene, params, sink)
+    return _row(scene.name, seed, result, log.name)
+
+
+def _row(scene: str, seed: int, result: PlanResult, log: str) -> dict[str, Any]:
+    """A run's line of the suite summary."""
     return {
-        "scene": scene.name,
+        "scene": scene,
         "seed": seed,
         "status": result.status,
         "cost_total": result.cost.total,
@@ -90,7 +85,7 @@ def run_one(scene_path: str, seed: int, out_dir: str, force: bool) -> dict[str, 
         "cost_work": result.cost.work,
         "time_s": result.planning_time_s,
         "counters": result.counters,
-        "log": log.name,
+        "log": log,
     }
 
 
