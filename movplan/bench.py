@@ -193,8 +193,26 @@ def bench_scale(repeats: int, quick: bool) -> None:
     print(f"  fitted growth: time ~ subgoals^{slope:.2f}")
 
 
+def bench_paper_mode(repeats: int, quick: bool) -> None:
+    """The paper's pure-gradient shove (shove_headings=1) against the default heading
+    search, on the paper scenes and the benchmark warehouses: outcome, cost and time."""
+    print("\npaper mode (shove_headings=1) vs default (7 headings)")
+    root = paper_scenes()[0].parent.parent
+    paths = paper_scenes() + sorted((root / "bench").glob("*.json"))[: 2 if quick else None]
+    for path in paths:
+        sc = load_scene(path)
+        cells = []
+        for headings in (1, 7):
+            prm = resolve_params(sc.planner, shove_headings=headings)
+            res = plan(sc, prm)
+            t = _median_time(lambda s=sc, p=prm: plan(s, p), max(1, repeats // 2))  # type: ignore[misc]
+            cells.append(f"{res.status:<9} cost {res.cost.total:7.2f} {t * 1000:7.1f} ms")
+        print(f"  {sc.name:<20} paper: {cells[0]}   default: {cells[1]}")
+
+
 def run_all(repeats: int = 5, quick: bool = False) -> None:
     bench_distance(repeats, quick)
     bench_planning(repeats, quick)
     bench_repair(repeats, quick)
     bench_scale(repeats, quick)
+    bench_paper_mode(repeats, quick)
