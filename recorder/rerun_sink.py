@@ -374,7 +374,15 @@ class RerunSink:
                 raise WriterError(f"{path}: exists; pass --force to overwrite it")
 
     def _open(self, rid: str) -> None:
-        rec = rr.RecordingStream("movplan", recording_id=rid, send_properties=False)
+        # a file has no one watching live: let the batcher gather more before it wakes
+        batcher = (
+            rr.ChunkBatcherConfig(flush_tick=10.0, flush_num_bytes=64 * 2**20)
+            if self.kind == "file"
+            else None
+        )
+        rec = rr.RecordingStream(
+            "movplan", recording_id=rid, send_properties=False, batcher_config=batcher
+        )
         rr.set_log_time_enabled(False, recording=rec)
         bp = blueprint()
         if self.kind == "file":
