@@ -257,6 +257,15 @@ def _schema_of(hint: Any) -> dict[str, Any]:
     if origin is tuple:
         if len(args) == 2 and args[1] is Ellipsis:
             return {"type": "array", "items": _schema_of(args[0])}
+        if len(set(args)) == 1:
+            # a homogeneous tuple: "items" says the same as prefixItems, and validators
+            # check it several times faster
+            return {
+                "type": "array",
+                "items": _schema_of(args[0]),
+                "minItems": len(args),
+                "maxItems": len(args),
+            }
         return {
             "type": "array",
             "prefixItems": [_schema_of(a) for a in args],
@@ -269,7 +278,9 @@ def _schema_of(hint: Any) -> dict[str, Any]:
     return {"type": simple[hint]}
 
 
-_PATH = {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/point"}}
+# the point is spelt out rather than referenced: a $ref per point costs a lookup each
+_POINT = {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
+_PATH = {"type": "array", "minItems": 1, "items": _POINT}
 # if/then rather than oneOf: a validator then checks each motion against one branch only
 _MOTION = {
     "type": "object",
