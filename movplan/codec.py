@@ -224,6 +224,9 @@ def decode(name: str, data: bytes | str | dict[str, Any]) -> Event:
         obj = data
     if not isinstance(obj, dict):
         raise CodecError(name, "", "expected a JSON object")
+    fast = _fast_decoder(cls)(obj)
+    if fast is not None:
+        return fast
     fields = _decoders(cls)
     if len(obj) != len(fields) or any(k not in obj for k, _ in fields):
         hints = _hints(cls)
@@ -232,6 +235,51 @@ def decode(name: str, data: bytes | str | dict[str, Any]) -> Event:
             raise CodecError(name, missing[0], "missing")
         raise CodecError(name, next(k for k in obj if k not in hints), "unknown field")
     return cls(*[conv(obj[k], k, name) for k, conv in fields])
+
+
+_FAST: dict[str, typing.Callable[[dict[str, Any]], Event | None]] = {}
+
+_INLINE = {
+    int: "if type({v}) is not int: return None",
+    str: "if type({v}) is not str: return None",
+    bool: "if type({v}) is not bool: return None",
+    float: (
+        "if type({v}) is not float:\n"
+        "        if type({v}) is not int: return None\n"
+        "        {v} = float({v})"
+    ),
+}
+
+
+def _fast_decoder(cls: type[Event]) -> typing.Callable[[dict[str, Any]], Event | None]:
+    """A decoder written out for one event type: plain fields are checked inline, the
+    rest by their converters. It returns ``None`` on anything unexpected, and the general
+    path then names the problem. Reading a log spends most of its time here."""
+    found = _FAST.get(cls.__name__)
+    if found is not None:
+        return found
+    hints = _hints(cls)
+    lines = ["def fast(obj):", f"    if len(obj) != {len(hints)}: return None", "    try:"]
+    names = [f"f{i}" for i in range(len(hints))]
+    for var, key in zip(names, hints, strict=True):
+        lines.append(f"        {var} = obj[{key!r}]")
+    lines += ["    except KeyError:", "        return None", "    try:"]
+    env: dict[str, Any] = {"cls": cls, "CodecError": CodecError}
+    for var, (key, hint) in zip(names, hints.items(), strict=True):
+        if hint in _INLINE:
+            lines.append("        " + _INLINE[hint].format(v=var).replace("\n", "\n    "))
+        else:
+            env[f"c_{var}"] = _converter(hint)
+            lines.append(f"        {var} = c_{var}({var}, {key!r}, {cls.__name__!r})")
+    lines += [
+        "    except CodecError:",
+        "        return None",
+        f"    return cls({', '.join(names)})",
+    ]
+    exec("\n".join(lines), env)  # noqa: S102 -- source built above from the annotations
+    found = env["fast"]
+    _FAST[cls.__name__] = found
+    return found  # type: ignore[no-any-return]
 
 
 _DECODERS: dict[str, list[tuple[str, Converter]]] = {}
