@@ -276,7 +276,8 @@ def _fast_decoder(cls: type[Event]) -> typing.Callable[[dict[str, Any]], Event |
         "        return None",
         f"    return cls({', '.join(names)})",
     ]
-    exec("\n".join(lines), env)  # noqa: S102 -- source built above from the annotations
+    # the source is built above from the annotations alone, never from a log
+    exec("\n".join(lines), env)
     found = env["fast"]
     _FAST[cls.__name__] = found
     return found  # type: ignore[no-any-return]
