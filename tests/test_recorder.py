@@ -187,3 +187,51 @@ def test_rerun_file_refuses_to_overwrite(tmp_path: Path) -> None:
     with pytest.raises(WriterError):
         RerunSink(("file", str(rrd)))
     assert rrd.read_bytes() == b"keep"
+
+
+def test_plan_streams_to_a_running_viewer_server(tmp_path: Path) -> None:
+    import socket
+
+    import rerun_cli
+
+    # the viewer binary itself: the ``rerun`` script is a wrapper that would outlive a kill
+    rerun = Path(rerun_cli.__file__).parent / "rerun"
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = {**os.environ, "RERUN_ANALYTICS": "0"}
+    server = subprocess.Popen(
+        [str(rerun), "--serve-grpc", "--port", str(port)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        env=env,
+    )
+    try:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            with socket.socket() as s:
+                if s.connect_ex(("127.0.0.1", port)) == 0:
+                    break
+            time.sleep(0.1)
+        r = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "movplan",
+                "plan",
+                str(FIG4),
+                "--connect",
+                f"rerun+http://127.0.0.1:{port}/proxy",
+            ],
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+        assert r.returncode == 0, r.stderr
+        assert "status     success" in r.stdout
+    finally:
+        server.terminate()
+        try:
+            server.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            server.kill()
