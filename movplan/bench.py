@@ -210,6 +210,42 @@ def bench_paper_mode(repeats: int, quick: bool) -> None:
         print(f"  {sc.name:<20} paper: {cells[0]}   default: {cells[1]}")
 
 
+def compare_global_planners(paths: list[Path], seeds: list[int], repeats: int) -> str:
+    """A markdown table: the grid and Voronoi global planners on each scene and seed."""
+    rows = [
+        "| scene | seed | grid: status | cost | ms | L calls | voronoi: status | cost | ms "
+        "| L calls |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    agg: dict[str, list[tuple[str, float, float, int]]] = {"grid": [], "voronoi": []}
+    for path in paths:
+        sc = load_scene(path)
+        for seed in seeds:
+            cells = []
+            for which in ("grid", "voronoi"):
+                prm = resolve_params(sc.planner, seed=seed, global_planner=which)
+                res = plan(sc, prm)
+                t = _median_time(lambda s=sc, p=prm: plan(s, p), repeats)  # type: ignore[misc]
+                calls = res.counters["local_calls"]
+                agg[which].append((res.status, res.cost.total, t, calls))
+                cost = f"{res.cost.total:.2f}" if res.status == "success" else "-"
+                cells.append(f"{res.status} | {cost} | {t * 1000:.0f} | {calls}")
+            rows.append(f"| {sc.name} | {seed} | {cells[0]} | {cells[1]} |")
+    rows += [
+        "",
+        "| planner | success rate | median cost (successes) | median time ms | L calls (total) |",
+        "|---|---|---|---|---|",
+    ]
+    for which, runs in agg.items():
+        ok = [r for r in runs if r[0] == "success"]
+        cost = f"{statistics.median(r[1] for r in ok):.2f}" if ok else "-"
+        rows.append(
+            f"| {which} | {len(ok)}/{len(runs)} | {cost} | "
+            f"{statistics.median(r[2] for r in runs) * 1000:.0f} | {sum(r[3] for r in runs)} |"
+        )
+    return "\n".join(rows)
+
+
 def run_all(repeats: int = 5, quick: bool = False) -> None:
     bench_distance(repeats, quick)
     bench_planning(repeats, quick)

@@ -107,6 +107,10 @@ def plan_cmd(
     shove_headings: Annotated[
         int | None, typer.Option(help="shove_aside headings per step (1: the paper's gradient).")
     ] = None,
+    global_planner: Annotated[
+        str | None,
+        typer.Option("--global", help="Global planner: grid (Section 3.1) or voronoi (3.3)."),
+    ] = None,
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Record the run to this MCAP file.")
     ] = None,
@@ -132,6 +136,7 @@ def plan_cmd(
             contact_tolerance=contact_tolerance,
             shove_step=shove_step,
             shove_headings=shove_headings,
+            global_planner=global_planner,
         )
     except SceneError as exc:
         first = exc.problems[0] if exc.problems else ""
@@ -421,6 +426,29 @@ def render_cmd(
         _fail(f"{out}: cannot write: {exc.strerror}")
     frames = svg.count('class="frame"')
     typer.echo(f"wrote {out} ({frames} frames)")
+
+
+@app.command("compare")
+def compare_cmd(
+    scenes: Annotated[list[Path], typer.Argument(help="Scene files or folders of them.")],
+    seeds: Annotated[str, typer.Option(help="Seeds: N, N..M (inclusive) or N,M,...")] = "0",
+    repeats: Annotated[int, typer.Option(help="Timed runs per cell; medians are quoted.")] = 3,
+) -> None:
+    """The grid and Voronoi global planners side by side: a markdown table of status, cost,
+    time and calls of L per scene and seed, and their success rates."""
+    from recorder.errors import RecorderError
+    from recorder.suite import parse_seeds
+
+    from .bench import compare_global_planners
+
+    try:
+        seed_list = parse_seeds(seeds)
+        paths = list(iter_scene_files(scenes))
+        typer.echo(compare_global_planners(paths, seed_list, max(1, repeats)))
+    except SceneError as exc:
+        _fail(f"{exc.source}: {exc.problems[0]}")
+    except RecorderError as exc:
+        _fail(str(exc))
 
 
 @app.command("bench")

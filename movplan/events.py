@@ -178,6 +178,43 @@ class RunResult(Event):
     wall_clock_fields: ClassVar[tuple[str, ...]] = ("planning_time_s",)
 
 
+@dataclass(frozen=True, slots=True)
+class VoronoiBuilt(Event):
+    """A Voronoi diagram built around ``objects`` (the Voronoi global planner)."""
+
+    topic: ClassVar[str] = "/voronoi/diagram"
+    level: int
+    objects: tuple[str, ...]
+    #: the diagram's graph with s (node 0) and t (node 1) joined: node positions, and
+    #: (u, v, length) edges, each a chain of Voronoi edges between junctions
+    nodes: tuple[Point, ...]
+    edges: tuple[tuple[int, int, float], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class VoronoiPath(Event):
+    """A candidate path through the diagram, as the subgoals L is called on."""
+
+    topic: ClassVar[str] = "/voronoi/path"
+    level: int
+    rank: int
+    #: the path through the diagram's graph (its node ids, s = 0 to t = 1)
+    route: tuple[int, ...]
+    length: float
+    #: the subgoals L is called on along it (their ids, s = 0 ... t = 1, and positions)
+    nodes: tuple[int, ...]
+    points: tuple[Point, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class VoronoiObjectsDeleted(Event):
+    """The lightest objects left, deleted from the next diagram (they stay in the world)."""
+
+    topic: ClassVar[str] = "/voronoi/deleted"
+    objects: tuple[str, ...]
+    weight: float
+
+
 EVENT_TYPES: tuple[type[Event], ...] = (
     RunManifest,
     SceneLoaded,
@@ -193,6 +230,9 @@ EVENT_TYPES: tuple[type[Event], ...] = (
     ObjectMoved,
     EdgeDeleted,
     SubgoalPromoted,
+    VoronoiBuilt,
+    VoronoiPath,
+    VoronoiObjectsDeleted,
     RunResult,
 )
 BY_TOPIC: dict[str, type[Event]] = {t.topic: t for t in EVENT_TYPES}

@@ -172,8 +172,12 @@ def plan(
     to ``sink``. ``cancel``, if given, is polled (``cancel()``) between local moves: true ends
     the run with status ``interrupted``.
     """
-    t0 = time.perf_counter()
     prm = params if params is not None else resolve_params(scene.planner)
+    if prm.global_planner == "voronoi":
+        from .voronoi_planner import plan_voronoi
+
+        return plan_voronoi(scene, prm, sink, cancel=cancel if callable(cancel) else None)
+    t0 = time.perf_counter()
     out: Sink = sink if sink is not None else NullSink()
     rng = np.random.default_rng(prm.seed)
     world0 = World(scene)

@@ -13,7 +13,10 @@ from .errors import ParamsError
 class PlanParams:
     """Every knob of the planner. Budgets count iterations, never seconds."""
 
-    #: side of the square cells of the global planner's grid
+    #: the global planner: "grid" (Section 3.1) or "voronoi" (Section 3.3)
+    global_planner: str = "grid"
+    #: side of the square cells of the global planner's grid (and, for voronoi, the
+    #: largest gap between the subgoals a path is cut into)
     cell_size: float = 1.0
     #: random positions drawn per cell; the one with the lowest node cost f becomes the subgoal
     samples_per_cell: int = 8
@@ -36,6 +39,15 @@ class PlanParams:
     max_local_calls: int = 2000
     #: deepest shove_aside recursion
     max_shove_depth: int = 6
+    #: voronoi: spacing of the samples along object outlines the diagram is built from
+    voronoi_spacing: float = 0.15
+    #: voronoi: same-object edges are kept (pockets of concave objects) from this many
+    #: robot radii of clearance
+    voronoi_pocket: float = 1.0
+    #: voronoi: candidate paths (k shortest) tested per diagram
+    voronoi_paths: int = 6
+    #: voronoi: diagram nodes s and t are joined to
+    voronoi_links: int = 3
     #: slide/shove_aside rounds inside one local move
     max_shove_rounds: int = 12
     #: slide steps inside one slide call
@@ -44,13 +56,26 @@ class PlanParams:
     max_shove_steps: int = 2000
 
     def __post_init__(self) -> None:
-        for name in ("cell_size", "step", "shove_step", "contact_tolerance"):
+        if self.global_planner not in ("grid", "voronoi"):
+            raise ParamsError(
+                "global_planner", f"must be 'grid' or 'voronoi', got {self.global_planner!r}"
+            )
+        for name in (
+            "cell_size",
+            "step",
+            "shove_step",
+            "contact_tolerance",
+            "voronoi_spacing",
+            "voronoi_pocket",
+        ):
             v = getattr(self, name)
             if not isinstance(v, int | float) or isinstance(v, bool) or not v > 0:
                 raise ParamsError(name, f"must be a number > 0, got {v!r}")
         for name in (
             "samples_per_cell",
             "shove_headings",
+            "voronoi_paths",
+            "voronoi_links",
             "max_local_calls",
             "max_shove_depth",
             "max_shove_rounds",

@@ -25,6 +25,11 @@ FORMAT_PREFIX = "movplan.scene/"
 #: planner keys a scene may carry; their meaning and ranges live in :mod:`movplan.params`
 PLANNER_KEYS = frozenset(
     {
+        "global_planner",
+        "voronoi_spacing",
+        "voronoi_pocket",
+        "voronoi_paths",
+        "voronoi_links",
         "cell_size",
         "samples_per_cell",
         "seed",

@@ -50,6 +50,9 @@ from movplan.events import (
     ShoveAsideCall,
     SlideProgress,
     SubgoalPromoted,
+    VoronoiBuilt,
+    VoronoiObjectsDeleted,
+    VoronoiPath,
 )
 from movplan.geometry import (
     Padded,
@@ -66,7 +69,7 @@ from movplan.scene import Scene, parse_scene
 from movplan.world import World
 
 from .reader import Log
-from .state import GOAL, Reconstruction
+from .state import GOAL, Reconstruction, shortest_paths
 
 #: floating-point slack on top of the contact tolerance
 SLACK = 1e-7
@@ -330,12 +333,24 @@ def _replay_checks(log: Log, scene: Scene, params: PlanParams, ck: _Checker) -> 
     result: tuple[int, RunResult] | None = None
     robot = tuple(scene.robot.start)
     attempt_offsets: dict[str, Any] = {o.id: (0.0, 0.0) for o in scene.objects}
+    diagram: VoronoiBuilt | None = None
+    deleted_weights: list[float] = []
+    last_length: tuple[int, float] = (-1, 0.0)
     for m in log.messages:
         ev, seq = m.event, m.sequence
         ck.current = seq
         if isinstance(ev, CandidateSequence):
             counts["candidates"] += 1
             _check_candidate(rec, ev, seq, ck)
+            candidate, cursor = list(ev.nodes), 0
+        elif isinstance(ev, VoronoiBuilt):
+            diagram = _check_diagram(ev, seq, scene, deleted_weights, ck)
+        elif isinstance(ev, VoronoiObjectsDeleted):
+            _check_deleted(ev, seq, scene, deleted_weights, ck)
+        elif isinstance(ev, VoronoiPath):
+            counts["candidates"] += 1
+            _check_voronoi_path(ev, seq, diagram, rec, params, last_length, ck)
+            last_length = (ev.level, ev.length)
             candidate, cursor = list(ev.nodes), 0
         elif isinstance(ev, DijkstraRun) and ev.kind == "repair":
             counts["dijkstra_repairs"] += 1
@@ -435,6 +450,98 @@ def _check_candidate(rec: Reconstruction, ev: CandidateSequence, seq: int, ck: _
         if not math.isclose(dist[b], dist[a] + g + rec.node_cost[b], rel_tol=1e-9, abs_tol=1e-9):
             ck.add(seq, f"candidate step ({a}, {b}) is not on a shortest path")
             return
+
+
+def _check_diagram(
+    ev: VoronoiBuilt, seq: int, scene: Scene, deleted: list[float], ck: _Checker
+) -> VoronoiBuilt:
+    """The diagram is built around the immovable objects and the movable ones heavier than
+    every weight deleted so far; its edges' lengths are at least their ends' distance."""
+    lightest = max(deleted, default=-math.inf)
+    expect = {o.id for o in scene.objects if not o.movable or o.weight > lightest}
+    if set(ev.objects) != expect:
+        ck.add(
+            seq,
+            f"diagram {ev.level} is built around {sorted(ev.objects)}, expected {sorted(expect)}",
+        )
+    for u, v, g in ev.edges:
+        if not (0 <= u < len(ev.nodes) and 0 <= v < len(ev.nodes)):
+            ck.add(seq, f"diagram edge ({u}, {v}) names a node it does not have")
+            break
+        if g + 1e-9 < math.dist(ev.nodes[u], ev.nodes[v]):
+            ck.add(seq, f"diagram edge ({u}, {v}) is shorter than the distance of its ends")
+            break
+    return ev
+
+
+def _check_deleted(
+    ev: VoronoiObjectsDeleted, seq: int, scene: Scene, deleted: list[float], ck: _Checker
+) -> None:
+    left = sorted(
+        {
+            o.weight
+            for o in scene.objects
+            if o.movable and o.weight > max(deleted, default=-math.inf)
+        }
+    )
+    if not left or ev.weight != left[0]:
+        ck.add(seq, f"deleted weight {ev.weight} is not the lightest left {left[:1]}")
+    expect = {o.id for o in scene.objects if o.movable and o.weight == ev.weight}
+    if set(ev.objects) != expect:
+        ck.add(seq, f"deleted {sorted(ev.objects)}, the lightest set is {sorted(expect)}")
+    deleted.append(ev.weight)
+
+
+def _check_voronoi_path(
+    ev: VoronoiPath,
+    seq: int,
+    diagram: VoronoiBuilt | None,
+    rec: Reconstruction,
+    params: PlanParams,
+    last: tuple[int, float],
+    ck: _Checker,
+) -> None:
+    """A candidate path runs along the diagram's edges from s to t with the logged length;
+    rank 0 is a shortest path (our own Dijkstra) and ranks never get shorter; its subgoals
+    are the logged ones and no farther apart than a cell."""
+    if diagram is None or diagram.level != ev.level:
+        ck.add(seq, "path without its diagram")
+        return
+    edges = {(min(u, v), max(u, v)): g for u, v, g in diagram.edges}
+    route = ev.route
+    if not route or route[0] != 0 or route[-1] != GOAL:
+        ck.add(seq, "path does not run from s to t")
+        return
+    if len(set(route)) != len(route):
+        ck.add(seq, "path is not simple")
+    length = 0.0
+    for a, b in itertools.pairwise(route):
+        g = edges.get((min(a, b), max(a, b)))
+        if g is None:
+            ck.add(seq, f"path uses ({a}, {b}), not an edge of the diagram")
+            return
+        length += g
+    if not _close(length, ev.length):
+        ck.add(seq, f"path length {ev.length} is not the sum of its edges {length}")
+    if ev.rank == 0:
+        best = shortest_paths(dict.fromkeys(range(len(diagram.nodes)), 0.0), edges, 0)[0]
+        if not _close(best.get(GOAL, math.inf), ev.length):
+            ck.add(
+                seq,
+                f"the first path ({ev.length}) is not a shortest one ({best.get(GOAL, math.inf)})",
+            )
+    elif last[0] == ev.level and ev.length + 1e-9 < last[1]:
+        ck.add(seq, f"path of rank {ev.rank} is shorter than the one before it")
+    if len(ev.nodes) != len(ev.points) or ev.nodes[0] != 0 or ev.nodes[-1] != GOAL:
+        ck.add(seq, "path subgoals do not run from s to t")
+        return
+    for n, p in zip(ev.nodes, ev.points, strict=True):
+        if n in rec.positions and not _same(rec.positions[n], p):
+            ck.add(seq, f"subgoal {n} is at {p} on the path, {rec.positions[n]} in the log")
+    for p, q in itertools.pairwise(ev.points):
+        if math.dist(p, q) > params.cell_size + 1e-9:
+            ck.add(seq, "path subgoals farther apart than a cell")
+            break
 
 
 def _check_chain(
@@ -538,7 +645,8 @@ def _check_result(
             ck.add(seq, f"counters.{k} is {res.counters.get(k)}, the log holds {n}")
     if res.status == "budget_exhausted" and counts["local_calls"] < params.max_local_calls:
         ck.add(seq, "budget_exhausted before max_local_calls calls of L")
-    if res.status == "no_path" and rec.distances().get(GOAL, math.inf) < math.inf:
+    voronoi = params.global_planner == "voronoi"
+    if res.status == "no_path" and not voronoi and rec.distances().get(GOAL, math.inf) < math.inf:
         ck.add(seq, "result says no_path, but t is still reachable in the logged graph")
 
 

@@ -1,0 +1,441 @@
+"""The paper's alternative global planner (Section 3.3): candidate paths on a Voronoi diagram.
+
+Which diagram. The paper weighs two definitions: points equidistant to two or more *edges*
+of objects (sensitive to every wiggle of a shape, ill-defined for curved ones), or to two or
+more *objects* (robust, but with no edge inside the region a single concave object encloses,
+so a robot in a U has nothing to follow). We take the second and mend its weakness: the
+diagram is built from points sampled along every object's outline (and the border), with the
+edges between samples of *different* objects, which is the generalized Voronoi diagram of
+the objects, plus the edges between samples of the *same* object that lie well away from its
+outline (clearance of at least ``voronoi_pocket`` times the robot radius). Those are the
+medial axis of the object's pockets: the paths into and out of a concave object's enclosure.
+
+The search, as the paper describes it. Build the diagram of all objects, as if immovable;
+test its candidate paths in order of length (k shortest simple paths, Yen's algorithm) with
+the local planner L, from the initial state each time. When no untested path is left, delete
+the lightest set of objects (all objects of the least weight still present) from the diagram
+-- they stay in the world for L -- and build the next. The search ends with a path, or when
+the diagram of the immovable objects alone has no untested path left.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from scipy.spatial import Voronoi
+
+from .events import (
+    LOG_FORMAT,
+    LocalMoveAttempt,
+    LocalMoveStarted,
+    NullSink,
+    RunManifest,
+    RunResult,
+    SceneLoaded,
+    Sink,
+    SubgoalPromoted,
+    SubgoalSampled,
+    VoronoiBuilt,
+    VoronoiObjectsDeleted,
+    VoronoiPath,
+)
+from .geometry import Array
+from .global_planner import Cost, PlanResult, _libraries, _version, motion_to_json
+from .local_planner import Context, Motion, local_move
+from .params import PlanParams, resolve_params
+from .scene import Scene
+from .world import World
+
+START, GOAL = 0, 1
+
+
+@dataclass
+class Diagram:
+    nodes: Array  # (n, 2) junctions and ends
+    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]]  # node -> (length, polyline)
+    objects: tuple[str, ...]  # the objects the diagram was built around
+
+
+def _outline_samples(polys: list[Array], spacing: float) -> Array:
+    pts = []
+    for p in polys:
+        q = np.vstack([p, p[:1]])
+        for a, b in itertools.pairwise(q):
+            n = max(1, math.ceil(float(np.hypot(*(b - a))) / spacing))
+            t = np.arange(n)[:, None] / n
+            pts.append(a + (b - a) * t)
+    return np.concatenate(pts) if pts else np.zeros((0, 2))
+
+
+def build_diagram(scene: Scene, keep: list[int], params: PlanParams) -> Diagram:
+    """The diagram around objects ``keep`` (indices into the scene's objects) and the border."""
+    spacing = params.voronoi_spacing
+    lo = np.array(scene.workspace.min, dtype=np.float64)
+    hi = np.array(scene.workspace.max, dtype=np.float64)
+    sites: list[Array] = []
+    labels: list[int] = []
+    # the border's four sides are four sites: the room's walls are different walls
+    corners = np.array([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]])
+    for side in range(4):
+        a, b = corners[side], corners[(side + 1) % 4]
+        n = max(1, math.ceil(float(np.hypot(*(b - a))) / spacing))
+        s = a + (b - a) * (np.arange(n)[:, None] / n)
+        sites.append(s)
+        labels += [-1 - side] * len(s)
+    for i in keep:
+        s = _outline_samples(
+            [np.asarray(g.exterior.coords)[:-1] for g in _union_polygons(scene, i)], spacing
+        )
+        sites.append(s)
+        labels += [i] * len(s)
+    pts = np.concatenate(sites)
+    lab = np.array(labels)
+    vor = Voronoi(pts)
+    ridges = np.array(vor.ridge_points)
+    verts = np.array(vor.ridge_vertices)
+    finite = (verts >= 0).all(axis=1)
+    ridges, verts = ridges[finite], verts[finite]
+    vx = vor.vertices
+    inside = ((vx >= lo) & (vx <= hi)).all(axis=1)
+    ok = inside[verts[:, 0]] & inside[verts[:, 1]]
+    ridges, verts = ridges[ok], verts[ok]
+    differ = lab[ridges[:, 0]] != lab[ridges[:, 1]]
+    # same-object ridges far from the outline: the medial axis of the object's pockets
+    mid = vx[verts].mean(axis=1)
+    clearance = np.hypot(*(mid - pts[ridges[:, 0]]).T)
+    pocket = ~differ & (clearance >= params.voronoi_pocket * scene.robot.radius)
+    keep_ridge = differ | pocket
+    ridges, verts = ridges[keep_ridge], verts[keep_ridge]
+    # nothing of the diagram may cross an object it was built around
+    if keep and len(verts):
+        solid = shapely.union_all(
+            [shapely.Polygon(p) for i in keep for p in scene.objects[i].parts]
+        )
+        shapely.prepare(solid)
+        lines = shapely.linestrings(np.stack([vx[verts[:, 0]], vx[verts[:, 1]]], axis=1))
+        verts = verts[~shapely.intersects(solid, lines)]
+    return _contract(vx, verts, tuple(scene.objects[i].id for i in keep))
+
+
+def _union_polygons(scene: Scene, i: int) -> list[shapely.Polygon]:
+    union = shapely.union_all([shapely.Polygon(p) for p in scene.objects[i].parts])
+    return list(getattr(union, "geoms", [union]))
+
+
+def _contract(vx: Array, edges: Array, objects: tuple[str, ...]) -> Diagram:
+    """Merge chains of degree-2 vertices into single edges carrying their polylines."""
+    nbrs: dict[int, set[int]] = {}
+    for a, b in edges:
+        if a == b:
+            continue
+        nbrs.setdefault(int(a), set()).add(int(b))
+        nbrs.setdefault(int(b), set()).add(int(a))
+    keep = {v for v, ns in nbrs.items() if len(ns) != 2}
+    if not keep and nbrs:
+        keep = {next(iter(nbrs))}
+    index = {v: k for k, v in enumerate(sorted(keep))}
+    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]] = [{} for _ in index]
+    seen: set[tuple[int, int]] = set()
+    for v in sorted(keep):
+        for w in sorted(nbrs[v]):
+            if (v, w) in seen:
+                continue
+            chain = [v, w]
+            prev, cur = v, w
+            while cur not in keep:
+                nxt = next(x for x in nbrs[cur] if x != prev)
+                prev, cur = cur, nxt
+                chain.append(cur)
+            seen.add((chain[-1], chain[-2]))
+            seen.add((v, w))
+            line = [(float(vx[c][0]), float(vx[c][1])) for c in chain]
+            length = float(np.hypot(*np.diff(np.array(line), axis=0).T).sum())
+            a, b = index[v], index[chain[-1]]
+            if a != b and (b not in adj[a] or adj[a][b][0] > length):
+                adj[a][b] = (length, line)
+                adj[b][a] = (length, line[::-1])
+    nodes = np.array([vx[v] for v in sorted(keep)]).reshape(-1, 2)
+    return Diagram(nodes, adj, objects)
+
+
+def _with_ends(
+    d: Diagram, start: Array, goal: Array, links: int, solid: shapely.Geometry | None = None
+) -> Diagram:
+    """The diagram with s and t joined to their nearest nodes by straight segments that,
+    like the diagram's own edges, cross none of its objects (``solid``); only if no node can
+    be joined so, to the nearest ones regardless, for L to try."""
+    nodes = np.vstack([start, goal, d.nodes]) if len(d.nodes) else np.vstack([start, goal])
+    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]] = [{}, {}]
+    for a in d.adj:
+        adj.append({b + 2: v for b, v in a.items()})
+    for end in (START, GOAL):
+        p = nodes[end]
+        if len(d.nodes):
+            dist = np.hypot(*(d.nodes - p).T)
+            order = np.argsort(dist, kind="stable")
+            if solid is not None:
+                segs = shapely.linestrings(
+                    np.stack([np.broadcast_to(p, d.nodes[order].shape), d.nodes[order]], axis=1)
+                )
+                clear = order[~shapely.intersects(solid, segs)]
+                order = clear if len(clear) else order
+            for k in order[:links]:
+                q = d.nodes[k]
+                line = [(float(p[0]), float(p[1])), (float(q[0]), float(q[1]))]
+                adj[end][int(k) + 2] = (float(dist[k]), line)
+                adj[int(k) + 2][end] = (float(dist[k]), line[::-1])
+    return Diagram(nodes, adj, d.objects)
+
+
+def _dijkstra(
+    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]],
+    s: int,
+    t: int,
+    banned_nodes: set[int],
+    banned_edges: set[tuple[int, int]],
+) -> tuple[float, list[int]] | None:
+    dist = {s: 0.0}
+    prev: dict[int, int] = {}
+    heap = [(0.0, s)]
+    while heap:
+        d, x = heapq.heappop(heap)
+        if x == t:
+            path = [t]
+            while path[-1] != s:
+                path.append(prev[path[-1]])
+            return d, path[::-1]
+        if d > dist.get(x, math.inf):
+            continue
+        for y, (g, _line) in adj[x].items():
+            if y in banned_nodes or (x, y) in banned_edges:
+                continue
+            nd = d + g
+            if nd < dist.get(y, math.inf):
+                dist[y] = nd
+                prev[y] = x
+                heapq.heappush(heap, (nd, y))
+    return None
+
+
+def k_shortest_paths(
+    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]], s: int, t: int, k: int
+) -> list[tuple[float, list[int]]]:
+    """Yen's algorithm: the ``k`` shortest simple paths from s to t, shortest first."""
+    first = _dijkstra(adj, s, t, set(), set())
+    if first is None:
+        return []
+    found = [first]
+    pool: list[tuple[float, list[int]]] = []
+    while len(found) < k:
+        _, last = found[-1]
+        for i in range(len(last) - 1):
+            spur, root = last[i], last[: i + 1]
+            root_len = sum(adj[a][b][0] for a, b in itertools.pairwise(root))
+            banned_edges = {
+                (p[i], p[i + 1]) for _, p in found if len(p) > i + 1 and p[: i + 1] == root
+            }
+            banned_edges |= {(b, a) for a, b in banned_edges}
+            rest = _dijkstra(adj, spur, t, set(root[:-1]), banned_edges)
+            if rest is None:
+                continue
+            cand = (root_len + rest[0], root[:-1] + rest[1])
+            if all(cand[1] != p for _, p in found) and all(cand[1] != p for _, p in pool):
+                heapq.heappush(pool, cand)
+        if not pool:
+            break
+        found.append(heapq.heappop(pool))
+    return found
+
+
+def _waypoints(d: Diagram, path: list[int], spacing: float) -> list[tuple[float, float]]:
+    """The path's polyline resampled every ``spacing`` at most: subgoals close enough for L."""
+    line: list[tuple[float, float]] = []
+    for a, b in itertools.pairwise(path):
+        seg = d.adj[a][b][1]
+        line.extend(seg if not line else seg[1:])
+    # every ``spacing`` of arc length, and the end: chords never exceed the arc
+    pts = np.array(line)
+    seg = np.hypot(*np.diff(pts, axis=0).T)
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    total = float(arc[-1])
+    n = max(1, math.ceil(total / spacing - 1e-9))
+    at = np.linspace(0.0, total, n + 1)
+    xs = np.interp(at, arc, pts[:, 0])
+    ys = np.interp(at, arc, pts[:, 1])
+    out = [(float(x), float(y)) for x, y in zip(xs, ys, strict=True)]
+    out[0], out[-1] = line[0], line[-1]
+    return out
+
+
+def plan_voronoi(
+    scene: Scene,
+    params: PlanParams | None = None,
+    sink: Sink | None = None,
+    *,
+    cancel: Callable[[], bool] | None = None,
+) -> PlanResult:
+    """Plan with the Voronoi global planner; same result, events and log as the grid's."""
+    t0 = time.perf_counter()
+    prm = params if params is not None else resolve_params(scene.planner)
+    out: Sink = sink if sink is not None else NullSink()
+    world0 = World(scene)
+    ctx = Context(prm, out, scene.robot.push_capacity)
+    out.emit(
+        RunManifest(
+            ctx.tick(),
+            LOG_FORMAT,
+            _version(),
+            scene.name,
+            scene.digest(),
+            prm.to_dict(),
+            prm.seed,
+            _libraries(),
+        )
+    )
+    out.emit(SceneLoaded(ctx.tick(), scene.document))
+    start = np.array(scene.robot.start, dtype=np.float64)
+    goal = np.array(scene.robot.goal, dtype=np.float64)
+    out.emit(
+        SubgoalSampled(ctx.tick(), START, (-1, -1), (float(start[0]), float(start[1])), 0.0, 1)
+    )
+    out.emit(SubgoalSampled(ctx.tick(), GOAL, (-1, -1), (float(goal[0]), float(goal[1])), 0.0, 1))
+    movable = [i for i, o in enumerate(scene.objects) if o.movable]
+    immovable = [i for i, o in enumerate(scene.objects) if not o.movable]
+    weights = sorted({scene.objects[i].weight for i in movable})
+    counters = {
+        "diagrams": 0,
+        "paths": 0,
+        "local_calls": 0,
+        "deletions": 0,
+        "dijkstra_repairs": 0,
+        "shove_aside_calls": 0,
+        "deepest_recursion": 0,
+        "candidates": 0,
+        "objects_deleted": 0,
+        "subgoals": 0,
+        "edges": 0,
+    }
+    next_node = 2
+    status = ""
+    chain: list[int] = []
+    motions: list[Motion] = []
+    final = world0.offsets.copy()
+    for level in range(len(weights) + 1):
+        if status:
+            break
+        if level > 0:
+            gone = [
+                scene.objects[i].id
+                for i in movable
+                if scene.objects[i].weight == weights[level - 1]
+            ]
+            counters["objects_deleted"] += len(gone)
+            out.emit(VoronoiObjectsDeleted(ctx.tick(), tuple(gone), float(weights[level - 1])))
+        keep = immovable + [
+            i for i in movable if level == 0 or scene.objects[i].weight > weights[level - 1]
+        ]
+        solid = (
+            shapely.union_all([shapely.Polygon(p) for i in keep for p in scene.objects[i].parts])
+            if keep
+            else None
+        )
+        diagram = _with_ends(
+            build_diagram(scene, sorted(keep), prm), start, goal, prm.voronoi_links, solid
+        )
+        counters["diagrams"] += 1
+        graph_edges = tuple(
+            (a, b, g)
+            for a, nb in enumerate(diagram.adj)
+            for b, (g, _l) in sorted(nb.items())
+            if a < b
+        )
+        out.emit(
+            VoronoiBuilt(
+                ctx.tick(),
+                level,
+                diagram.objects,
+                tuple((float(x), float(y)) for x, y in diagram.nodes),
+                graph_edges,
+            )
+        )
+        for rank, (length, path) in enumerate(
+            k_shortest_paths(diagram.adj, START, GOAL, prm.voronoi_paths)
+        ):
+            points = _waypoints(diagram, path, prm.cell_size)
+            ids = [START] + list(range(next_node, next_node + len(points) - 2)) + [GOAL]
+            for node, p in zip(ids[1:-1], points[1:-1], strict=True):
+                out.emit(SubgoalSampled(ctx.tick(), node, (-1, -1), p, 0.0, 1))
+            next_node += len(points) - 2
+            counters["paths"] += 1
+            counters["candidates"] += 1
+            out.emit(
+                VoronoiPath(ctx.tick(), level, rank, tuple(path), length, tuple(ids), tuple(points))
+            )
+            world = world0.copy()
+            pieces: list[Motion] = []
+            ok = True
+            for u, v, pu, pv in zip(ids, ids[1:], points, points[1:], strict=False):
+                if cancel is not None and cancel():
+                    status = "interrupted"
+                    break
+                if counters["local_calls"] >= prm.max_local_calls:
+                    status = "budget_exhausted"
+                    break
+                counters["local_calls"] += 1
+                out.emit(LocalMoveStarted(ctx.tick(), (u, v), pu, pv))
+                res = local_move(world, np.array(pu), np.array(pv), ctx)
+                out.emit(
+                    LocalMoveAttempt(
+                        ctx.tick(),
+                        (u, v),
+                        res.outcome,
+                        res.slide_steps,
+                        res.shove_rounds,
+                        res.robot_length,
+                        res.work,
+                    )
+                )
+                if not res.reached:
+                    ok = False
+                    break
+                world.offsets = res.offsets.copy()
+                pieces.extend(res.motions)
+                out.emit(SubgoalPromoted(ctx.tick(), v, pv, u))
+            if status:
+                break
+            if ok:
+                status = "success"
+                chain, motions, final = ids, pieces, world.offsets
+                break
+    if not status:
+        status = "no_path"
+    counters["shove_aside_calls"] = ctx.shove_calls
+    counters["deepest_recursion"] = ctx.max_depth
+    cost = Cost(
+        sum(m.length for m in motions if m.kind == "robot"),
+        sum(m.weight * m.length for m in motions if m.kind == "object"),
+    )
+    offsets = {oid: (float(final[i][0]), float(final[i][1])) for i, oid in enumerate(world0.ids)}
+    result = PlanResult(
+        status, tuple(motions), offsets, cost, counters, tuple(chain), time.perf_counter() - t0
+    )
+    out.emit(
+        RunResult(
+            ctx.tick(),
+            status,
+            tuple(motion_to_json(m) for m in motions),
+            offsets,
+            cost.to_dict(),
+            dict(counters),
+            tuple(chain),
+            result.planning_time_s,
+        )
+    )
+    return result
