@@ -15,10 +15,13 @@ from .conftest import SCENES
 
 
 def recorded_events() -> list[Event]:
+    from movplan import resolve_params
+
     events: list[Event] = []
-    for name in ("fig4", "fig5"):
+    for name, planner in (("fig4", "grid"), ("fig5", "grid"), ("fig5", "voronoi")):
         sink = MemorySink()
-        plan(load_scene(SCENES / "paper" / f"{name}.json"), sink=sink)
+        scene = load_scene(SCENES / "paper" / f"{name}.json")
+        plan(scene, resolve_params(scene.planner, global_planner=planner), sink=sink)
         events += sink.events
     return events
 
