@@ -285,16 +285,16 @@ def _structure(log: Log, ck: _Checker) -> None:
         n = sum(isinstance(m.event, kind) for m in msgs)
         if n > 1:
             ck.add(msgs[-1].sequence, f"{n} messages of {kind.topic}, expected one")
-    # the strict decoder has already held every message to exactly the constraints of its
-    # generated schema (types, required and unknown fields, tuple lengths); the contract
-    # topics' schemas say more, so those messages, and one of every other topic, also go
-    # through jsonschema against the schema the file itself carries
+    # every other topic's schema is generated from the same annotations as the strict
+    # decoder, which has already held each message to it (the event round-trip test checks
+    # that the two agree): once the file's schema is shown to be byte for byte this reader's,
+    # jsonschema adds nothing there. The contract topics' schemas say more (the plan's
+    # motions, the statuses, the scene), so their messages go through jsonschema as well.
     for name, data in log.schemas.items():
         short = name.removeprefix("movplan.")
         if short in BY_NAME and data != schema_bytes(short):
             ck.add(0, f"the file's schema {name} is not this reader's")
     validators: dict[str, Any] = {}
-    seen: set[str] = set()
     prev_step = -1
     for i, m in enumerate(msgs):
         if m.sequence != i:
@@ -304,9 +304,8 @@ def _structure(log: Log, ck: _Checker) -> None:
         prev_step = m.event.step
         if m.log_time != m.event.step * NS_PER_STEP:
             ck.add(m.sequence, "log_time is not the logical step")
-        if m.schema in seen and not isinstance(m.event, RunManifest | SceneLoaded | RunResult):
+        if not isinstance(m.event, RunManifest | SceneLoaded | RunResult):
             continue
-        seen.add(m.schema)
         v = validators.get(m.schema)
         if v is None:
             v = jsonschema.Draft202012Validator(json.loads(log.schemas[m.schema]))
