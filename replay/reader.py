@@ -10,12 +10,13 @@ names the byte offset; ``recover=True`` keeps the messages before the damage ins
 from __future__ import annotations
 
 import io
+import json
 import struct
 import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 import zstandard
 from mcap.data_stream import ReadDataStream
@@ -169,6 +170,7 @@ def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
                 record.sequence,
                 record.log_time,
                 record.data,
+                None,
                 schemas,
                 channels,
                 source,
@@ -219,6 +221,52 @@ def _chunk(
         raise ReaderError(source, f"damaged MCAP: chunk does not decompress ({exc})", at) from None
     if chunk.uncompressed_crc != 0 and zlib.crc32(data) != chunk.uncompressed_crc:
         raise ReaderError(source, "damaged MCAP: CRC mismatch (the bytes were altered)", at)
+    pending: list[tuple[int, int, int, bytes]] = []
+    try:
+        _chunk_records(data, schemas, channels, source, at, log, pending)
+    except ReaderError:
+        # what came before the damage is kept for recovery, then the damage is reported
+        yield from _decode_batch(pending, schemas, channels, source, at)
+        raise
+    yield from _decode_batch(pending, schemas, channels, source, at)
+
+
+def _decode_batch(
+    pending: list[tuple[int, int, int, bytes]],
+    schemas: dict[int, Schema],
+    channels: dict[int, Channel],
+    source: str,
+    at: int,
+) -> Iterator[LogMessage]:
+    """A chunk's messages, their JSON parsed in one call: small messages are most of a log,
+    and the per-call cost of ``json.loads`` outweighs their parsing. Anything unexpected
+    falls back to one message at a time, which names the culprit."""
+    if not pending:
+        return
+    objs: list[Any] | None
+    try:
+        objs = json.loads(b"[" + b",".join(p[3] for p in pending) + b"]")
+    except ValueError:
+        objs = None
+    if objs is None or len(objs) != len(pending) or any(type(o) is not dict for o in objs):
+        for channel_id, sequence, log_time, payload in pending:
+            yield _message(
+                channel_id, sequence, log_time, payload, None, schemas, channels, source, at
+            )
+        return
+    for (channel_id, sequence, log_time, payload), obj in zip(pending, objs, strict=True):
+        yield _message(channel_id, sequence, log_time, payload, obj, schemas, channels, source, at)
+
+
+def _chunk_records(
+    data: bytes,
+    schemas: dict[int, Schema],
+    channels: dict[int, Channel],
+    source: str,
+    at: int,
+    log: Log,
+    pending: list[tuple[int, int, int, bytes]],
+) -> None:
     off, end_all = 0, len(data)
     while off < end_all:
         if off + 9 > end_all:
@@ -232,8 +280,9 @@ def _chunk(
             if length < _MESSAGE.size:
                 raise ReaderError(source, "damaged MCAP: short message record", at)
             channel_id, sequence, log_time, _publish = _MESSAGE.unpack_from(data, off)
-            payload = data[off + _MESSAGE.size : end]
-            yield _message(channel_id, sequence, log_time, payload, schemas, channels, source, at)
+            if channel_id not in channels:
+                raise ReaderError(source, f"message on unknown channel {channel_id}", at)
+            pending.append((channel_id, sequence, log_time, data[off + _MESSAGE.size : end]))
         elif opcode in (0x03, 0x04):
             try:
                 rs = ReadDataStream(io.BytesIO(data[off:end]))
@@ -253,6 +302,7 @@ def _message(
     sequence: int,
     log_time: int,
     payload: bytes,
+    obj: dict[str, Any] | None,
     schemas: dict[int, Schema],
     channels: dict[int, Channel],
     source: str,
@@ -273,7 +323,7 @@ def _message(
     if channel.topic != cls.topic or channel.message_encoding != "json":
         raise ReaderError(source, f"{schema.name} on topic {channel.topic!r}", at)
     try:
-        event = decode(name, payload)
+        event = decode(name, payload if obj is None else obj)
     except CodecError as exc:
         raise ReaderError(source, f"message {sequence}: {exc}", at) from None
     if isinstance(event, RunManifest) and event.log_format not in KNOWN_FORMATS:
