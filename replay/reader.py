@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import io
 import json
+
+import orjson
 import struct
 import zlib
 from collections.abc import Iterator
@@ -20,8 +22,7 @@ from typing import IO, Any
 
 import zstandard
 from mcap.data_stream import ReadDataStream
-from mcap.records import Channel, Chunk, DataEnd, Footer, Header, Message, Schema
-from mcap.stream_reader import StreamReader
+from mcap.records import Channel, Schema
 
 from movplan.codec import CodecError, decode
 from movplan.events import BY_NAME, LOG_FORMAT, Event, RunManifest
@@ -123,63 +124,126 @@ def parse_log(data: bytes, source: str = "<bytes>", *, recover: bool = False) ->
     return log
 
 
+_U32 = struct.Struct("<I")
+_U64 = struct.Struct("<Q")
+_CHUNK_HEAD = struct.Struct("<QQQI")
+OP_HEADER, OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE, OP_CHUNK, OP_DATA_END = (
+    0x01,
+    0x02,
+    0x03,
+    0x04,
+    0x05,
+    0x06,
+    0x0F,
+)
+
+
+def _string(data: bytes, at: int, end: int, source: str, where: int) -> tuple[str, int]:
+    if at + 4 > end:
+        raise ReaderError(source, "damaged MCAP: truncated (the file ends inside a record)", where)
+    (n,) = _U32.unpack_from(data, at)
+    if at + 4 + n > end:
+        raise ReaderError(source, "damaged MCAP: a string overruns its record", where)
+    try:
+        return data[at + 4 : at + 4 + n].decode("utf-8"), at + 4 + n
+    except UnicodeDecodeError:
+        raise ReaderError(source, "damaged MCAP: corrupt text in a record", where) from None
+
+
 def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
-    stream = io.BytesIO(data)
-    # chunks come to us whole: their records are parsed here with struct, several times
-    # faster than record objects, after the chunk's CRC is checked
-    reader = StreamReader(
-        stream, validate_crcs=True, record_size_limit=RECORD_SIZE_LIMIT, emit_chunks=True
-    )
+    """The file's records, parsed here with struct: the ones that matter (header, schemas,
+    channels, chunks, the data end with its CRC over everything before it) are read, the
+    indexes are stepped over. The summary section is covered by its own CRC, checked later."""
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     seen_header = False
     seen_end = False
-    records = reader.records
-    while True:
-        at = stream.tell()
-        try:
-            record = next(records)
-        except StopIteration:
-            break
-        except ReaderError:
-            raise
-        except Exception as exc:  # mcap raises a zoo of types on damage
-            raise ReaderError(source, f"damaged MCAP: {_reason(exc)}", at) from None
-        if isinstance(record, Header):
+    off, n = len(MAGIC), len(data)
+    while off < n:
+        if off + 9 > n:
+            raise ReaderError(
+                source, "damaged MCAP: truncated (the file ends inside a record)", off
+            )
+        opcode, length = _RECORD.unpack_from(data, off)
+        body, end = off + 9, off + 9 + length
+        if length > RECORD_SIZE_LIMIT:
+            raise ReaderError(source, "damaged MCAP: implausible record length", off)
+        if end > n:
+            raise ReaderError(
+                source, "damaged MCAP: truncated (the file ends inside a record)", off
+            )
+        if opcode == OP_HEADER:
+            profile, at = _string(data, body, end, source, off)
+            library, _ = _string(data, at, end, source, off)
             seen_header = True
-            if record.profile != "movplan":
+            if profile != "movplan":
                 raise ReaderError(
-                    source,
-                    f"MCAP from another tool (profile {record.profile!r})",
-                    at,
-                    foreign=True,
+                    source, f"MCAP from another tool (profile {profile!r})", off, foreign=True
                 )
-            log.library = record.library
+            log.library = library
         elif not seen_header:
-            raise ReaderError(source, "MCAP without a header", at)
-        elif isinstance(record, Schema):
-            schemas[record.id] = record
-            log.schemas[record.name] = record.data
-        elif isinstance(record, Channel):
-            channels[record.id] = record
-        elif isinstance(record, Chunk):
-            yield from _chunk(record, schemas, channels, source, at, log)
-        elif isinstance(record, Message):
+            raise ReaderError(source, "MCAP without a header", off)
+        elif opcode in (OP_SCHEMA, OP_CHANNEL):
+            try:
+                rs = ReadDataStream(io.BytesIO(data[body:end]))
+                rec: Schema | Channel = Schema.read(rs) if opcode == OP_SCHEMA else Channel.read(rs)
+            except Exception as exc:  # mcap's record readers raise a zoo of types
+                raise ReaderError(source, f"damaged MCAP: {_reason(exc)}", off) from None
+            if isinstance(rec, Schema):
+                schemas[rec.id] = rec
+                log.schemas[rec.name] = rec.data
+            else:
+                channels[rec.id] = rec
+        elif opcode == OP_CHUNK and not seen_end:
+            if body + _CHUNK_HEAD.size > end:
+                raise ReaderError(source, "damaged MCAP: short chunk record", off)
+            _start, _stop, size, crc = _CHUNK_HEAD.unpack_from(data, body)
+            compression, at = _string(data, body + _CHUNK_HEAD.size, end, source, off)
+            if at + 8 > end:
+                raise ReaderError(source, "damaged MCAP: short chunk record", off)
+            (records_len,) = _U64.unpack_from(data, at)
+            if at + 8 + records_len > end:
+                raise ReaderError(source, "damaged MCAP: chunk records overrun the chunk", off)
+            yield from _chunk(
+                compression,
+                data[at + 8 : at + 8 + records_len],
+                size,
+                crc,
+                schemas,
+                channels,
+                source,
+                off,
+                log,
+            )
+        elif opcode == OP_MESSAGE and not seen_end:
+            if length < _MESSAGE.size:
+                raise ReaderError(source, "damaged MCAP: short message record", off)
+            channel_id, sequence, log_time, _publish = _MESSAGE.unpack_from(data, body)
             yield _message(
-                record.channel_id,
-                record.sequence,
-                record.log_time,
-                record.data,
+                channel_id,
+                sequence,
+                log_time,
+                data[body + _MESSAGE.size : end],
                 None,
                 schemas,
                 channels,
                 source,
-                at,
+                off,
             )
-        elif isinstance(record, DataEnd):
+        elif opcode == OP_DATA_END:
+            if length < 4:
+                raise ReaderError(source, "damaged MCAP: short data-end record", off)
+            (crc,) = _U32.unpack_from(data, body)
+            if crc != 0 and crc != zlib.crc32(data[:off]):
+                raise ReaderError(
+                    source, "damaged MCAP: CRC mismatch (the bytes were altered)", off
+                )
             seen_end = True
-        elif isinstance(record, Footer):
+        elif opcode == OP_FOOTER:
+            if end + len(MAGIC) != n:
+                raise ReaderError(source, "damaged MCAP: bytes after the footer", end)
             break
+        off = end
     if not seen_end:
         raise ReaderError(source, "log ends without its data-end record (truncated)", len(data))
 
@@ -203,7 +267,10 @@ _RECORD = struct.Struct("<BQ")
 
 
 def _chunk(
-    chunk: Chunk,
+    compression: str,
+    raw: bytes,
+    uncompressed_size: int,
+    uncompressed_crc: int,
     schemas: dict[int, Schema],
     channels: dict[int, Channel],
     source: str,
@@ -211,15 +278,17 @@ def _chunk(
     log: Log,
 ) -> Iterator[LogMessage]:
     try:
-        if chunk.compression == "zstd":
-            data = zstandard.decompress(chunk.data, chunk.uncompressed_size)
-        elif chunk.compression == "":
-            data = chunk.data
+        if compression == "zstd":
+            if uncompressed_size > RECORD_SIZE_LIMIT:
+                raise ReaderError(source, "damaged MCAP: implausible chunk size", at)
+            data = zstandard.decompress(raw, uncompressed_size)
+        elif compression == "":
+            data = raw
         else:
-            raise ReaderError(source, f"chunk compression {chunk.compression!r} unsupported", at)
+            raise ReaderError(source, f"chunk compression {compression!r} unsupported", at)
     except zstandard.ZstdError as exc:
         raise ReaderError(source, f"damaged MCAP: chunk does not decompress ({exc})", at) from None
-    if chunk.uncompressed_crc != 0 and zlib.crc32(data) != chunk.uncompressed_crc:
+    if uncompressed_crc != 0 and zlib.crc32(data) != uncompressed_crc:
         raise ReaderError(source, "damaged MCAP: CRC mismatch (the bytes were altered)", at)
     pending: list[tuple[int, int, int, bytes]] = []
     try:
@@ -238,14 +307,14 @@ def _decode_batch(
     source: str,
     at: int,
 ) -> Iterator[LogMessage]:
-    """A chunk's messages, their JSON parsed in one call: small messages are most of a log,
-    and the per-call cost of ``json.loads`` outweighs their parsing. Anything unexpected
-    falls back to one message at a time, which names the culprit."""
+    """A chunk's messages, their JSON parsed in one orjson call: small messages are most of a
+    log, and per-call costs outweigh their parsing. Anything unexpected falls back to one
+    message at a time through the stdlib parser, which names the culprit."""
     if not pending:
         return
     objs: list[Any] | None
     try:
-        objs = json.loads(b"[" + b",".join(p[3] for p in pending) + b"]")
+        objs = orjson.loads(b"[" + b",".join(p[3] for p in pending) + b"]")
     except ValueError:
         objs = None
     if objs is None or len(objs) != len(pending) or any(type(o) is not dict for o in objs):
