@@ -10,9 +10,6 @@ names the byte offset; ``recover=True`` keeps the messages before the damage ins
 from __future__ import annotations
 
 import io
-import json
-
-import orjson
 import struct
 import zlib
 from collections.abc import Iterator
@@ -20,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
+import orjson
 import zstandard
 from mcap.data_stream import ReadDataStream
 from mcap.records import Channel, Schema
