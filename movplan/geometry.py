@@ -428,10 +428,28 @@ def _sat(pa: Padded, pb: Padded) -> tuple[Array, Array, Array, Array]:
     edge normals (> 0 iff the interiors meet, and then the exact penetration depth), the
     axis index, and the overlaps for moving A along +n and -n."""
     axes = np.concatenate([pa.normal, pb.normal], axis=1)  # (P, 2K, 2)
-    proj_a = np.einsum("pad,pkd->pak", axes, pa.start)
-    proj_b = np.einsum("pad,pkd->pak", axes, pb.start)
-    plus = proj_b.max(axis=2) - proj_a.min(axis=2)  # move A along +n by this much
-    minus = proj_a.max(axis=2) - proj_b.min(axis=2)  # or along -n by this much
+    ax, ay = axes[..., 0], axes[..., 1]
+
+    def extent(start: Array) -> tuple[Array, Array]:
+        # vertex by vertex, a running min and max over whole (P, 2K) slabs: reducing a
+        # (P, 2K, K) block along its short last axis is several times slower
+        lo = hi = ax * start[:, 0, 0][:, None] + ay * start[:, 0, 1][:, None]
+        for k in range(1, start.shape[1]):
+            pk = ax * start[:, k, 0][:, None] + ay * start[:, k, 1][:, None]
+            lo = np.minimum(lo, pk)
+            hi = np.maximum(hi, pk)
+        return lo, hi
+
+    if len(axes) > 256:
+        min_a, max_a = extent(pa.start)
+        min_b, max_b = extent(pb.start)
+    else:  # a few pairs, as the planner asks: fewer, larger numpy calls win
+        proj_a = np.einsum("pad,pkd->pak", axes, pa.start)
+        proj_b = np.einsum("pad,pkd->pak", axes, pb.start)
+        min_a, max_a = proj_a.min(axis=2), proj_a.max(axis=2)
+        min_b, max_b = proj_b.min(axis=2), proj_b.max(axis=2)
+    plus = max_b - min_a  # move A along +n by this much
+    minus = max_a - min_b  # or along -n by this much
     overlap = np.minimum(plus, minus)
     best_axis = np.argmin(overlap, axis=1)
     rows = np.arange(len(best_axis))
@@ -549,11 +567,10 @@ def padded_pair_distances(pa: Padded, pb: Padded) -> tuple[Array, Array]:
         rel = v[:, :, None, :] - poly.start[:, None, :, :]  # (P, Kv, Ke, 2)
         t = np.einsum("pvkd,pkd->pvk", rel, poly.unit)
         np.clip(t, 0.0, poly.length[:, None, :], out=t)
-        foot = poly.start[:, None, :, :] + t[..., None] * poly.unit[:, None, :, :]
-        diff = v[:, :, None, :] - foot
-        dist = np.hypot(diff[..., 0], diff[..., 1]).reshape(len(v), -1)
-        k = np.argmin(dist, axis=1)
-        return dist[rows, k], diff.reshape(len(v), -1, 2)[rows, k]
+        rel -= t[..., None] * poly.unit[:, None, :, :]  # from the foot to the vertex
+        d2 = np.einsum("pvkd,pvkd->pvk", rel, rel).reshape(len(v), -1)
+        k = np.argmin(d2, axis=1)
+        return np.sqrt(d2[rows, k]), rel.reshape(len(v), -1, 2)[rows, k]
 
     da, diff_a = vertex_edge(va, qb)  # A's vertices to B's edges: A moves along +diff
     db, diff_b = vertex_edge(vb, qa)  # B's vertices to A's edges: A moves along -diff
