@@ -123,31 +123,22 @@ def _build(hint: Any) -> Converter:
         return mapping
     if hint is float:
         return _number
-    if hint is int:
-
-        def integer(v: Any, where: str, name: str) -> Any:
-            if type(v) is not int:
-                raise CodecError(name, where, f"expected an integer, got {type(v).__name__}")
-            return v
-
-        return integer
-    if hint is bool:
-
-        def boolean(v: Any, where: str, name: str) -> Any:
-            if type(v) is not bool:
-                raise CodecError(name, where, f"expected true or false, got {type(v).__name__}")
-            return v
-
-        return boolean
-    if hint is str:
-
-        def string(v: Any, where: str, name: str) -> Any:
-            if type(v) is not str:
-                raise CodecError(name, where, f"expected a string, got {type(v).__name__}")
-            return v
-
-        return string
+    if hint in _EXACT:
+        return _exact(hint, _EXACT[hint])
     raise CodecError("", "", f"unsupported field type {hint!r}")
+
+
+#: JSON types held to exactly one Python type, and what the error calls them
+_EXACT: dict[type, str] = {int: "an integer", bool: "true or false", str: "a string"}
+
+
+def _exact(kind: type, expected: str) -> Converter:
+    def check(v: Any, where: str, name: str) -> Any:
+        if type(v) is not kind:
+            raise CodecError(name, where, f"expected {expected}, got {type(v).__name__}")
+        return v
+
+    return check
 
 
 def _number(v: Any, where: str, name: str) -> float:

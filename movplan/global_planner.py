@@ -25,6 +25,7 @@ from .events import (
     LocalMoveAttempt,
     LocalMoveStarted,
     NullSink,
+    Point,
     RunManifest,
     RunResult,
     SceneLoaded,
@@ -33,7 +34,7 @@ from .events import (
     SubgoalSampled,
 )
 from .geometry import Array
-from .local_planner import Context, Motion, local_move
+from .local_planner import Context, LocalResult, Motion, local_move
 from .params import PlanParams, resolve_params
 from .scene import Scene
 from .world import World
@@ -183,19 +184,7 @@ def plan(
     world0 = World(scene)
     ctx = Context(prm, out, scene.robot.push_capacity)
 
-    out.emit(
-        RunManifest(
-            ctx.tick(),
-            LOG_FORMAT,
-            _version(),
-            scene.name,
-            scene.digest(),
-            prm.to_dict(),
-            prm.seed,
-            _libraries(),
-        )
-    )
-    out.emit(SceneLoaded(ctx.tick(), scene.document))
+    emit_run_start(out, ctx, scene, prm)
     layout = sample_subgoals(scene, world0, prm, rng)
     out.emit(
         GridBuilt(
@@ -251,23 +240,7 @@ def plan(
             counters["local_calls"] += 1
             world = world0.copy()
             world.offsets = states[u].copy()
-            out.emit(
-                LocalMoveStarted(
-                    ctx.tick(), (u, v), _pt(layout.positions[u]), _pt(layout.positions[v])
-                )
-            )
-            res = local_move(world, layout.positions[u], layout.positions[v], ctx)
-            out.emit(
-                LocalMoveAttempt(
-                    ctx.tick(),
-                    (u, v),
-                    res.outcome,
-                    res.slide_steps,
-                    res.shove_rounds,
-                    res.robot_length,
-                    res.work,
-                )
-            )
+            res = call_local(world, (u, v), _pt(layout.positions[u]), _pt(layout.positions[v]), ctx)
             if not res.reached:
                 graph_stats = graph.delete_edge(u, v)
                 counters["deletions"] += 1
@@ -283,9 +256,6 @@ def plan(
             if v == GOAL:
                 status = "success"
                 break
-    counters["shove_aside_calls"] = ctx.shove_calls
-    counters["deepest_recursion"] = ctx.max_depth
-
     chain: list[int] = []
     motions: list[Motion] = []
     final = world0.offsets
@@ -302,6 +272,60 @@ def plan(
         for ms in reversed(pieces):
             motions.extend(ms)
         final = states[GOAL]
+    return finish_run(out, ctx, world0, status, motions, final, counters, chain, t0)
+
+
+def emit_run_start(out: Sink, ctx: Context, scene: Scene, prm: PlanParams) -> None:
+    """The two messages every run opens with, whichever global planner runs it."""
+    out.emit(
+        RunManifest(
+            ctx.tick(),
+            LOG_FORMAT,
+            _version(),
+            scene.name,
+            scene.digest(),
+            prm.to_dict(),
+            prm.seed,
+            _libraries(),
+        )
+    )
+    out.emit(SceneLoaded(ctx.tick(), scene.document))
+
+
+def call_local(
+    world: World, edge: tuple[int, int], start: Point, goal: Point, ctx: Context
+) -> LocalResult:
+    """One call of L on ``edge``, framed by its start and attempt events."""
+    ctx.sink.emit(LocalMoveStarted(ctx.tick(), edge, start, goal))
+    res = local_move(world, np.array(start), np.array(goal), ctx)
+    ctx.sink.emit(
+        LocalMoveAttempt(
+            ctx.tick(),
+            edge,
+            res.outcome,
+            res.slide_steps,
+            res.shove_rounds,
+            res.robot_length,
+            res.work,
+        )
+    )
+    return res
+
+
+def finish_run(
+    out: Sink,
+    ctx: Context,
+    world0: World,
+    status: str,
+    motions: list[Motion],
+    final: Array,
+    counters: dict[str, int],
+    chain: list[int],
+    t0: float,
+) -> PlanResult:
+    """The run's result, its costs recomputed from the motions, and the closing message."""
+    counters["shove_aside_calls"] = ctx.shove_calls
+    counters["deepest_recursion"] = ctx.max_depth
     cost = Cost(
         sum(m.length for m in motions if m.kind == "robot"),
         sum(m.weight * m.length for m in motions if m.kind == "object"),

@@ -32,13 +32,7 @@ import shapely
 from scipy.spatial import Voronoi
 
 from .events import (
-    LOG_FORMAT,
-    LocalMoveAttempt,
-    LocalMoveStarted,
     NullSink,
-    RunManifest,
-    RunResult,
-    SceneLoaded,
     Sink,
     SubgoalPromoted,
     SubgoalSampled,
@@ -47,8 +41,8 @@ from .events import (
     VoronoiPath,
 )
 from .geometry import Array
-from .global_planner import Cost, PlanResult, _libraries, _version, motion_to_json
-from .local_planner import Context, Motion, local_move
+from .global_planner import PlanResult, call_local, emit_run_start, finish_run
+from .local_planner import Context, Motion
 from .params import PlanParams, resolve_params
 from .scene import Scene
 from .world import World
@@ -74,8 +68,20 @@ def _outline_samples(polys: list[Array], spacing: float) -> Array:
     return np.concatenate(pts) if pts else np.zeros((0, 2))
 
 
-def build_diagram(scene: Scene, keep: list[int], params: PlanParams) -> Diagram:
-    """The diagram around objects ``keep`` (indices into the scene's objects) and the border."""
+def solid_of(scene: Scene, keep: list[int]) -> shapely.Geometry | None:
+    """The objects ``keep`` as one prepared shape: what diagram edges and links may not cross."""
+    if not keep:
+        return None
+    solid = shapely.union_all([shapely.Polygon(p) for i in keep for p in scene.objects[i].parts])
+    shapely.prepare(solid)
+    return solid
+
+
+def build_diagram(
+    scene: Scene, keep: list[int], params: PlanParams, solid: shapely.Geometry | None = None
+) -> Diagram:
+    """The diagram around objects ``keep`` (indices into the scene's objects) and the border;
+    ``solid`` is ``solid_of(scene, keep)`` when the caller has it already."""
     spacing = params.voronoi_spacing
     lo = np.array(scene.workspace.min, dtype=np.float64)
     hi = np.array(scene.workspace.max, dtype=np.float64)
@@ -114,11 +120,9 @@ def build_diagram(scene: Scene, keep: list[int], params: PlanParams) -> Diagram:
     keep_ridge = differ | pocket
     ridges, verts = ridges[keep_ridge], verts[keep_ridge]
     # nothing of the diagram may cross an object it was built around
-    if keep and len(verts):
-        solid = shapely.union_all(
-            [shapely.Polygon(p) for i in keep for p in scene.objects[i].parts]
-        )
-        shapely.prepare(solid)
+    if solid is None:
+        solid = solid_of(scene, keep)
+    if solid is not None and len(verts):
         lines = shapely.linestrings(np.stack([vx[verts[:, 0]], vx[verts[:, 1]]], axis=1))
         verts = verts[~shapely.intersects(solid, lines)]
     return _contract(vx, verts, tuple(scene.objects[i].id for i in keep))
@@ -287,19 +291,7 @@ def plan_voronoi(
     out: Sink = sink if sink is not None else NullSink()
     world0 = World(scene)
     ctx = Context(prm, out, scene.robot.push_capacity)
-    out.emit(
-        RunManifest(
-            ctx.tick(),
-            LOG_FORMAT,
-            _version(),
-            scene.name,
-            scene.digest(),
-            prm.to_dict(),
-            prm.seed,
-            _libraries(),
-        )
-    )
-    out.emit(SceneLoaded(ctx.tick(), scene.document))
+    emit_run_start(out, ctx, scene, prm)
     start = np.array(scene.robot.start, dtype=np.float64)
     goal = np.array(scene.robot.goal, dtype=np.float64)
     out.emit(
@@ -341,13 +333,9 @@ def plan_voronoi(
         keep = immovable + [
             i for i in movable if level == 0 or scene.objects[i].weight > weights[level - 1]
         ]
-        solid = (
-            shapely.union_all([shapely.Polygon(p) for i in keep for p in scene.objects[i].parts])
-            if keep
-            else None
-        )
+        solid = solid_of(scene, sorted(keep))
         diagram = _with_ends(
-            build_diagram(scene, sorted(keep), prm), start, goal, prm.voronoi_links, solid
+            build_diagram(scene, sorted(keep), prm, solid), start, goal, prm.voronoi_links, solid
         )
         counters["diagrams"] += 1
         graph_edges = tuple(
@@ -389,19 +377,7 @@ def plan_voronoi(
                     status = "budget_exhausted"
                     break
                 counters["local_calls"] += 1
-                out.emit(LocalMoveStarted(ctx.tick(), (u, v), pu, pv))
-                res = local_move(world, np.array(pu), np.array(pv), ctx)
-                out.emit(
-                    LocalMoveAttempt(
-                        ctx.tick(),
-                        (u, v),
-                        res.outcome,
-                        res.slide_steps,
-                        res.shove_rounds,
-                        res.robot_length,
-                        res.work,
-                    )
-                )
+                res = call_local(world, (u, v), pu, pv, ctx)
                 if not res.reached:
                     ok = False
                     break
@@ -416,26 +392,4 @@ def plan_voronoi(
                 break
     if not status:
         status = "no_path"
-    counters["shove_aside_calls"] = ctx.shove_calls
-    counters["deepest_recursion"] = ctx.max_depth
-    cost = Cost(
-        sum(m.length for m in motions if m.kind == "robot"),
-        sum(m.weight * m.length for m in motions if m.kind == "object"),
-    )
-    offsets = {oid: (float(final[i][0]), float(final[i][1])) for i, oid in enumerate(world0.ids)}
-    result = PlanResult(
-        status, tuple(motions), offsets, cost, counters, tuple(chain), time.perf_counter() - t0
-    )
-    out.emit(
-        RunResult(
-            ctx.tick(),
-            status,
-            tuple(motion_to_json(m) for m in motions),
-            offsets,
-            cost.to_dict(),
-            dict(counters),
-            tuple(chain),
-            result.planning_time_s,
-        )
-    )
-    return result
+    return finish_run(out, ctx, world0, status, motions, final, counters, chain, t0)

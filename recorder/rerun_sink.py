@@ -196,16 +196,16 @@ class RerunDrawer:
         )
         self._robot(tuple(robot["start"]))
 
-    def _robot(self, p: Point) -> None:
-        self.log(
-            "/world/robot",
-            rr.Ellipses2D(
-                centers=[_v(p)],
-                half_sizes=[[self.radius, self.radius]],
-                colors=[[30, 120, 255, 255]],
-                line_radii=0.04,
-            ),
+    def _disk(self, p: Point) -> rr.Ellipses2D:
+        return rr.Ellipses2D(
+            centers=[_v(p)],
+            half_sizes=[[self.radius, self.radius]],
+            colors=[[30, 120, 255, 255]],
+            line_radii=0.04,
         )
+
+    def _robot(self, p: Point) -> None:
+        self.log("/world/robot", self._disk(p))
 
     def on_GridBuilt(self, ev: GridBuilt) -> None:
         self.text(f"grid {ev.nx} x {ev.ny} cells of {ev.cell_size:g}")
@@ -257,12 +257,7 @@ class RerunDrawer:
         p = ev.path[-1]
         self.log(
             "/world/robot",
-            rr.Ellipses2D(
-                centers=[_v(p)],
-                half_sizes=[[self.radius, self.radius]],
-                colors=[[30, 120, 255, 255]],
-                line_radii=0.04,
-            ),
+            self._disk(p),
             rr.LineStrips2D([[_v(q) for q in ev.path]], colors=[[30, 120, 255, 200]], radii=0.025),
         )
 

@@ -20,7 +20,7 @@ from movplan.bounds import lower_bound_length
 from movplan.errors import MovplanError
 from movplan.global_planner import PlanResult
 from movplan.params import resolve_params
-from movplan.scene import load_scene
+from movplan.scene import Scene, load_scene
 from replay.diff import write_summary
 
 from .errors import RecorderError
@@ -49,29 +49,33 @@ def run_remote(document: dict[str, Any], seed: int) -> tuple[dict[str, Any], byt
     the finished log goes back as bytes with the row; the client writes both."""
     import tempfile
 
-    from movplan.global_planner import plan
     from movplan.scene import parse_scene
 
     scene = parse_scene(document, "<suite>")
-    params = resolve_params(scene.planner, seed=seed)
     with tempfile.TemporaryDirectory() as tmp:
         log = Path(tmp) / "run.mcap"
-        with McapSink(log) as sink:
-            result = plan(scene, params, sink)
+        result = _record(scene, seed, log, force=False)
         data = log.read_bytes()
-    return _row(scene.name, seed, result, f"{scene.name}-s{seed}.mcap"), data
+    return _row(scene.name, seed, result, log_name(scene.name, seed)), data
 
 
 def run_one(scene_path: str, seed: int, out_dir: str, force: bool) -> dict[str, Any]:
     """One run, in whichever process: plan with the seed, record the log, return the row."""
     scene = load_scene(scene_path)
-    params = resolve_params(scene.planner, seed=seed)
-    log = Path(out_dir) / f"{scene.name}-s{seed}.mcap"
+    log = Path(out_dir) / log_name(scene.name, seed)
+    return _row(scene.name, seed, _record(scene, seed, log, force), log.name)
+
+
+def log_name(scene: str, seed: int) -> str:
+    return f"{scene}-s{seed}.mcap"
+
+
+def _record(scene: Scene, seed: int, log: Path, force: bool) -> PlanResult:
+    """Plan ``scene`` with ``seed`` into the MCAP file ``log``."""
     from movplan.global_planner import plan
 
     with McapSink(log, force=force) as sink:
-        result = plan(scene, params, sink)
-    return _row(scene.name, seed, result, log.name)
+        return plan(scene, resolve_params(scene.planner, seed=seed), sink)
 
 
 def _row(scene: str, seed: int, result: PlanResult, log: str) -> dict[str, Any]:
@@ -165,7 +169,7 @@ def _run_on_cluster(
     except ImportError:
         raise RecorderError("--scheduler needs Dask: pip install 'movplan[cluster]'") from None
     for path, seed in tasks:
-        log = out_dir / f"{loaded[path].name}-s{seed}.mcap"
+        log = out_dir / log_name(loaded[path].name, seed)
         if log.exists() and not force:
             raise RecorderError(f"{log}: exists; pass --force to overwrite it")
     try:

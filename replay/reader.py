@@ -136,6 +136,28 @@ OP_HEADER, OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE, OP_CHUNK, OP_DATA_END =
 )
 
 
+def _schema_or_channel(
+    opcode: int,
+    raw: bytes,
+    schemas: dict[int, Schema],
+    channels: dict[int, Channel],
+    log: Log,
+    source: str,
+    at: int,
+) -> None:
+    """A schema or channel record, at the top level or inside a chunk: read and registered."""
+    try:
+        rs = ReadDataStream(io.BytesIO(raw))
+        rec: Schema | Channel = Schema.read(rs) if opcode == OP_SCHEMA else Channel.read(rs)
+    except Exception as exc:  # mcap's record readers raise a zoo of types
+        raise ReaderError(source, f"damaged MCAP: {_reason(exc)}", at) from None
+    if isinstance(rec, Schema):
+        schemas[rec.id] = rec
+        log.schemas[rec.name] = rec.data
+    else:
+        channels[rec.id] = rec
+
+
 def _string(data: bytes, at: int, end: int, source: str, where: int) -> tuple[str, int]:
     if at + 4 > end:
         raise ReaderError(source, "damaged MCAP: truncated (the file ends inside a record)", where)
@@ -182,16 +204,7 @@ def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
         elif not seen_header:
             raise ReaderError(source, "MCAP without a header", off)
         elif opcode in (OP_SCHEMA, OP_CHANNEL):
-            try:
-                rs = ReadDataStream(io.BytesIO(data[body:end]))
-                rec: Schema | Channel = Schema.read(rs) if opcode == OP_SCHEMA else Channel.read(rs)
-            except Exception as exc:  # mcap's record readers raise a zoo of types
-                raise ReaderError(source, f"damaged MCAP: {_reason(exc)}", off) from None
-            if isinstance(rec, Schema):
-                schemas[rec.id] = rec
-                log.schemas[rec.name] = rec.data
-            else:
-                channels[rec.id] = rec
+            _schema_or_channel(opcode, data[body:end], schemas, channels, log, source, off)
         elif opcode == OP_CHUNK and not seen_end:
             if body + _CHUNK_HEAD.size > end:
                 raise ReaderError(source, "damaged MCAP: short chunk record", off)
@@ -343,24 +356,15 @@ def _chunk_records(
         end = off + length
         if end > end_all:
             raise ReaderError(source, "damaged MCAP: record overruns its chunk", at)
-        if opcode == 0x05:
+        if opcode == OP_MESSAGE:
             if length < _MESSAGE.size:
                 raise ReaderError(source, "damaged MCAP: short message record", at)
             channel_id, sequence, log_time, _publish = _MESSAGE.unpack_from(data, off)
             if channel_id not in channels:
                 raise ReaderError(source, f"message on unknown channel {channel_id}", at)
             pending.append((channel_id, sequence, log_time, data[off + _MESSAGE.size : end]))
-        elif opcode in (0x03, 0x04):
-            try:
-                rs = ReadDataStream(io.BytesIO(data[off:end]))
-                rec: Schema | Channel = Schema.read(rs) if opcode == 0x03 else Channel.read(rs)
-            except Exception as exc:
-                raise ReaderError(source, f"damaged MCAP: {_reason(exc)}", at) from None
-            if isinstance(rec, Schema):
-                schemas[rec.id] = rec
-                log.schemas[rec.name] = rec.data
-            else:
-                channels[rec.id] = rec
+        elif opcode in (OP_SCHEMA, OP_CHANNEL):
+            _schema_or_channel(opcode, data[off:end], schemas, channels, log, source, at)
         off = end
 
 
