@@ -117,6 +117,84 @@ def pad(polys: Sequence[Array], k_max: int | None = None) -> Padded:
     return Padded(start, unit, length, normal, offset, counts)
 
 
+def pad_vertices(verts: Array, counts: NDArray[np.int64]) -> Padded:
+    """``pad`` for polygons already stacked as (P, K, 2) with ``counts`` real vertices each."""
+    p_count, k = verts.shape[:2]
+    j = np.arange(k)
+    real = j[None, :] < counts[:, None]
+    rows = np.arange(p_count)[:, None]
+    start = verts[rows, np.where(real, j[None, :], 0)]
+    end = verts[rows, np.where(real, (j[None, :] + 1) % counts[:, None], 1)]
+    edge = end - start
+    length = np.hypot(edge[..., 0], edge[..., 1])
+    unit = edge / np.where(length > 0, length, 1.0)[..., None]
+    normal = np.stack([unit[..., 1], -unit[..., 0]], axis=-1)
+    offset = np.einsum("pkd,pkd->pk", normal, start)
+    return Padded(start, unit, length, normal, offset, counts)
+
+
+def concat(pds: Sequence[Padded]) -> Padded:
+    """One padded stack of several (with equal edge counts)."""
+    if len(pds) == 1:
+        return pds[0]
+    return Padded(
+        np.concatenate([p.start for p in pds]),
+        np.concatenate([p.unit for p in pds]),
+        np.concatenate([p.length for p in pds]),
+        np.concatenate([p.normal for p in pds]),
+        np.concatenate([p.offset for p in pds]),
+        np.concatenate([p.count for p in pds]),
+    )
+
+
+def _lowest_first(verts: Array, counts: NDArray[np.int64]) -> tuple[Array, Array]:
+    """Each ring's lowest (then leftmost) vertex index, and its edges' angles in [0, 2 pi)
+    taken from there (+inf on padding): the order a Minkowski sum merges them in."""
+    k = verts.shape[1]
+    j = np.arange(k)
+    real = j[None, :] < counts[:, None]
+    y = np.where(real, verts[..., 1], np.inf)
+    low = y == y.min(axis=1, keepdims=True)
+    x = np.where(low, verts[..., 0], np.inf)
+    first = np.argmin(x, axis=1)
+    rows = np.arange(len(verts))[:, None]
+    cur = (first[:, None] + j[None, :]) % counts[:, None]
+    nxt = (cur + 1) % counts[:, None]
+    edge = verts[rows, nxt] - verts[rows, cur]
+    ang = np.mod(np.arctan2(edge[..., 1], edge[..., 0]), 2 * np.pi)
+    # an angle that rounds to 2 pi belongs first, like the exact 0 it stands for
+    ang = np.where(ang >= 2 * np.pi, 0.0, ang)
+    return first, np.where(real, ang, np.inf)
+
+
+def minkowski_pieces(pa: Padded, pb: Padded) -> Padded:
+    """``B_j (+) -A_i`` for every pair of parts (i-major): the translations of A that make
+    part A_i meet part B_j, as padded convex polygons with ``Ka + Kb`` edge slots.
+
+    Each is the merge of both rings' edges by angle from their lowest vertices; every vertex
+    is one sum of an A vertex and a B vertex, so no rounding accumulates along the ring.
+    """
+    na, nb = len(pa.count), len(pb.count)
+    ia = np.repeat(np.arange(na), nb)
+    ib = np.tile(np.arange(nb), na)
+    vb, cb = pb.start[ib], pb.count[ib]
+    va, ca = -pa.start[ia], pa.count[ia]  # -A is still counter-clockwise
+    fb, ang_b = _lowest_first(vb, cb)
+    fa, ang_a = _lowest_first(va, ca)
+    kb = vb.shape[1]
+    order = np.argsort(np.concatenate([ang_b, ang_a], axis=1), axis=1, kind="stable")
+    from_b = order < kb
+    # vertex m sits after the first m merged edges: so many of B's and the rest of A's
+    taken_b = np.cumsum(from_b, axis=1) - from_b
+    taken_a = np.arange(order.shape[1])[None, :] - taken_b
+    rows = np.arange(len(ia))[:, None]
+    verts = (
+        vb[rows, (fb[:, None] + taken_b) % cb[:, None]]
+        + va[rows, (fa[:, None] + taken_a) % ca[:, None]]
+    )
+    return pad_vertices(verts, ca + cb)
+
+
 def translate(pd: Padded, offset: Array) -> Padded:
     """The same polygons moved by ``offset``: only the start points and offsets change."""
     o = np.asarray(offset, dtype=np.float64)
@@ -391,6 +469,67 @@ def disk_union_distance(center: Array, radius: float, pb: Padded) -> Separation:
     if float(np.hypot(*t)) == 0.0:
         return Separation(0.0, _unit(u))
     return Separation(d, _unit(t))
+
+
+def _escape_points(points: Array, polys: Padded, radius: float) -> Array:
+    """Per row, where ``points[i]`` leaves convex ``polys[i]`` rounded by ``radius`` along
+    its nearest way out (``_point_convex``, batched)."""
+    s = np.einsum("mkd,md->mk", polys.normal, points) - polys.offset
+    rows = np.arange(len(points))
+    j_in = np.argmax(s, axis=1)
+    s_in = s[rows, j_in]
+    n_in = polys.normal[rows, j_in]
+    rel = points[:, None, :] - polys.start
+    t = np.clip(np.einsum("mkd,mkd->mk", rel, polys.unit), 0.0, polys.length)
+    gap = rel - t[..., None] * polys.unit
+    dist = np.hypot(gap[..., 0], gap[..., 1])
+    j_out = np.argmin(dist, axis=1)
+    d_out = dist[rows, j_out]
+    foot = points - gap[rows, j_out]
+    tiny = 1e-12 * (1.0 + np.abs(points).max(axis=1))
+    safe = np.where(d_out > tiny, d_out, 1.0)[:, None]
+    u_out = np.where((d_out > tiny)[:, None], gap[rows, j_out] / safe, polys.normal[rows, j_out])
+    inside = (s_in <= 0.0)[:, None]
+    q = np.where(inside, points - s_in[:, None] * n_in, foot)
+    u = np.where(inside, n_in, u_out)
+    out: Array = q + radius * u
+    return out
+
+
+def union_point_distances(
+    points: Array,
+    radius: float,
+    pieces: Padded,
+    first: NDArray[np.intp],
+    refine_above: float = -np.inf,
+) -> Array:
+    """Exact d(disk of ``radius`` at each point, each union), (N, U).
+
+    Union ``u`` is ``pieces[first[u]:first[u + 1]]`` (with ``radius`` 0 and Minkowski pieces,
+    the generalized distance of a translated union). The deepest piece bounds an overlap
+    from below; it is the exact depth unless its way out lands inside another piece of the
+    same union, which only overlaps above ``refine_above`` are checked for, all at once.
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    sd = point_signed_distances(pts, pieces) - radius
+    out: Array = np.minimum.reduceat(sd, first, axis=1)
+    sizes = np.diff(np.append(first, len(pieces.count)))
+    rows, cols = np.nonzero((out < 0) & (out > refine_above) & (sizes > 1)[None, :])
+    if not len(rows):
+        return out
+    lo, hi = first[cols], first[cols] + sizes[cols]
+    j = np.arange(sd.shape[1])[None, :]
+    own = (j >= lo[:, None]) & (j < hi[:, None])
+    deepest = np.argmin(np.where(own, sd[rows], np.inf), axis=1)
+    esc = _escape_points(pts[rows], take(pieces, deepest), radius)
+    after = point_signed_distances(esc, pieces) - radius
+    after = np.where(own & (j != deepest[:, None]), after, np.inf).min(axis=1)
+    scale = 1.0 + np.abs(pts[rows]).max(axis=1)
+    for i in np.nonzero(after < -_EPS * scale)[0]:
+        r, c = int(rows[i]), int(cols[i])
+        parts = [p - pts[r] for p in unpad(take(pieces, np.arange(lo[i], hi[i])))]
+        out[r, c] = _union_depth_enumerate(parts, radius)[0]
+    return out
 
 
 def union_union_distance(pa: Padded, pb: Padded) -> Separation:

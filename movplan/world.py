@@ -15,10 +15,9 @@ from numpy.typing import NDArray
 from .geometry import (
     Array,
     Padded,
-    disk_union_distance,
     pad,
-    point_signed_distances,
     translate,
+    union_point_distances,
 )
 from .scene import Scene
 
@@ -118,22 +117,10 @@ class World:
         mask = np.isin(self.part_owner, objs)
         shifted = self.shifted(mask)
         first = np.searchsorted(self.part_owner[mask], objs)
-        multi = [
-            (col, j, self.padded(int(j)))
-            for col, j in enumerate(objs)
-            if len(self.base_parts[j]) > 1
-        ]
         radius = self.radius
 
         def distances(centers: Array, refine_above: float = -np.inf) -> Array:
-            pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
-            per_part = point_signed_distances(pts, shifted) - radius
-            out: Array = np.minimum.reduceat(per_part, first, axis=1)
-            for col, _j, pd in multi:
-                rows = np.nonzero((out[:, col] < 0) & (out[:, col] > refine_above))[0]
-                for i in rows:
-                    out[i, col] = disk_union_distance(pts[i], radius, pd).distance
-            return out
+            return union_point_distances(centers, radius, shifted, first, refine_above)
 
         return distances
 

@@ -167,3 +167,52 @@ def test_escape_bounds_bound_the_depth_from_above(a: list, b: list, shifts: list
         if len(a) == 1 and len(b) == 1:
             # one pair: the nearest escape leaves through an edge, so the bound is exact
             assert math.isclose(bound, exact, abs_tol=1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(unions, unions)
+def test_minkowski_pieces_are_the_collision_sets(a: list, b: list) -> None:
+    from movplan.geometry import minkowski_difference, minkowski_pieces, pad, unpad
+
+    pieces = unpad(minkowski_pieces(pad(a), pad(b)))
+    assert len(pieces) == len(a) * len(b)
+    pairs = [(i, j) for i in range(len(a)) for j in range(len(b))]
+    for piece, (i, j) in zip(pieces, pairs, strict=True):
+        hull = shapely.Polygon(minkowski_difference(b[j], a[i]))
+        poly = shapely.Polygon(piece)
+        # the merged ring is the hull of all vertex differences, counter-clockwise
+        assert poly.is_valid and shapely.Polygon(piece).exterior.is_ccw
+        assert math.isclose(poly.area, hull.area, rel_tol=1e-9, abs_tol=1e-12)
+        assert float(shapely.symmetric_difference(poly, hull).area) < 1e-9 * max(1.0, hull.area)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(unions, min_size=1, max_size=4), st.floats(0.0, 1.0), st.integers(0, 2**31))
+def test_batched_union_distances_match_single_calls(objects: list, r: float, seed: int) -> None:
+    from movplan.geometry import pad, union_point_distances
+
+    rng = np.random.default_rng(seed)
+    centers = rng.uniform(-1, 4, size=(30, 2))
+    first = np.cumsum([0] + [len(o) for o in objects[:-1]])
+    batch = union_point_distances(centers, r, pad([p for o in objects for p in o]), first)
+    for i, c in enumerate(centers):
+        for j, obj in enumerate(objects):
+            if r > 0:
+                single = generalized_distance(Disk((c[0], c[1]), r), obj).distance
+            else:  # a point: minus its depth in the union, or its distance outside
+                single = -disk_overlaps(Disk((c[0], c[1]), 0.0), obj)
+            assert math.isclose(batch[i, j], single, rel_tol=1e-9, abs_tol=1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(unions, unions, st.tuples(st.floats(-2, 2), st.floats(-2, 2)))
+def test_union_distance_is_the_point_distance_in_the_collision_set(
+    a: list, b: list, t: tuple[float, float]
+) -> None:
+    """What the local planner relies on: d(A + t, B) is t's distance in the pieces."""
+    from movplan.geometry import minkowski_pieces, pad, union_point_distances
+
+    pieces = minkowski_pieces(pad(a), pad(b))
+    via_pieces = union_point_distances(np.array([t]), 0.0, pieces, np.array([0]))[0, 0]
+    moved = [p + np.array(t) for p in a]
+    assert math.isclose(via_pieces, generalized_distance(moved, b).distance, abs_tol=1e-9)
