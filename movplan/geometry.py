@@ -502,6 +502,7 @@ def union_point_distances(
     pieces: Padded,
     first: NDArray[np.intp],
     refine_above: float = -np.inf,
+    decide_at: float | None = None,
 ) -> Array:
     """Exact d(disk of ``radius`` at each point, each union), (N, U).
 
@@ -509,6 +510,10 @@ def union_point_distances(
     the generalized distance of a translated union). The deepest piece bounds an overlap
     from below; it is the exact depth unless its way out lands inside another piece of the
     same union, which only overlaps above ``refine_above`` are checked for, all at once.
+
+    Callers that only ask whether d < ``decide_at`` pass it: an overlap that some piece's
+    free way out proves no deeper than ``-decide_at`` then keeps the deepest piece's value,
+    which answers that question as the exact one would, without the exact enumeration.
     """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     sd = point_signed_distances(pts, pieces) - radius
@@ -527,9 +532,30 @@ def union_point_distances(
     scale = 1.0 + np.abs(pts[rows]).max(axis=1)
     for i in np.nonzero(after < -_EPS * scale)[0]:
         r, c = int(rows[i]), int(cols[i])
-        parts = [p - pts[r] for p in unpad(take(pieces, np.arange(lo[i], hi[i])))]
+        own_idx = np.arange(lo[i], hi[i])
+        if decide_at is not None and _free_exit(pts[r], radius, pieces, own_idx, sd[r]) <= (
+            -decide_at
+        ):
+            continue
+        parts = [p - pts[r] for p in unpad(take(pieces, own_idx))]
         out[r, c] = _union_depth_enumerate(parts, radius)[0]
     return out
+
+
+def _free_exit(
+    point: Array, radius: float, pieces: Padded, own: NDArray[np.intp], sd: Array
+) -> float:
+    """The shortest way out of one piece that lands outside all the others: an upper bound
+    on the point's depth in their union (inf when every piece's way out is covered)."""
+    inside = own[sd[own] < 0]
+    exits = _escape_points(
+        np.repeat(point[None, :], len(inside), axis=0), take(pieces, inside), radius
+    )
+    after = point_signed_distances(exits, take(pieces, own)) - radius
+    after[np.arange(len(inside)), np.searchsorted(own, inside)] = np.inf
+    scale = 1.0 + float(np.abs(point).max())
+    free = after.min(axis=1) >= -_EPS * scale
+    return float((-sd[inside])[free].min()) if free.any() else np.inf
 
 
 def union_union_distance(pa: Padded, pb: Padded) -> Separation:

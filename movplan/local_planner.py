@@ -20,12 +20,12 @@ from .events import ObjectMoved, ShoveAsideCall, Sink, SlideProgress
 from .geometry import (
     Array,
     Padded,
+    concat,
     disk_union_distance,
-    escape_bounds,
+    minkowski_pieces,
     pad,
-    union_depth_upper,
-    union_overlap,
-    union_union_distance,
+    point_signed_distances,
+    union_point_distances,
 )
 from .params import PlanParams
 from .world import World
@@ -137,18 +137,40 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     return path, reached
 
 
-def _box(pd: Padded) -> tuple[Array, Array]:
-    pts = pd.start.reshape(-1, 2)
-    return pts.min(axis=0), pts.max(axis=0)
+@dataclass
+class Pusher:
+    """W of one shove_aside call: the sweep rectangle (``obj`` None) or the object pushing.
+
+    d(B, W) for a target B is the signed distance of B's offset to the pieces of their
+    collision set, which W's standing still during the call lets us build once per target.
+    """
+
+    shape: Padded
+    obj: int | None = None
+    _pieces: dict[int, Padded] = field(default_factory=dict)
+
+    def pieces(self, world: World, b: int) -> Padded:
+        if self.obj is not None:
+            return world.contact_set(b, self.obj)
+        got = self._pieces.get(b)
+        if got is None:
+            got = self._pieces[b] = minkowski_pieces(world.pads[b], self.shape)
+        return got
 
 
-def _gd(a: Padded, b: Padded) -> float:
-    return union_union_distance(a, b).distance
+_ONE = np.zeros(1, dtype=np.intp)
+#: floating-point allowance on the contact tolerance (the checkers allow 1e-7)
+_ROUNDING = 1e-9
+
+
+def _overlap(point: Array, pieces: Padded) -> float:
+    """Minus the deepest piece's depth: < 0 iff the interiors meet, 0 when they touch."""
+    return float(point_signed_distances(point[None, :], pieces).min())
 
 
 def shove_aside(
     world: World,
-    w_shape: Padded,
+    pusher: Pusher,
     targets: list[int],
     depth: int,
     chain: tuple[int, ...],
@@ -156,7 +178,7 @@ def shove_aside(
     robot: Array,
     ctx: Context,
 ) -> bool:
-    """Shove each target away from ``w_shape`` until d(B, W) > 0; recurse on collisions.
+    """Shove each target away from W until d(B, W) > 0; recurse on collisions.
 
     ``chain`` holds the objects being moved further up the recursion (with their weights in
     ``chain_weight``): they cannot give way, and their weight counts against the robot's push
@@ -167,8 +189,10 @@ def shove_aside(
     all_clear = True
     from_object = world.ids[chain[-1]] if chain else None
     ctx.max_depth = max(ctx.max_depth, depth)
+    w_shape = pusher.shape
     for b in targets:
-        if union_overlap(world.padded(b), w_shape) < 0:
+        cw = pusher.pieces(world, b)
+        if _overlap(world.offsets[b], cw) > 0:
             continue
         ctx.shove_calls += 1
         outcome = "separated"
@@ -198,22 +222,27 @@ def shove_aside(
         weight_here = chain_weight + float(world.weight[b])
         headings = SHOVE_ANGLES[: prm.shove_headings]
         for _ in range(prm.max_shove_steps):
-            sep = union_union_distance(world.padded(b), w_shape)
+            sep = disk_union_distance(world.offsets[b], 0.0, cw)
             if sep.distance > 0:
                 break
             grad = np.array(sep.direction)
+            dirs = np.array([_rotate(grad, a) for a in headings])
+            news = world.offsets[b] + prm.shove_step * dirs
+            whys, hits = _step_checks(world, b, news, chain, robot, tol)
+            climbs: Array | None = None
             chosen = None
-            for a in headings:
-                heading = _rotate(grad, a)
-                new = world.offsets[b] + prm.shove_step * heading
-                why, colliders = _step_check(world, b, new, chain, robot, tol)
-                if why:
-                    outcome = why
+            for h, a in enumerate(headings):
+                if whys[h]:
+                    outcome = whys[h]
                     continue
                 # off the gradient, a step must still climb d(B, W)
-                if a != 0.0 and (_gd(world.padded(b, new), w_shape) <= sep.distance + 1e-12):
-                    continue
-                chosen = (new, heading, colliders)
+                if a != 0.0:
+                    if climbs is None:
+                        floor = sep.distance + 1e-12
+                        climbs = union_point_distances(news, 0.0, cw, _ONE, floor)[:, 0]
+                    if climbs[h] <= sep.distance + 1e-12:
+                        continue
+                chosen = (news[h], dirs[h], hits[h])
                 break
             if chosen is None:
                 break
@@ -227,7 +256,7 @@ def shove_aside(
                 piece = [new.copy()]
                 shove_aside(
                     world,
-                    world.padded(b),
+                    Pusher(world.padded(b), b),
                     colliders,
                     depth + 1,
                     (*chain, b),
@@ -236,7 +265,7 @@ def shove_aside(
                     ctx,
                 )
                 still = [
-                    c for c in colliders if union_overlap(world.padded(b), world.padded(c)) > 0
+                    c for c in colliders if _overlap(world.offsets[b], world.contact_set(b, c)) < 0
                 ]
                 if still:
                     outcome = f"blocked_by:{world.ids[still[0]]}"
@@ -247,7 +276,7 @@ def shove_aside(
         else:
             outcome = "step_budget"
         _flush(world, b, piece, ctx)
-        if union_overlap(world.padded(b), w_shape) >= 0:
+        if _overlap(world.offsets[b], cw) <= 0:
             all_clear = False
             if outcome == "separated":
                 outcome = "not_separated"
@@ -264,46 +293,70 @@ def _rotate(v: Array, angle: float) -> Array:
     return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
 
 
-def _step_check(
-    world: World, b: int, new: Array, chain: tuple[int, ...], robot: Array, tol: float
-) -> tuple[str, list[int]]:
-    """Why object ``b`` may not move to offset ``new`` ("" if it may), and the movable
-    objects it would then penetrate (within the tolerance), which must give way."""
-    parts_new = world.padded(b, new)
-    lo, hi = _box(parts_new)
-    if world.border_penetration(lo, hi) > tol:
-        return "blocked_by_border", []
-    r = world.radius
-    if (
-        (lo <= robot + r).all()
-        and (hi >= robot - r).all()
-        and disk_union_distance(robot, r, parts_new).distance < -tol
-    ):
-        return "blocked_by_robot", []
-    colliders = []
-    for other in world.near(lo, hi, 0.0):
-        o = int(other)
-        if o == b or (chain and o == chain[-1]):
+def _step_checks(
+    world: World, b: int, news: Array, chain: tuple[int, ...], robot: Array, tol: float
+) -> tuple[list[str], list[list[int]]]:
+    """For each candidate offset of object ``b``: why it may not move there ("" if it may),
+    and the movable objects it would then penetrate (within the tolerance), which must give
+    way. All candidates are checked at once, each against the objects its box reaches.
+
+    A candidate is one ``shove_step`` (at most the tolerance) from where ``b`` stands, so
+    from a shape ``b`` is clear of or only touching now it can get at most that deep: only
+    contacts ``b`` is already inside need the exact depth of a union.
+    """
+    # a step of exactly the tolerance from a touching contact lands at depth tol up to
+    # rounding, so the bar gets a rounding allowance
+    tol = tol + _ROUNDING
+    h_count = len(news)
+    whys = [""] * h_count
+    hits: list[list[int]] = [[] for _ in range(h_count)]
+    base = world.base_bounds[b]
+    lo = base[:2] + news
+    hi = base[2:] + news
+    border = np.maximum(np.maximum(world.ws_min - lo, hi - world.ws_max).max(axis=1), 0.0)
+    here_and_news = np.vstack([world.offsets[b][None, :], news])
+    robot_d = union_point_distances(robot - here_and_news, world.radius, world.pads[b], _ONE, 0.0)
+    if robot_d[0, 0] < 0:
+        robot_d[1:] = union_point_distances(
+            robot - news, world.radius, world.pads[b], _ONE, -tol, decide_at=-tol
+        )
+    bounds = world.bounds()
+    reach = (
+        (bounds[None, :, 0] <= hi[:, None, 0])
+        & (bounds[None, :, 2] >= lo[:, None, 0])
+        & (bounds[None, :, 1] <= hi[:, None, 1])
+        & (bounds[None, :, 3] >= lo[:, None, 1])
+    )
+    reach[:, b] = False
+    if chain:
+        reach[:, chain[-1]] = False
+    near = np.nonzero(reach.any(axis=0))[0]
+    d = np.zeros((h_count + 1, 0))
+    if len(near):
+        sets = [world.contact_set(b, int(o)) for o in near]
+        sizes = [len(p.count) for p in sets]
+        first = np.cumsum([0] + sizes[:-1]).astype(np.intp)
+        d = union_point_distances(here_and_news, 0.0, concat(sets), first, 0.0)
+        for inside in np.nonzero((d[0] < 0) & (np.array(sizes) > 1))[0]:
+            exact = union_point_distances(news, 0.0, sets[inside], _ONE, -tol, decide_at=-tol)
+            d[1:, inside] = exact[:, 0]
+    for h in range(h_count):
+        if border[h] > tol:
+            whys[h] = "blocked_by_border"
             continue
-        bound = union_overlap(parts_new, world.padded(o))
-        if bound <= 0:
+        if robot_d[h + 1, 0] < -tol:
+            whys[h] = "blocked_by_robot"
             continue
-        # the union is at least as deep as its deepest pair: only a shallow contact needs
-        # the exact depth to tell "give way" from "blocked"
-        if bound > tol:
-            d = -bound
-        elif (
-            union_depth_upper(parts_new, world.padded(o)) <= tol
-            or escape_bounds(parts_new, world.padded(o), np.zeros((1, 2)))[0] <= tol
-        ):
-            d = -bound  # somewhere in [-tol, 0): a contact that only asks the other to move
-        else:
-            d = _gd(parts_new, world.padded(o))
-        if d < 0:
-            if d < -tol or not world.movable[o] or o in chain:
-                return f"blocked_by:{world.ids[o]}", []
-            colliders.append(o)
-    return "", colliders
+        for col, obj in enumerate(near):
+            other = int(obj)
+            if not reach[h, other] or d[h + 1, col] >= 0:
+                continue
+            if d[h + 1, col] < -tol or not world.movable[other] or other in chain:
+                whys[h] = f"blocked_by:{world.ids[other]}"
+                hits[h] = []
+                break
+            hits[h].append(other)
+    return whys, hits
 
 
 def _flush(world: World, b: int, piece: list[Array], ctx: Context) -> None:
@@ -360,15 +413,17 @@ def local_move(world: World, start: Array, goal: Array, ctx: Context) -> LocalRe
             break
         rounds += 1
         rect = sweep_rectangle(pos, goal, w.radius)
-        rect_pad = pad([rect])
+        pusher = Pusher(pad([rect]))
         lo, hi = rect.min(axis=0), rect.max(axis=0)
         targets = [
-            int(i) for i in w.near(lo, hi, 0.0) if union_overlap(w.padded(int(i)), rect_pad) >= 0
+            int(i)
+            for i in w.near(lo, hi, 0.0)
+            if _overlap(w.offsets[int(i)], pusher.pieces(w, int(i))) <= 0
         ]
         if not targets:
             outcome = "blocked_without_obstacle"
             break
-        shove_aside(w, rect_pad, targets, 0, (), 0.0, pos, ctx)
+        shove_aside(w, pusher, targets, 0, (), 0.0, pos, ctx)
         pos, reached, n = run_slide(pos)
         steps += n
         if not reached and n <= prm.min_advance_steps:

@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 from .geometry import (
     Array,
     Padded,
+    minkowski_pieces,
     pad,
     translate,
     union_point_distances,
@@ -41,6 +42,8 @@ class World:
         self.ws_min = np.array(scene.workspace.min, dtype=np.float64)
         self.ws_max = np.array(scene.workspace.max, dtype=np.float64)
         self.radius = scene.robot.radius
+        # shared by every copy: the shapes never change, only the offsets
+        self._pair_pieces: dict[tuple[int, int], Padded] = {}
 
     def copy(self) -> World:
         w = object.__new__(World)
@@ -55,6 +58,15 @@ class World:
     def padded(self, i: int, offset: Array | None = None) -> Padded:
         """Object ``i``'s parts, padded for the vectorised distance, at ``offset``."""
         return translate(self.pads[i], self.offsets[i] if offset is None else offset)
+
+    def contact_set(self, b: int, o: int) -> Padded:
+        """The offsets at which object ``b`` meets object ``o`` (as ``o`` stands now), as
+        convex pieces: d(B at offset t, O) is the signed distance of t to their union."""
+        key = (b, o)
+        pieces = self._pair_pieces.get(key)
+        if pieces is None:
+            pieces = self._pair_pieces[key] = minkowski_pieces(self.pads[b], self.pads[o])
+        return translate(pieces, self.offsets[o])
 
     def bounds(self) -> Array:
         """(n, 4) bounding boxes at the current offsets."""
