@@ -452,28 +452,48 @@ def generalized_distance(a: Shape, b: Shape) -> Separation:
 
 def disk_union_distance(center: Array, radius: float, pb: Padded) -> Separation:
     """d(disk, union of the padded convex parts), exact."""
-    sd = point_signed_distances(center[None, :], pb)[0] - radius
-    k = int(np.argmin(sd))
-    part = pb.start[k, : pb.count[k]]
-    _s, q, u = _point_convex(center, part)
-    if sd[k] > 0:
-        return Separation(float(sd[k]), _unit(u))
-    # leave the deepest part through its nearest boundary point, radius included
-    t = q + radius * u - center
-    d = float(sd[k])
-    if len(pb.count) > 1:
-        others = np.delete(np.arange(len(pb.count)), k)
-        after = point_signed_distances((center + t)[None, :], take(pb, others))[0] - radius
-        if float(after.min()) < -_EPS * (1.0 + float(np.abs(center).max())):
-            d, t = _union_depth_enumerate([p - center for p in unpad(pb)], radius)
-    if float(np.hypot(*t)) == 0.0:
-        return Separation(0.0, _unit(u))
-    return Separation(d, _unit(t))
+    d, u = union_point_separations(center[None, :], radius, pb)
+    return Separation(float(d[0]), (float(u[0, 0]), float(u[0, 1])))
+
+
+def union_point_separations(points: Array, radius: float, pieces: Padded) -> tuple[Array, Array]:
+    """``disk_union_distance`` for many disk centres against one union, exact: the
+    distances (N,) and the directions (N, 2) the disk should move to increase them."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    sd = point_signed_distances(pts, pieces) - radius
+    rows = np.arange(len(pts))
+    k = np.argmin(sd, axis=1)
+    d = sd[rows, k]
+    q, u = _nearest_exits(pts, take(pieces, k))
+    t = q + radius * u - pts
+    dirs = u.copy()
+    inside = np.nonzero(d <= 0)[0]
+    if len(inside) and len(pieces.count) > 1:
+        after = point_signed_distances(pts[inside] + t[inside], pieces) - radius
+        after[np.arange(len(inside)), k[inside]] = np.inf
+        scale = 1.0 + np.abs(pts[inside]).max(axis=1)
+        for i in inside[after.min(axis=1) < -_EPS * scale]:
+            parts = [p - pts[i] for p in unpad(pieces)]
+            d[i], t[i] = _union_depth_enumerate(parts, radius)
+    if len(inside):
+        norm = np.hypot(t[inside, 0], t[inside, 1])
+        moved = norm > 0
+        dirs[inside[moved]] = t[inside[moved]] / norm[moved][:, None]
+        d[inside[~moved]] = 0.0
+    return d, dirs
 
 
 def _escape_points(points: Array, polys: Padded, radius: float) -> Array:
     """Per row, where ``points[i]`` leaves convex ``polys[i]`` rounded by ``radius`` along
     its nearest way out (``_point_convex``, batched)."""
+    q, u = _nearest_exits(points, polys)
+    out: Array = q + radius * u
+    return out
+
+
+def _nearest_exits(points: Array, polys: Padded) -> tuple[Array, Array]:
+    """Per row, ``_point_convex`` of ``points[i]`` and ``polys[i]``: the nearest boundary
+    point and the outward direction there."""
     s = np.einsum("mkd,md->mk", polys.normal, points) - polys.offset
     rows = np.arange(len(points))
     j_in = np.argmax(s, axis=1)
@@ -492,8 +512,7 @@ def _escape_points(points: Array, polys: Padded, radius: float) -> Array:
     inside = (s_in <= 0.0)[:, None]
     q = np.where(inside, points - s_in[:, None] * n_in, foot)
     u = np.where(inside, n_in, u_out)
-    out: Array = q + radius * u
-    return out
+    return q, u
 
 
 def union_point_distances(
