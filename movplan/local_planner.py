@@ -26,6 +26,7 @@ from .geometry import (
     pad,
     point_signed_distances,
     union_point_distances,
+    union_point_separations,
 )
 from .params import PlanParams
 from .world import World
@@ -36,6 +37,13 @@ from .world import World
 SHOVE_ANGLES = tuple(math.radians(a) for a in (0, 30, -30, 60, -60, 90, -90))
 
 SLIDE_ANGLES = tuple(math.radians(a) for a in (0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75))
+
+
+#: straight runs (slide toward the goal, shove_aside along the gradient) check this many
+#: steps in one call at first, doubling while they all stand; it only saves numpy calls,
+#: the steps taken are the ones single steps would take
+_RUN_MIN = 4
+_RUN_MAX = 64
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,8 +98,9 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     """Hill-climb toward ``goal`` in steps of ``params.step`` without moving any object.
 
     A step is admissible when it makes no penetration deeper than it is (and none deeper than
-    the tolerance) and keeps the robot inside the border. Returns the path and whether the
-    goal was reached.
+    the tolerance), keeps the robot inside the border and brings it closer to the goal. It
+    goes straight at the goal when it can, else along the first admissible hill-climbing
+    heading. Returns the path and whether the goal was reached.
     """
     prm = ctx.params
     path = [pos.copy()]
@@ -103,38 +112,80 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     dist_fn = world.robot_distance_fn(near)
     d_cur = dist_fn(cur[None, :], -np.inf)[0]
     reached = False
-    for _ in range(prm.max_slide_steps):
-        gap = goal - cur
-        dist = float(np.hypot(*gap))
-        if dist <= 1e-9:
+    steps = 0
+    run = _RUN_MIN
+    while steps < prm.max_slide_steps:
+        # straight steps, several checked in one call: each is the step the robot would
+        # take from the previous one, and they stand until the first that is not admissible
+        cands, dists = _straight_steps(cur, goal, prm.step, min(run, prm.max_slide_steps - steps))
+        if not len(cands):
             reached = True
             break
+        d_all = dist_fn(cands, -tol - 1e-12)
+        border_ok = world.robot_border_penetration(cands) <= 1e-12
+        closer = np.hypot(*(goal - cands).T) < dists - 1e-12
+        taken = 0
+        for i in range(len(cands)):
+            floor = np.maximum(np.minimum(d_cur, 0.0), -tol) - 1e-12
+            if not (border_ok[i] and closer[i] and (d_all[i] >= floor).all()):
+                break
+            d_cur = d_all[i]
+            taken += 1
+        path.extend(c.copy() for c in cands[:taken])
+        steps += taken
+        if taken:
+            cur = cands[taken - 1].copy()
+        if taken == len(cands):
+            run = min(2 * run, _RUN_MAX)
+            continue
+        run = _RUN_MIN
+        if steps >= prm.max_slide_steps:
+            break
+        # straight at the goal is blocked here: the first admissible hill-climbing heading
+        gap = goal - cur
+        dist = float(np.hypot(*gap))
         length = min(prm.step, dist)
         heading = math.atan2(gap[1], gap[0])
         floor = np.maximum(np.minimum(d_cur, 0.0), -tol) - 1e-12
         refine = float(floor.min()) if len(floor) else 0.0
-        # straight at the goal first; the hill-climbing headings only when that is blocked
-        chosen = None
-        for angles in (SLIDE_ANGLES[:1], SLIDE_ANGLES[1:]):
-            cands = cur + length * np.array(
-                [[math.cos(heading + a), math.sin(heading + a)] for a in angles]
-            )
-            if angles[0] == 0.0 and length == dist:
-                cands[0] = goal
-            d_new = dist_fn(cands, refine)
-            ok = (d_new >= floor).all(axis=1)
-            ok &= world.robot_border_penetration(cands) <= 1e-12
-            ok &= np.hypot(*(goal - cands).T) < dist - 1e-12
-            pick = np.nonzero(ok)[0]
-            if len(pick):
-                chosen = (cands[int(pick[0])].copy(), d_new[int(pick[0])])
-                break
-        if chosen is None:
+        turns = cur + length * np.array(
+            [[math.cos(heading + a), math.sin(heading + a)] for a in SLIDE_ANGLES[1:]]
+        )
+        d_new = dist_fn(turns, refine)
+        ok = (d_new >= floor).all(axis=1)
+        ok &= world.robot_border_penetration(turns) <= 1e-12
+        ok &= np.hypot(*(goal - turns).T) < dist - 1e-12
+        pick = np.nonzero(ok)[0]
+        if not len(pick):
             break
-        cur, d_cur = chosen
+        cur, d_cur = turns[int(pick[0])].copy(), d_new[int(pick[0])]
         path.append(cur)
+        steps += 1
     ctx.sink.emit(SlideProgress(ctx.tick(), tuple(_pt(p) for p in path), len(path) - 1, reached))
     return path, reached
+
+
+def _straight_steps(cur: Array, goal: Array, step: float, count: int) -> tuple[Array, Array]:
+    """Up to ``count`` successive steps straight at ``goal`` from ``cur`` (the goal itself
+    ends them), each with its start's distance to the goal; none when already there."""
+    x, y = float(cur[0]), float(cur[1])
+    gx, gy = float(goal[0]), float(goal[1])
+    out: list[tuple[float, float]] = []
+    dists: list[float] = []
+    for _ in range(count):
+        dx, dy = gx - x, gy - y
+        dist = float(np.hypot(dx, dy))
+        if dist <= 1e-9:
+            break
+        length = min(step, dist)
+        heading = math.atan2(dy, dx)
+        if length == dist:
+            x, y = gx, gy
+        else:
+            x, y = x + length * math.cos(heading), y + length * math.sin(heading)
+        out.append((x, y))
+        dists.append(dist)
+    return np.array(out, dtype=np.float64).reshape(-1, 2), np.array(dists)
 
 
 @dataclass
@@ -221,14 +272,38 @@ def shove_aside(
         piece = [world.offsets[b].copy()]
         weight_here = chain_weight + float(world.weight[b])
         headings = SHOVE_ANGLES[: prm.shove_headings]
-        for _ in range(prm.max_shove_steps):
-            sep = disk_union_distance(world.offsets[b], 0.0, cw)
+        steps = 0
+        run = _RUN_MIN
+        while True:
+            if steps >= prm.max_shove_steps:
+                outcome = "step_budget"
+                break
+            here = world.offsets[b].copy()
+            sep = disk_union_distance(here, 0.0, cw)
             if sep.distance > 0:
                 break
             grad = np.array(sep.direction)
             dirs = np.array([_rotate(grad, a) for a in headings])
-            news = world.offsets[b] + prm.shove_step * dirs
-            whys, hits = _step_checks(world, b, news, chain, robot, tol)
+            news = here + prm.shove_step * dirs
+            # beyond the gradient step, a straight run of further gradient steps is
+            # checked in the same call; it only saves calls, the steps are the same
+            extra = min(run, prm.max_shove_steps - steps) - 1
+            step = prm.shove_step * dirs[:1]
+            path = np.cumsum(np.vstack([here[None, :], np.repeat(step, extra + 1, 0)]), 0)[1:]
+            heres = np.vstack([np.repeat(here[None, :], len(news), axis=0), path[:-1]])
+            whys, hits = _step_checks(
+                world, b, heres, np.vstack([news, path[1:]]), chain, robot, tol
+            )
+            if not whys[0] and not hits[0]:
+                taken = 1 + _run_length(whys[len(news) :], hits[len(news) :], path[:-1], cw, grad)
+                world.offsets[b] = path[taken - 1].copy()
+                piece.extend(p.copy() for p in path[:taken])
+                steps += taken
+                outcome = "separated"
+                run = min(2 * run, _RUN_MAX) if taken == extra + 1 else _RUN_MIN
+                continue
+            steps += 1
+            whys, hits = whys[: len(news)], hits[: len(news)]
             climbs: Array | None = None
             chosen = None
             for h, a in enumerate(headings):
@@ -273,8 +348,6 @@ def shove_aside(
                     world.offsets[b] = new - prm.shove_step * heading
                     piece.append(world.offsets[b].copy())
                     break
-        else:
-            outcome = "step_budget"
         _flush(world, b, piece, ctx)
         if _overlap(world.offsets[b], cw) <= 0:
             all_clear = False
@@ -288,21 +361,41 @@ def shove_aside(
     return all_clear
 
 
+def _run_length(
+    whys: list[str], hits: list[list[int]], starts: Array, cw: Padded, grad: Array
+) -> int:
+    """How many steps of a straight run after the first stand: each free of every contact,
+    and starting where d(B, W) <= 0 still has the same gradient, to rounding."""
+    if not len(starts):
+        return 0
+    ok = np.array([not w and not h for w, h in zip(whys, hits, strict=True)])
+    d, dirs = union_point_separations(starts, 0.0, cw)
+    ok &= (d <= 0) & (np.abs(dirs - grad[None, :]).max(axis=1) <= 1e-12)
+    return int(np.argmin(ok)) if not ok.all() else len(ok)
+
+
 def _rotate(v: Array, angle: float) -> Array:
     c, s = math.cos(angle), math.sin(angle)
     return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
 
 
 def _step_checks(
-    world: World, b: int, news: Array, chain: tuple[int, ...], robot: Array, tol: float
+    world: World,
+    b: int,
+    heres: Array,
+    news: Array,
+    chain: tuple[int, ...],
+    robot: Array,
+    tol: float,
 ) -> tuple[list[str], list[list[int]]]:
-    """For each candidate offset of object ``b``: why it may not move there ("" if it may),
-    and the movable objects it would then penetrate (within the tolerance), which must give
-    way. All candidates are checked at once, each against the objects its box reaches.
+    """For each step of object ``b`` from offset ``heres[i]`` to ``news[i]``: why it may not
+    be taken ("" if it may), and the movable objects ``b`` would then penetrate (within the
+    tolerance), which must give way. All steps are checked at once, each against the
+    objects its box reaches; the other objects stand where they are.
 
-    A candidate is one ``shove_step`` (at most the tolerance) from where ``b`` stands, so
-    from a shape ``b`` is clear of or only touching now it can get at most that deep: only
-    contacts ``b`` is already inside need the exact depth of a union.
+    A step is one ``shove_step`` (at most the tolerance), so from a shape ``b`` is clear of
+    or only touching at ``heres[i]`` it gets at most that deep: only contacts ``b`` is
+    already inside need the exact depth of a union.
     """
     # a step of exactly the tolerance from a touching contact lands at depth tol up to
     # rounding, so the bar gets a rounding allowance
@@ -314,12 +407,14 @@ def _step_checks(
     lo = base[:2] + news
     hi = base[2:] + news
     border = np.maximum(np.maximum(world.ws_min - lo, hi - world.ws_max).max(axis=1), 0.0)
-    here_and_news = np.vstack([world.offsets[b][None, :], news])
-    robot_d = union_point_distances(robot - here_and_news, world.radius, world.pads[b], _ONE, 0.0)
-    if robot_d[0, 0] < 0:
-        robot_d[1:] = union_point_distances(
-            robot - news, world.radius, world.pads[b], _ONE, -tol, decide_at=-tol
+    both = np.vstack([heres, news])
+    robot_d = union_point_distances(robot - both, world.radius, world.pads[b], _ONE, 0.0)
+    was_in = np.nonzero(robot_d[:h_count, 0] < 0)[0]
+    if len(was_in):
+        robot_d[h_count + was_in] = union_point_distances(
+            robot - news[was_in], world.radius, world.pads[b], _ONE, -tol, decide_at=-tol
         )
+    robot_d = robot_d[h_count:, 0]
     bounds = world.bounds()
     reach = (
         (bounds[None, :, 0] <= hi[:, None, 0])
@@ -331,27 +426,30 @@ def _step_checks(
     if chain:
         reach[:, chain[-1]] = False
     near = np.nonzero(reach.any(axis=0))[0]
-    d = np.zeros((h_count + 1, 0))
+    d = np.zeros((h_count, 0))
     if len(near):
         sets = [world.contact_set(b, int(o)) for o in near]
-        sizes = [len(p.count) for p in sets]
-        first = np.cumsum([0] + sizes[:-1]).astype(np.intp)
-        d = union_point_distances(here_and_news, 0.0, concat(sets), first, 0.0)
-        for inside in np.nonzero((d[0] < 0) & (np.array(sizes) > 1))[0]:
-            exact = union_point_distances(news, 0.0, sets[inside], _ONE, -tol, decide_at=-tol)
-            d[1:, inside] = exact[:, 0]
+        sizes = np.array([len(p.count) for p in sets])
+        first = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)
+        both_d = union_point_distances(both, 0.0, concat(sets), first, 0.0)
+        d = both_d[h_count:]
+        rows, cols = np.nonzero((both_d[:h_count] < 0) & (sizes > 1)[None, :])
+        for col in np.unique(cols):
+            r = rows[cols == col]
+            exact = union_point_distances(news[r], 0.0, sets[col], _ONE, -tol, decide_at=-tol)
+            d[r, col] = exact[:, 0]
     for h in range(h_count):
         if border[h] > tol:
             whys[h] = "blocked_by_border"
             continue
-        if robot_d[h + 1, 0] < -tol:
+        if robot_d[h] < -tol:
             whys[h] = "blocked_by_robot"
             continue
         for col, obj in enumerate(near):
             other = int(obj)
-            if not reach[h, other] or d[h + 1, col] >= 0:
+            if not reach[h, other] or d[h, col] >= 0:
                 continue
-            if d[h + 1, col] < -tol or not world.movable[other] or other in chain:
+            if d[h, col] < -tol or not world.movable[other] or other in chain:
                 whys[h] = f"blocked_by:{world.ids[other]}"
                 hits[h] = []
                 break

@@ -242,44 +242,48 @@ def _contact_world(other_parts: list[list[list[float]]], movable: bool = True) -
     return World(parse_scene(doc))
 
 
+def _steps(w: Any, news: np.ndarray, robot: np.ndarray) -> tuple[list[str], list[list[int]]]:
+    """Steps of object 0 from where it stands, tolerance 0.01."""
+    from movplan.local_planner import _step_checks
+
+    heres = np.repeat(w.offsets[0][None, :], len(news), axis=0)
+    return _step_checks(w, 0, heres, news, (), robot, 0.01)
+
+
 def test_a_step_of_the_tolerance_from_touching_asks_the_other_to_move() -> None:
     """The paper's contact: one step (= the tolerance) into a shape the box only touched is a
     contact the other must clear, even into the inner corner of a union, where the depth is
     exactly the tolerance and the deepest part alone would say less."""
-    from movplan.local_planner import _step_checks
-
     # an L whose inner corner holds the box's top-left corner
     ell = [[[3, 5], [6, 5], [6, 6], [3, 6]], [[3, 2], [4, 2], [4, 5], [3, 5]]]
     w = _contact_world(ell)
     diag = np.array([-math.sqrt(0.5), math.sqrt(0.5)])
     robot = np.array([1.0, 1.0])
-    whys, hits = _step_checks(w, 0, 0.01 * diag[None, :], (), robot, 0.01)
+    whys, hits = _steps(w, 0.01 * diag[None, :], robot)
     assert whys == [""] and hits == [[1]]
     # a step on from inside goes past the tolerance (0.012 deep, though each part is only
     # 0.0085 deep): blocked, and nothing is asked to move
     w.offsets[0] = 0.005 * diag
-    whys, hits = _step_checks(w, 0, 0.012 * diag[None, :], (), robot, 0.01)
+    whys, hits = _steps(w, 0.012 * diag[None, :], robot)
     assert whys == ["blocked_by:other"] and hits == [[]]
     # an immovable shape cannot give way at all
     w = _contact_world(ell, movable=False)
-    whys, _ = _step_checks(w, 0, 0.01 * diag[None, :], (), robot, 0.01)
+    whys, _ = _steps(w, 0.01 * diag[None, :], robot)
     assert whys == ["blocked_by:other"]
 
 
 def test_step_checks_judge_each_heading_on_its_own() -> None:
-    from movplan.local_planner import _step_checks
-
     w = _contact_world([[[5, 4], [6, 4], [6, 5], [5, 5]]])  # touching the box's right side
     news = np.array([[0.01, 0.0], [-0.01, 0.0], [0.0, 0.01], [0.006, 0.008]])
-    whys, hits = _step_checks(w, 0, news, (), np.array([1.0, 1.0]), 0.01)
+    whys, hits = _steps(w, news, np.array([1.0, 1.0]))
     assert whys == ["", "", "", ""]
     assert hits == [[1], [], [], [1]]
     # the robot already 0.005 inside the box's left side: a step toward it goes past the
     # tolerance, a step along it does not
     robot = np.array([4.0 - 0.3 + 0.005, 4.5])
-    whys, _ = _step_checks(w, 0, np.array([[-0.01, 0.0], [0.0, 0.01]]), (), robot, 0.01)
+    whys, _ = _steps(w, np.array([[-0.01, 0.0], [0.0, 0.01]]), robot)
     assert whys == ["blocked_by_robot", ""]
     # touching the robot, one step toward it is a contact it may make
     robot = np.array([4.0 - 0.3, 4.5])
-    whys, _ = _step_checks(w, 0, np.array([[-0.01, 0.0]]), (), robot, 0.01)
+    whys, _ = _steps(w, np.array([[-0.01, 0.0]]), robot)
     assert whys == [""]
