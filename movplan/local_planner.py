@@ -21,7 +21,6 @@ from .geometry import (
     Array,
     Padded,
     concat,
-    disk_union_distance,
     minkowski_pieces,
     pad,
     point_signed_distances,
@@ -274,15 +273,18 @@ def shove_aside(
         headings = SHOVE_ANGLES[: prm.shove_headings]
         steps = 0
         run = _RUN_MIN
+        sep: tuple[float, Array] | None = None  # d(B, W) and its gradient where b stands
         while True:
             if steps >= prm.max_shove_steps:
                 outcome = "step_budget"
                 break
             here = world.offsets[b].copy()
-            sep = disk_union_distance(here, 0.0, cw)
-            if sep.distance > 0:
+            if sep is None:
+                d_here, g_here = union_point_separations(here[None, :], 0.0, cw)
+                sep = (float(d_here[0]), g_here[0])
+            sep_d, grad = sep
+            if sep_d > 0:
                 break
-            grad = np.array(sep.direction)
             dirs = np.array([_rotate(grad, a) for a in headings])
             news = here + prm.shove_step * dirs
             # beyond the gradient step, a straight run of further gradient steps is
@@ -290,12 +292,11 @@ def shove_aside(
             extra = min(run, prm.max_shove_steps - steps) - 1
             step = prm.shove_step * dirs[:1]
             path = np.cumsum(np.vstack([here[None, :], np.repeat(step, extra + 1, 0)]), 0)[1:]
+            rows = np.vstack([news, path[1:]])
             heres = np.vstack([np.repeat(here[None, :], len(news), axis=0), path[:-1]])
-            whys, hits = _step_checks(
-                world, b, heres, np.vstack([news, path[1:]]), chain, robot, tol
-            )
+            whys, hits = _step_checks(world, b, heres, rows, chain, robot, tol)
             if not whys[0] and not hits[0]:
-                taken = 1 + _run_length(whys[len(news) :], hits[len(news) :], path[:-1], cw, grad)
+                taken, sep = _run_length(whys[len(news) :], hits[len(news) :], path, cw, grad)
                 world.offsets[b] = path[taken - 1].copy()
                 piece.extend(p.copy() for p in path[:taken])
                 steps += taken
@@ -303,7 +304,6 @@ def shove_aside(
                 run = min(2 * run, _RUN_MAX) if taken == extra + 1 else _RUN_MIN
                 continue
             steps += 1
-            whys, hits = whys[: len(news)], hits[: len(news)]
             climbs: Array | None = None
             chosen = None
             for h, a in enumerate(headings):
@@ -313,11 +313,12 @@ def shove_aside(
                 # off the gradient, a step must still climb d(B, W)
                 if a != 0.0:
                     if climbs is None:
-                        floor = sep.distance + 1e-12
+                        floor = sep_d + 1e-12
                         climbs = union_point_distances(news, 0.0, cw, _ONE, floor)[:, 0]
-                    if climbs[h] <= sep.distance + 1e-12:
+                    if climbs[h] <= sep_d + 1e-12:
                         continue
                 chosen = (news[h], dirs[h], hits[h])
+                sep = None
                 break
             if chosen is None:
                 break
@@ -345,6 +346,7 @@ def shove_aside(
                 if still:
                     outcome = f"blocked_by:{world.ids[still[0]]}"
                     # step back out of the contact the others could not clear
+                    sep = None
                     world.offsets[b] = new - prm.shove_step * heading
                     piece.append(world.offsets[b].copy())
                     break
@@ -362,16 +364,17 @@ def shove_aside(
 
 
 def _run_length(
-    whys: list[str], hits: list[list[int]], starts: Array, cw: Padded, grad: Array
-) -> int:
-    """How many steps of a straight run after the first stand: each free of every contact,
-    and starting where d(B, W) <= 0 still has the same gradient, to rounding."""
-    if not len(starts):
-        return 0
-    ok = np.array([not w and not h for w, h in zip(whys, hits, strict=True)])
-    d, dirs = union_point_separations(starts, 0.0, cw)
-    ok &= (d <= 0) & (np.abs(dirs - grad[None, :]).max(axis=1) <= 1e-12)
-    return int(np.argmin(ok)) if not ok.all() else len(ok)
+    whys: list[str], hits: list[list[int]], path: Array, cw: Padded, grad: Array
+) -> tuple[int, tuple[float, Array]]:
+    """How many steps of a straight run stand, its first being free: each later one must be
+    free of every contact too, and start where d(B, W) <= 0 still has the same gradient
+    (to rounding). Also d(B, W) and its gradient where the run ends."""
+    free = np.array([not w and not h for w, h in zip(whys, hits, strict=True)], dtype=bool)
+    n_free = int(np.argmin(free)) if not free.all() else len(free)
+    d, g = union_point_separations(path[: n_free + 1], 0.0, cw)
+    same = (d[:n_free] <= 0) & (np.abs(g[:n_free] - grad[None, :]).max(axis=1) <= 1e-12)
+    taken = 1 + (int(np.argmin(same)) if not same.all() else n_free)
+    return taken, (float(d[taken - 1]), g[taken - 1])
 
 
 def _rotate(v: Array, angle: float) -> Array:
