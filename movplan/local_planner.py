@@ -120,7 +120,9 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
         if not len(cands):
             reached = True
             break
-        d_all = dist_fn(cands, -tol - 1e-12)
+        # after a blocked run, the hill-climbing headings from here join the same call
+        turns = _turns(cur, goal, prm.step) if run == _RUN_MIN else np.zeros((0, 2))
+        d_all = dist_fn(np.vstack([cands, turns]), -tol - 1e-12)
         border_ok = world.robot_border_penetration(cands) <= 1e-12
         closer = np.hypot(*(goal - cands).T) < dists - 1e-12
         taken = 0
@@ -138,22 +140,14 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
             run = min(2 * run, _RUN_MAX)
             continue
         run = _RUN_MIN
-        if steps >= prm.max_slide_steps:
-            break
+        if taken or not len(turns):
+            continue  # blocked further on: the headings from there come with the next call
         # straight at the goal is blocked here: the first admissible hill-climbing heading
-        gap = goal - cur
-        dist = float(np.hypot(*gap))
-        length = min(prm.step, dist)
-        heading = math.atan2(gap[1], gap[0])
         floor = np.maximum(np.minimum(d_cur, 0.0), -tol) - 1e-12
-        refine = float(floor.min()) if len(floor) else 0.0
-        turns = cur + length * np.array(
-            [[math.cos(heading + a), math.sin(heading + a)] for a in SLIDE_ANGLES[1:]]
-        )
-        d_new = dist_fn(turns, refine)
+        d_new = d_all[len(cands) :]
         ok = (d_new >= floor).all(axis=1)
         ok &= world.robot_border_penetration(turns) <= 1e-12
-        ok &= np.hypot(*(goal - turns).T) < dist - 1e-12
+        ok &= np.hypot(*(goal - turns).T) < dists[0] - 1e-12
         pick = np.nonzero(ok)[0]
         if not len(pick):
             break
@@ -162,6 +156,18 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
         steps += 1
     ctx.sink.emit(SlideProgress(ctx.tick(), tuple(_pt(p) for p in path), len(path) - 1, reached))
     return path, reached
+
+
+def _turns(cur: Array, goal: Array, step: float) -> Array:
+    """slide's hill-climbing candidates from ``cur``: one step along each heading off the
+    straight line to the goal."""
+    gap = goal - cur
+    length = min(step, float(np.hypot(*gap)))
+    heading = math.atan2(gap[1], gap[0])
+    out: Array = cur + length * np.array(
+        [[math.cos(heading + a), math.sin(heading + a)] for a in SLIDE_ANGLES[1:]]
+    )
+    return out
 
 
 def _straight_steps(cur: Array, goal: Array, step: float, count: int) -> tuple[Array, Array]:
