@@ -384,6 +384,38 @@ def _union_depth_enumerate(pieces: Sequence[Array], r: float) -> tuple[float, Ar
     return -float(norms[k]), pts[k]
 
 
+def _union_depth_padded(point: Array, pieces: Padded) -> tuple[float, Array]:
+    """``_union_depth_enumerate`` for radius 0 straight from padded pieces: minus the
+    distance from ``point`` (inside their union) to the union's boundary, and the vector
+    there. With no arcs the candidates are the vertices, the feet of the point on every
+    edge, and the crossings of edges of different pieces."""
+    real = np.arange(pieces.start.shape[1])[None, :] < pieces.count[:, None]
+    a = pieces.start[real] - point
+    e = (pieces.unit * pieces.length[..., None])[real]
+    owner = np.nonzero(real)[0]
+    l2 = np.einsum("kd,kd->k", e, e)
+    t = np.clip(np.einsum("kd,kd->k", -a, e) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
+    cands = [a, a + t[:, None] * e]
+    i, j = np.nonzero(owner[:, None] < owner[None, :])
+    if len(i):
+        p, d1, q, d2 = a[i], e[i], a[j], e[j]
+        den = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        ok = np.abs(den) > 1e-15
+        qp = q - p
+        safe = np.where(ok, den, 1.0)
+        s1 = (qp[:, 0] * d2[:, 1] - qp[:, 1] * d2[:, 0]) / safe
+        s2 = (qp[:, 0] * d1[:, 1] - qp[:, 1] * d1[:, 0]) / safe
+        ok &= (s1 >= -1e-12) & (s1 <= 1 + 1e-12) & (s2 >= -1e-12) & (s2 <= 1 + 1e-12)
+        cands.append((p + s1[:, None] * d1)[ok])
+    rel = np.concatenate(cands)
+    sd = point_signed_distances(rel + point, pieces)
+    scale = 1.0 + float(np.abs(rel + point).max())
+    rel = rel[sd.min(axis=1) >= -_EPS * scale]
+    norms = np.hypot(rel[:, 0], rel[:, 1])
+    k = int(np.argmin(norms))
+    return -float(norms[k]), rel[k]
+
+
 def union_signed_distance(pieces: Sequence[Array], r: float = 0.0) -> Separation:
     """Signed distance from the origin to ``U (piece (+) D_r)``, with the separating direction.
 
@@ -473,8 +505,11 @@ def union_point_separations(points: Array, radius: float, pieces: Padded) -> tup
         after[np.arange(len(inside)), k[inside]] = np.inf
         scale = 1.0 + np.abs(pts[inside]).max(axis=1)
         for i in inside[after.min(axis=1) < -_EPS * scale]:
-            parts = [p - pts[i] for p in unpad(pieces)]
-            d[i], t[i] = _union_depth_enumerate(parts, radius)
+            if radius == 0.0:
+                d[i], t[i] = _union_depth_padded(pts[i], pieces)
+            else:
+                parts = [p - pts[i] for p in unpad(pieces)]
+                d[i], t[i] = _union_depth_enumerate(parts, radius)
     if len(inside):
         norm = np.hypot(t[inside, 0], t[inside, 1])
         moved = norm > 0
@@ -556,8 +591,11 @@ def union_point_distances(
             -decide_at
         ):
             continue
-        parts = [p - pts[r] for p in unpad(take(pieces, own_idx))]
-        out[r, c] = _union_depth_enumerate(parts, radius)[0]
+        union = take(pieces, own_idx)
+        if radius == 0.0:
+            out[r, c] = _union_depth_padded(pts[r], union)[0]
+        else:
+            out[r, c] = _union_depth_enumerate([p - pts[r] for p in unpad(union)], radius)[0]
     return out
 
 
