@@ -20,7 +20,6 @@ from .events import ObjectMoved, ShoveAsideCall, Sink, SlideProgress
 from .geometry import (
     Array,
     Padded,
-    concat,
     minkowski_pieces,
     pad,
     point_signed_distances,
@@ -416,14 +415,6 @@ def _step_checks(
     lo = base[:2] + news
     hi = base[2:] + news
     border = np.maximum(np.maximum(world.ws_min - lo, hi - world.ws_max).max(axis=1), 0.0)
-    both = np.vstack([heres, news])
-    robot_d = union_point_distances(robot - both, world.radius, world.pads[b], _ONE, 0.0)
-    was_in = np.nonzero(robot_d[:h_count, 0] < 0)[0]
-    if len(was_in):
-        robot_d[h_count + was_in] = union_point_distances(
-            robot - news[was_in], world.radius, world.pads[b], _ONE, -tol, decide_at=-tol
-        )
-    robot_d = robot_d[h_count:, 0]
     bounds = world.bounds()
     reach = (
         (bounds[None, :, 0] <= hi[:, None, 0])
@@ -435,18 +426,25 @@ def _step_checks(
     if chain:
         reach[:, chain[-1]] = False
     near = np.nonzero(reach.any(axis=0))[0]
-    d = np.zeros((h_count, 0))
-    if len(near):
-        sets = [world.contact_set(b, int(o)) for o in near]
-        sizes = np.array([len(p.count) for p in sets])
-        first = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)
-        both_d = union_point_distances(both, 0.0, concat(sets), first, 0.0)
-        d = both_d[h_count:]
-        rows, cols = np.nonzero((both_d[:h_count] < 0) & (sizes > 1)[None, :])
-        for col in np.unique(cols):
-            r = rows[cols == col]
-            exact = union_point_distances(news[r], 0.0, sets[col], _ONE, -tol, decide_at=-tol)
-            d[r, col] = exact[:, 0]
+    # the robot and every object in reach in one call, at each step's start and end
+    pieces, first = world.contact_sets(b, tuple(int(o) for o in near), robot)
+    both = np.vstack([heres, news])
+    sd = point_signed_distances(both, pieces)
+    sd[:, : first[1] if len(first) > 1 else len(pieces.count)] -= world.radius
+    lower = np.minimum.reduceat(sd, first, axis=1)
+    sizes = np.diff(np.append(first, len(pieces.count)))
+    robot_d = lower[h_count:, 0]
+    d = lower[h_count:, 1:]
+    was_in = np.nonzero(lower[:h_count, 0] < 0)[0]
+    if len(was_in) and sizes[0] > 1:
+        robot_d[was_in] = union_point_distances(
+            robot - news[was_in], world.radius, world.pads[b], _ONE, -tol, decide_at=-tol
+        )[:, 0]
+    rows, cols = np.nonzero((lower[:h_count, 1:] < 0) & (sizes[1:] > 1)[None, :])
+    for col in np.unique(cols):
+        r = rows[cols == col]
+        one = world.contact_set(b, int(near[col]))
+        d[r, col] = union_point_distances(news[r], 0.0, one, _ONE, -tol, decide_at=-tol)[:, 0]
     for h in range(h_count):
         if border[h] > tol:
             whys[h] = "blocked_by_border"

@@ -15,8 +15,10 @@ from numpy.typing import NDArray
 from .geometry import (
     Array,
     Padded,
+    concat,
     minkowski_pieces,
     pad,
+    pad_vertices,
     translate,
     union_point_distances,
 )
@@ -44,6 +46,7 @@ class World:
         self.radius = scene.robot.radius
         # shared by every copy: the shapes never change, only the offsets
         self._pair_pieces: dict[tuple[int, int], Padded] = {}
+        self._groups: dict[tuple[int, tuple[int, ...]], tuple[Padded, NDArray[np.intp]]] = {}
 
     def copy(self) -> World:
         w = object.__new__(World)
@@ -62,11 +65,43 @@ class World:
     def contact_set(self, b: int, o: int) -> Padded:
         """The offsets at which object ``b`` meets object ``o`` (as ``o`` stands now), as
         convex pieces: d(B at offset t, O) is the signed distance of t to their union."""
-        key = (b, o)
-        pieces = self._pair_pieces.get(key)
+        return translate(self._pieces(b, o), self.offsets[o])
+
+    def _pieces(self, b: int, o: int) -> Padded:
+        pieces = self._pair_pieces.get((b, o))
         if pieces is None:
-            pieces = self._pair_pieces[key] = minkowski_pieces(self.pads[b], self.pads[o])
-        return translate(pieces, self.offsets[o])
+            pieces = self._pair_pieces[(b, o)] = minkowski_pieces(self.pads[b], self.pads[o])
+        return pieces
+
+    def contact_sets(
+        self, b: int, objs: tuple[int, ...], robot: Array
+    ) -> tuple[Padded, NDArray[np.intp]]:
+        """The robot's and ``contact_set`` of each of ``objs``, stacked: union ``u`` is
+        ``pieces[first[u]:first[u + 1]]``, the robot's first. The robot's pieces are where
+        b's offset puts it within the robot's radius of ``robot``: subtract the radius."""
+        key = (b, objs)
+        got = self._groups.get(key)
+        if got is None:
+            # -B is B turned half a turn: still counter-clockwise, padded like the pairs
+            k2 = 2 * self.pads[b].start.shape[1]
+            neg = np.zeros((len(self.pads[b].count), k2, 2))
+            neg[:, : self.pads[b].start.shape[1]] = -self.pads[b].start
+            sets = [pad_vertices(neg, self.pads[b].count)] + [self._pieces(b, o) for o in objs]
+            sizes = [len(p.count) for p in sets]
+            owner = np.repeat(np.array([self.n, *objs], dtype=np.intp), sizes)
+            got = self._groups[key] = (concat(sets), owner)
+        base, owner = got
+        shift = np.vstack([self.offsets, robot[None, :]])[owner]
+        first = np.flatnonzero(np.diff(owner, prepend=-1))
+        pieces = Padded(
+            base.start + shift[:, None, :],
+            base.unit,
+            base.length,
+            base.normal,
+            base.offset + np.einsum("pkd,pd->pk", base.normal, shift),
+            base.count,
+        )
+        return pieces, first
 
     def bounds(self) -> Array:
         """(n, 4) bounding boxes at the current offsets."""
