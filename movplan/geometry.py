@@ -488,11 +488,15 @@ def disk_union_distance(center: Array, radius: float, pb: Padded) -> Separation:
     return Separation(float(d[0]), (float(u[0, 0]), float(u[0, 1])))
 
 
-def union_point_separations(points: Array, radius: float, pieces: Padded) -> tuple[Array, Array]:
+def union_point_separations(
+    points: Array, radius: float, pieces: Padded, sd: Array | None = None
+) -> tuple[Array, Array]:
     """``disk_union_distance`` for many disk centres against one union, exact: the
-    distances (N,) and the directions (N, 2) the disk should move to increase them."""
+    distances (N,) and the directions (N, 2) the disk should move to increase them.
+    ``sd``, if the caller has it, is ``point_signed_distances(points, pieces) - radius``."""
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    sd = point_signed_distances(pts, pieces) - radius
+    if sd is None:
+        sd = point_signed_distances(pts, pieces) - radius
     rows = np.arange(len(pts))
     k = np.argmin(sd, axis=1)
     d = sd[rows, k]

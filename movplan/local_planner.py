@@ -247,7 +247,8 @@ def shove_aside(
     w_shape = pusher.shape
     for b in targets:
         cw = pusher.pieces(world, b)
-        if _overlap(world.offsets[b], cw) > 0:
+        sd_here = point_signed_distances(world.offsets[b][None, :], cw)
+        if float(sd_here.min()) > 0:
             continue
         ctx.shove_calls += 1
         outcome = "separated"
@@ -278,7 +279,9 @@ def shove_aside(
         headings = SHOVE_ANGLES[: prm.shove_headings]
         steps = 0
         run = _RUN_MIN
-        sep: tuple[float, Array] | None = None  # d(B, W) and its gradient where b stands
+        # d(B, W) and its gradient where b stands, None when b has moved since
+        d0, g0 = union_point_separations(world.offsets[b][None, :], 0.0, cw, sd_here)
+        sep: tuple[float, Array] | None = (float(d0[0]), g0[0])
         while True:
             if steps >= prm.max_shove_steps:
                 outcome = "step_budget"
@@ -356,7 +359,7 @@ def shove_aside(
                     piece.append(world.offsets[b].copy())
                     break
         _flush(world, b, piece, ctx)
-        if _overlap(world.offsets[b], cw) <= 0:
+        if (sep[0] if sep is not None else _overlap(world.offsets[b], cw)) <= 0:
             all_clear = False
             if outcome == "separated":
                 outcome = "not_separated"
