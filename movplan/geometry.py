@@ -222,6 +222,8 @@ def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 18) -
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     n = len(pts)
     p_count, k = polys.offset.shape
+    if n and p_count and n * p_count * k <= chunk:
+        return _point_signed_distances_small(pts, polys)
     out = np.empty((n, p_count))
     if not n or not p_count:
         return out
@@ -248,6 +250,27 @@ def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 18) -
         t += s
         outside = np.sqrt(t.reshape(-1, p_count, k).min(axis=2))
         out[lo : lo + rows] = np.where(inside <= 0.0, inside, outside)
+    return out
+
+
+def _point_signed_distances_small(pts: Array, polys: Padded) -> Array:
+    """``point_signed_distances`` in one block, with as few numpy calls as it takes: the
+    planner asks about a few points and pieces at a time, where call overhead is the cost."""
+    p_count, k = polys.offset.shape
+    unit = polys.unit.reshape(-1, 2)
+    s = pts @ polys.normal.reshape(-1, 2).T
+    s -= polys.offset.reshape(-1)
+    t = pts @ unit.T
+    t -= np.einsum("kd,kd->k", polys.start.reshape(-1, 2), unit)
+    inside = s.reshape(-1, p_count, k).max(axis=2)
+    c = np.maximum(t, 0.0)
+    np.minimum(c, polys.length.reshape(-1), out=c)
+    t -= c
+    t *= t
+    s *= s
+    t += s
+    outside = np.sqrt(t.reshape(-1, p_count, k).min(axis=2))
+    out: Array = np.where(inside <= 0.0, inside, outside)
     return out
 
 
@@ -537,20 +560,24 @@ def _nearest_exits(points: Array, polys: Padded) -> tuple[Array, Array]:
     rows = np.arange(len(points))
     j_in = np.argmax(s, axis=1)
     s_in = s[rows, j_in]
-    n_in = polys.normal[rows, j_in]
-    rel = points[:, None, :] - polys.start
-    t = np.clip(np.einsum("mkd,mkd->mk", rel, polys.unit), 0.0, polys.length)
-    gap = rel - t[..., None] * polys.unit
+    u = polys.normal[rows, j_in]
+    q = points - s_in[:, None] * u
+    out = np.nonzero(s_in > 0.0)[0]
+    if not len(out):
+        return q, u
+    # outside: the nearest point of the nearest edge, and the way from there to the point
+    pts, start, unit = points[out], polys.start[out], polys.unit[out]
+    rel = pts[:, None, :] - start
+    t = np.clip(np.einsum("mkd,mkd->mk", rel, unit), 0.0, polys.length[out])
+    gap = rel - t[..., None] * unit
     dist = np.hypot(gap[..., 0], gap[..., 1])
+    sub = np.arange(len(out))
     j_out = np.argmin(dist, axis=1)
-    d_out = dist[rows, j_out]
-    foot = points - gap[rows, j_out]
-    tiny = 1e-12 * (1.0 + np.abs(points).max(axis=1))
+    d_out = dist[sub, j_out]
+    q[out] = pts - gap[sub, j_out]
+    tiny = 1e-12 * (1.0 + np.abs(pts).max(axis=1))
     safe = np.where(d_out > tiny, d_out, 1.0)[:, None]
-    u_out = np.where((d_out > tiny)[:, None], gap[rows, j_out] / safe, polys.normal[rows, j_out])
-    inside = (s_in <= 0.0)[:, None]
-    q = np.where(inside, points - s_in[:, None] * n_in, foot)
-    u = np.where(inside, n_in, u_out)
+    u[out] = np.where((d_out > tiny)[:, None], gap[sub, j_out] / safe, polys.normal[out, j_out])
     return q, u
 
 
