@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .events import ObjectMoved, ShoveAsideCall, Sink, SlideProgress
 from .geometry import (
@@ -96,9 +97,9 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     """Hill-climb toward ``goal`` in steps of ``params.step`` without moving any object.
 
     A step is admissible when it makes no penetration deeper than it is (and none deeper than
-    the tolerance), keeps the robot inside the border and brings it closer to the goal. It
-    goes straight at the goal when it can, else along the first admissible hill-climbing
-    heading. Returns the path and whether the goal was reached.
+    the tolerance), keeps the robot inside the border and brings it closer to the goal. Each
+    step goes straight at the goal when it can, else along the first admissible heading of
+    ``SLIDE_ANGLES``. Returns the path and whether the goal was reached.
     """
     prm = ctx.params
     path = [pos.copy()]
@@ -108,88 +109,96 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     span = float(np.hypot(*(goal - pos)))
     near = world.near(goal - span, goal + span, world.radius + prm.step)
     dist_fn = world.robot_distance_fn(near)
+    multi = np.array([len(world.base_parts[int(o)]) > 1 for o in near], dtype=bool)
     d_cur = dist_fn(cur[None, :], -np.inf)[0]
     reached = False
     steps = 0
     run = _RUN_MIN
+    choice = 0  # the heading the last step took
     while steps < prm.max_slide_steps:
-        # straight steps, several checked in one call: each is the step the robot would
-        # take from the previous one, and they stand until the first that is not admissible
-        cands, dists = _straight_steps(cur, goal, prm.step, min(run, prm.max_slide_steps - steps))
-        if not len(cands):
+        # guess that the next steps take the same heading as the last, and check them all
+        # in one call: at each guessed position the headings before it (which must all
+        # fail), it, and at the first position every heading. The steps kept are those
+        # single steps take: the guess only decides how many are checked at once.
+        rows, owner, starts = _slide_candidates(
+            cur, goal, prm.step, choice, min(run, prm.max_slide_steps - steps)
+        )
+        if not len(starts):
             reached = True
             break
-        # after a blocked run, the hill-climbing headings from here join the same call
-        turns = _turns(cur, goal, prm.step) if run == _RUN_MIN else np.zeros((0, 2))
-        d_all = dist_fn(np.vstack([cands, turns]), -tol - 1e-12)
-        border_ok = world.robot_border_penetration(cands) <= 1e-12
-        closer = np.hypot(*(goal - cands).T) < dists - 1e-12
+        # the deepest part of each object first: a union's exact depth only where a
+        # candidate is otherwise admissible and inside a multi-part object
+        d_all = dist_fn(rows, 0.0)
+        ok_rows = world.robot_border_penetration(rows) <= 1e-12
+        ok_rows &= np.hypot(*(goal - rows).T) < starts[owner] - 1e-12
         taken = 0
-        for i in range(len(cands)):
+        blocked = False
+        for i in range(len(starts)):
             floor = np.maximum(np.minimum(d_cur, 0.0), -tol) - 1e-12
-            if not (border_ok[i] and closer[i] and (d_all[i] >= floor).all()):
+            mine = np.nonzero(owner == i)[0]
+            ok = ok_rows[mine] & (d_all[mine] >= floor).all(axis=1)
+            k = -1
+            for j in np.nonzero(ok)[0]:
+                row = mine[j]
+                if (multi & (d_all[row] < 0)).any():
+                    d_all[row] = dist_fn(rows[row][None, :], -np.inf)[0]
+                    if not (d_all[row] >= floor).all():
+                        continue
+                k = int(j)
                 break
-            d_cur = d_all[i]
+            if k < 0:
+                # none of the headings checked here: blocked if they were all of them
+                blocked = len(mine) == len(SLIDE_ANGLES)
+                break
+            cur, d_cur = rows[mine[k]].copy(), d_all[mine[k]]
+            path.append(cur)
             taken += 1
-        path.extend(c.copy() for c in cands[:taken])
+            if k != choice:
+                choice = k
+                break
         steps += taken
-        if taken:
-            cur = cands[taken - 1].copy()
-        if taken == len(cands):
-            run = min(2 * run, _RUN_MAX)
-            continue
-        run = _RUN_MIN
-        if taken or not len(turns):
-            continue  # blocked further on: the headings from there come with the next call
-        # straight at the goal is blocked here: the first admissible hill-climbing heading
-        floor = np.maximum(np.minimum(d_cur, 0.0), -tol) - 1e-12
-        d_new = d_all[len(cands) :]
-        ok = (d_new >= floor).all(axis=1)
-        ok &= world.robot_border_penetration(turns) <= 1e-12
-        ok &= np.hypot(*(goal - turns).T) < dists[0] - 1e-12
-        pick = np.nonzero(ok)[0]
-        if not len(pick):
+        if blocked:
             break
-        cur, d_cur = turns[int(pick[0])].copy(), d_new[int(pick[0])]
-        path.append(cur)
-        steps += 1
+        run = min(2 * run, _RUN_MAX) if taken == len(starts) else _RUN_MIN
     ctx.sink.emit(SlideProgress(ctx.tick(), tuple(_pt(p) for p in path), len(path) - 1, reached))
     return path, reached
 
 
-def _turns(cur: Array, goal: Array, step: float) -> Array:
-    """slide's hill-climbing candidates from ``cur``: one step along each heading off the
-    straight line to the goal."""
-    gap = goal - cur
-    length = min(step, float(np.hypot(*gap)))
-    heading = math.atan2(gap[1], gap[0])
-    out: Array = cur + length * np.array(
-        [[math.cos(heading + a), math.sin(heading + a)] for a in SLIDE_ANGLES[1:]]
-    )
-    return out
-
-
-def _straight_steps(cur: Array, goal: Array, step: float, count: int) -> tuple[Array, Array]:
-    """Up to ``count`` successive steps straight at ``goal`` from ``cur`` (the goal itself
-    ends them), each with its start's distance to the goal; none when already there."""
+def _slide_candidates(
+    cur: Array, goal: Array, step: float, choice: int, count: int
+) -> tuple[Array, NDArray[np.intp], Array]:
+    """slide's candidate steps along a guessed path: from ``cur`` every heading, then from
+    each position the guess (heading ``choice`` every time) reaches, headings 0..choice.
+    Returns the candidates, the position each belongs to, and each position's distance to
+    the goal; the positions stop at the goal."""
     x, y = float(cur[0]), float(cur[1])
     gx, gy = float(goal[0]), float(goal[1])
-    out: list[tuple[float, float]] = []
-    dists: list[float] = []
-    for _ in range(count):
+    rows: list[tuple[float, float]] = []
+    owner: list[int] = []
+    starts: list[float] = []
+    for i in range(count):
         dx, dy = gx - x, gy - y
         dist = float(np.hypot(dx, dy))
         if dist <= 1e-9:
             break
         length = min(step, dist)
         heading = math.atan2(dy, dx)
-        if length == dist:
-            x, y = gx, gy
-        else:
-            x, y = x + length * math.cos(heading), y + length * math.sin(heading)
-        out.append((x, y))
-        dists.append(dist)
-    return np.array(out, dtype=np.float64).reshape(-1, 2), np.array(dists)
+        n = len(SLIDE_ANGLES) if i == 0 else choice + 1
+        for a in SLIDE_ANGLES[:n]:
+            if a == 0.0 and length == dist:
+                rows.append((gx, gy))
+            else:
+                rows.append(
+                    (x + length * math.cos(heading + a), y + length * math.sin(heading + a))
+                )
+            owner.append(i)
+        starts.append(dist)
+        x, y = rows[len(rows) - n + choice]
+    return (
+        np.array(rows, dtype=np.float64).reshape(-1, 2),
+        np.array(owner, dtype=np.intp),
+        np.array(starts),
+    )
 
 
 @dataclass
