@@ -35,6 +35,9 @@ from .world import World
 #: shove_aside's headings off the gradient of d(B, W); the first ``shove_headings`` are tried
 SHOVE_ANGLES = tuple(math.radians(a) for a in (0, 30, -30, 60, -60, 90, -90))
 
+_COS = np.cos(np.array(SHOVE_ANGLES))
+_SIN = np.sin(np.array(SHOVE_ANGLES))
+
 SLIDE_ANGLES = tuple(math.radians(a) for a in (0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75))
 
 
@@ -286,6 +289,7 @@ def shove_aside(
         piece = [world.offsets[b].copy()]
         weight_here = chain_weight + float(world.weight[b])
         headings = SHOVE_ANGLES[: prm.shove_headings]
+        n_head = len(headings)
         steps = 0
         run = _RUN_MIN
         # d(B, W) and its gradient where b stands, None when b has moved since
@@ -302,7 +306,13 @@ def shove_aside(
             sep_d, grad = sep
             if sep_d > 0:
                 break
-            dirs = np.array([_rotate(grad, a) for a in headings])
+            dirs = np.stack(
+                [
+                    _COS[:n_head] * grad[0] - _SIN[:n_head] * grad[1],
+                    _SIN[:n_head] * grad[0] + _COS[:n_head] * grad[1],
+                ],
+                axis=1,
+            )
             news = here + prm.shove_step * dirs
             # beyond the gradient step, a straight run of further gradient steps is
             # checked in the same call; it only saves calls, the steps are the same
