@@ -407,18 +407,20 @@ def _union_depth_enumerate(pieces: Sequence[Array], r: float) -> tuple[float, Ar
     return -float(norms[k]), pts[k]
 
 
-def _union_depth_padded(point: Array, pieces: Padded) -> tuple[float, Array]:
-    """``_union_depth_enumerate`` for radius 0 straight from padded pieces: minus the
-    distance from ``point`` (inside their union) to the union's boundary, and the vector
-    there. With no arcs the candidates are the vertices, the feet of the point on every
-    edge, and the crossings of edges of different pieces."""
+def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[float, Array]:
+    """``_union_depth_enumerate`` straight from padded pieces, all candidates at once: minus
+    the distance from ``point`` (inside the union of the pieces rounded by ``r``) to the
+    union's boundary, and the vector there. The candidates are the feet of the point on
+    every offset edge and arc, and the crossings of offset edges and arcs of different
+    pieces; the nearest one outside every piece is the answer."""
     real = np.arange(pieces.start.shape[1])[None, :] < pieces.count[:, None]
-    a = pieces.start[real] - point
-    e = (pieces.unit * pieces.length[..., None])[real]
     owner = np.nonzero(real)[0]
+    v = pieces.start[real] - point  # the vertices: centres of the arcs
+    a = v + r * pieces.normal[real]  # the offset edges
+    e = (pieces.unit * pieces.length[..., None])[real]
     l2 = np.einsum("kd,kd->k", e, e)
     t = np.clip(np.einsum("kd,kd->k", -a, e) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
-    cands = [a, a + t[:, None] * e]
+    cands = [a, a + e, a + t[:, None] * e]
     i, j = np.nonzero(owner[:, None] < owner[None, :])
     if len(i):
         p, d1, q, d2 = a[i], e[i], a[j], e[j]
@@ -430,8 +432,38 @@ def _union_depth_padded(point: Array, pieces: Padded) -> tuple[float, Array]:
         s2 = (qp[:, 0] * d1[:, 1] - qp[:, 1] * d1[:, 0]) / safe
         ok &= (s1 >= -1e-12) & (s1 <= 1 + 1e-12) & (s2 >= -1e-12) & (s2 <= 1 + 1e-12)
         cands.append((p + s1[:, None] * d1)[ok])
+    if r > 0:
+        norm = np.hypot(v[:, 0], v[:, 1])
+        radial = v / np.where(norm > 0, norm, 1.0)[:, None]
+        cands += [v - r * radial, v + r * radial]
+        # offset edges against arcs of other pieces
+        i, j = np.nonzero(owner[:, None] != owner[None, :])
+        if len(i):
+            p, d = a[i], e[i]
+            f = p - v[j]
+            a2 = np.einsum("kd,kd->k", d, d)
+            b2 = 2 * np.einsum("kd,kd->k", f, d)
+            c2 = np.einsum("kd,kd->k", f, f) - r * r
+            disc = b2 * b2 - 4 * a2 * c2
+            ok = (disc >= 0) & (a2 > 0)
+            root = np.sqrt(np.where(ok, disc, 0.0))
+            for sign in (-1.0, 1.0):
+                u = (-b2 + sign * root) / np.where(a2 > 0, 2 * a2, 1.0)
+                good = ok & (u >= 0) & (u <= 1)
+                cands.append((p + u[:, None] * d)[good])
+        # arcs against arcs (equal radii)
+        i, j = np.nonzero(owner[:, None] < owner[None, :])
+        if len(i):
+            c1, dv = v[i], v[j] - v[i]
+            dist = np.hypot(dv[:, 0], dv[:, 1])
+            ok = (dist > 0) & (dist <= 2 * r)
+            half = np.where(ok, dist / 2, 0.0)
+            h = np.sqrt(np.maximum(r * r - half * half, 0.0))
+            mid = c1 + dv / 2
+            perp = np.stack([-dv[:, 1], dv[:, 0]], axis=1) / np.where(ok, dist, 1.0)[:, None]
+            cands += [(mid + h[:, None] * perp)[ok], (mid - h[:, None] * perp)[ok]]
     rel = np.concatenate(cands)
-    sd = point_signed_distances(rel + point, pieces)
+    sd = point_signed_distances(rel + point, pieces) - r
     scale = 1.0 + float(np.abs(rel + point).max())
     rel = rel[sd.min(axis=1) >= -_EPS * scale]
     norms = np.hypot(rel[:, 0], rel[:, 1])
@@ -532,11 +564,7 @@ def union_point_separations(
         after[np.arange(len(inside)), k[inside]] = np.inf
         scale = 1.0 + np.abs(pts[inside]).max(axis=1)
         for i in inside[after.min(axis=1) < -_EPS * scale]:
-            if radius == 0.0:
-                d[i], t[i] = _union_depth_padded(pts[i], pieces)
-            else:
-                parts = [p - pts[i] for p in unpad(pieces)]
-                d[i], t[i] = _union_depth_enumerate(parts, radius)
+            d[i], t[i] = _union_depth_padded(pts[i], pieces, radius)
     if len(inside):
         norm = np.hypot(t[inside, 0], t[inside, 1])
         moved = norm > 0
@@ -622,11 +650,7 @@ def union_point_distances(
             -decide_at
         ):
             continue
-        union = take(pieces, own_idx)
-        if radius == 0.0:
-            out[r, c] = _union_depth_padded(pts[r], union)[0]
-        else:
-            out[r, c] = _union_depth_enumerate([p - pts[r] for p in unpad(union)], radius)[0]
+        out[r, c] = _union_depth_padded(pts[r], take(pieces, own_idx), radius)[0]
     return out
 
 

@@ -80,19 +80,24 @@ class SubgoalLayout:
     admissible: NDArray[np.int64]
 
 
-def node_costs(world: World, centers: Array) -> tuple[Array, NDArray[np.bool_]]:
-    """f at each centre, and whether the robot may stand there at all.
+def node_costs(
+    world: World, centers: Array, exact: bool = True
+) -> tuple[Array, NDArray[np.bool_], NDArray[np.bool_]]:
+    """f at each centre, whether the robot may stand there at all, and whether f is exact.
 
     f(v) = -sum_i min(0, w_i d(B_i, R)): the least work that clears the robot at v. A centre
     is inadmissible when the disk leaves the workspace or overlaps an immovable object.
+    With ``exact`` off, f is exact except where the robot overlaps a multi-part object;
+    there it is a lower bound.
     """
-    d = world.robot_overlaps(centers)
+    d = world.robot_overlaps(centers, exact=exact)
     mov = world.movable
     f = -np.minimum(0.0, d[:, mov] * world.weight[mov]).sum(axis=1)
+    known = np.ones(len(f), dtype=bool) if exact else ~((d < 0) & world.multi_part).any(axis=1)
     ok = world.robot_border_penetration(centers) <= 0.0
     if (~mov).any():
         ok &= (d[:, ~mov] >= 0.0).all(axis=1)  # overlaps only: d < 0 means inside
-    return f, ok
+    return f, ok, known
 
 
 def sample_subgoals(
@@ -110,16 +115,22 @@ def sample_subgoals(
     k = params.samples_per_cell
     u = rng.random((len(cell_i), k, 2))
     pts = cell_lo[:, None, :] + u * (cell_hi - cell_lo)[:, None, :]
-    f, ok = node_costs(world, pts.reshape(-1, 2))
-    f = f.reshape(-1, k)
-    ok = ok.reshape(-1, k)
+    flat = pts.reshape(-1, 2)
+    f, ok, known = node_costs(world, flat, exact=False)
+    # f is exact but where the robot overlaps a multi-part object, and a bound below there;
+    # only samples whose bound undercuts their cell's best exact cost can be its subgoal
+    f, ok, known = f.reshape(-1, k), ok.reshape(-1, k), known.reshape(-1, k)
+    best_known = np.where(ok & known, f, np.inf).min(axis=1, keepdims=True)
+    redo = np.nonzero((ok & ~known & (f <= best_known)).reshape(-1))[0]
+    if len(redo):
+        f.reshape(-1)[redo] = node_costs(world, flat[redo])[0]
     masked = np.where(ok, f, np.inf)
     best = np.argmin(masked, axis=1)  # ties: the first sample drawn
     keep = ok.any(axis=1)
     rows = np.nonzero(keep)[0]
     start = np.array(scene.robot.start)
     goal = np.array(scene.robot.goal)
-    f_st, _ = node_costs(world, np.stack([start, goal]))
+    f_st, _, _ = node_costs(world, np.stack([start, goal]))
     positions = np.vstack([start, goal, pts[rows, best[rows]]])
     costs = np.concatenate([f_st, masked[rows, best[rows]]])
 

@@ -33,6 +33,7 @@ class World:
         self.movable = np.array([o.movable for o in scene.objects], dtype=bool)
         self.weight = np.array([o.weight for o in scene.objects], dtype=np.float64)
         self.base_parts = [list(o.parts) for o in scene.objects]
+        self.multi_part = np.array([len(o.parts) > 1 for o in scene.objects], dtype=bool)
         self.part_owner = np.array(
             [i for i, o in enumerate(scene.objects) for _ in o.parts], dtype=np.int64
         )
@@ -171,12 +172,14 @@ class World:
 
         return distances
 
-    def robot_overlaps(self, centers: Array, block: float = 4.0) -> Array:
+    def robot_overlaps(self, centers: Array, block: float = 4.0, exact: bool = True) -> Array:
         """d(R, object) clipped at 0 from above, (N, n): only overlaps are computed.
 
         Robot positions are bucketed into square blocks; each block meets only the parts
         whose boxes reach it, so a large scene costs what its neighbourhoods cost. Exact:
-        entries left at 0 are parts the disk cannot reach.
+        entries left at 0 are parts the disk cannot reach. With ``exact`` off, an overlap
+        with a multi-part object is its deepest part's, a bound the union's depth can only
+        exceed (the sign is exact either way).
         """
         pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
         out = np.zeros((len(pts), self.n))
@@ -203,7 +206,7 @@ class World:
             if not mask.any():
                 continue
             objs = np.unique(self.part_owner[mask])
-            d = self.robot_distances(bp, objs)
+            d = self.robot_distances(bp, objs, -np.inf if exact else 0.0)
             out[np.ix_(rows, objs)] = np.minimum(d, 0.0)
         return out
 
