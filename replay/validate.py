@@ -55,14 +55,7 @@ from movplan.events import (
     VoronoiPath,
 )
 from movplan.geometry import (
-    Padded,
-    disk_union_distance,
-    escape_bounds,
-    pair_overlaps,
-    point_signed_distances,
-    take,
-    translate,
-    union_union_distance,
+    union_point_distances,
 )
 from movplan.params import PlanParams
 from movplan.scene import Scene, parse_scene
@@ -76,6 +69,7 @@ SLACK = 1e-7
 #: the re-check samples motions this many times more finely than the planner stepped
 REFINE = 4
 NS_PER_STEP = 1_000_000
+_ONE = np.zeros(1, dtype=np.intp)
 REFUSALS = {"immovable", "over_capacity", "too_deep"}
 
 
@@ -186,31 +180,20 @@ class GeometryCheck:
             self.ck.add(seq, f"{oid!r} penetrates the border by {pen.max():.4f}")
         r = np.asarray(robot, dtype=np.float64)
         rel = r[None, :] - samples  # the robot seen from the object's frame
-        d_r = point_signed_distances(rel, base).min(axis=1) - w.radius
-        if len(base.count) > 1:
-            for i in np.nonzero((d_r < 0) & (d_r > -self.tol))[0]:
-                d_r[i] = disk_union_distance(r, w.radius, translate(base, samples[i])).distance
+        # exact where a union could be deeper than its deepest part
+        d_r = union_point_distances(rel, w.radius, base, _ONE, -self.tol, decide_at=-self.tol)[:, 0]
         if d_r.min() < -self.tol:
             self.ck.add(seq, f"{oid!r} penetrates the robot by {-d_r.min():.4f}")
         for other in w.near(lo, hi, 0.0):
             o = int(other)
             if o == k:
                 continue
-            depth = self._pair_depths(base, samples, w.padded(o))
+            # the object's offsets at which it meets the other: its depth there is exact
+            # wherever the answer could exceed the tolerance
+            depth = -union_point_distances(
+                samples, 0.0, w.contact_set(k, o), _ONE, -self.tol, decide_at=-self.tol
+            )[:, 0]
             worst = int(np.argmax(depth))
-            if depth[worst] <= 0:
-                continue
-            if depth[worst] <= self.tol and (len(base.count) > 1 or len(w.pads[o].count) > 1):
-                # shallow by the pairwise bound, but a union can be deeper than its pairs:
-                # bound it from above along every edge normal, and settle the rest exactly
-                touching = np.nonzero(depth > 0)[0]
-                upper = escape_bounds(base, w.padded(o), samples[touching])
-                for i in touching[upper > self.tol]:
-                    exact = -union_union_distance(translate(base, samples[i]), w.padded(o)).distance
-                    if exact > self.tol:
-                        depth[i] = exact
-                        worst = int(i)
-                        break
             if depth[worst] > self.tol:
                 self.ck.add(
                     seq,
@@ -218,25 +201,6 @@ class GeometryCheck:
                     f"({samples[worst][0]:.3f}, {samples[worst][1]:.3f})",
                 )
                 break
-
-    @staticmethod
-    def _pair_depths(base: Padded, samples: np.ndarray, other: Padded) -> np.ndarray:
-        na, nb, s = len(base.count), len(other.count), len(samples)
-        ia = np.tile(np.repeat(np.arange(na), nb), s)
-        ib = np.tile(np.arange(nb), na * s)
-        shift = np.repeat(samples, na * nb, axis=0)
-        a = take(base, ia)
-        a = Padded(
-            a.start + shift[:, None, :],
-            a.unit,
-            a.length,
-            a.normal,
-            a.offset + np.einsum("pkd,pd->pk", a.normal, shift),
-            a.count,
-        )
-        depth = pair_overlaps(a, take(other, ib))
-        out: np.ndarray = depth.reshape(s, na * nb).max(axis=1)
-        return out
 
 
 def validate(log: Log, *, rerun_planner: bool = False) -> Report:
