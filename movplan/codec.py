@@ -15,6 +15,8 @@ from functools import cache
 from importlib import resources
 from typing import Any, Union
 
+import orjson
+
 from .errors import MovplanError
 from .events import BY_NAME, Event
 
@@ -44,9 +46,17 @@ def encode(event: Event) -> bytes:
     """The event as compact JSON bytes (fields in declaration order)."""
     data = {name: getattr(event, name) for name in _hints(type(event))}
     try:
-        return json.dumps(data, separators=(",", ":"), allow_nan=False).encode()
-    except (TypeError, ValueError) as exc:
-        raise CodecError(type(event).__name__, "", f"cannot encode: {exc}") from None
+        out = orjson.dumps(data)
+    except TypeError:
+        out = b"null"  # what orjson cannot take, the standard library explains below
+    # orjson writes a non-finite number as null: where more nulls come out than None went
+    # in, the standard library's strict encoder decides (and refuses NaN and infinity)
+    if out.count(b"null") > sum(v is None for v in data.values()):
+        try:
+            return json.dumps(data, separators=(",", ":"), allow_nan=False).encode()
+        except (TypeError, ValueError) as exc:
+            raise CodecError(type(event).__name__, "", f"cannot encode: {exc}") from None
+    return out
 
 
 def to_json(event: Event) -> dict[str, Any]:

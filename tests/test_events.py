@@ -89,3 +89,11 @@ def test_unknown_event_type_and_non_finite_numbers() -> None:
     bad = type(event)(event.step, event.nodes, float("inf"))  # type: ignore[call-arg]
     with pytest.raises(CodecError, match="cannot encode"):
         encode(bad)
+    # a NaN deep in a tuple, next to a legitimate null, is refused too
+    from movplan.events import ShoveAsideCall
+
+    nested = ShoveAsideCall(3, 0, "box", None, ((0.0, 1.0), (float("nan"), 2.0)), "ok", 1.0)
+    with pytest.raises(CodecError, match="cannot encode"):
+        encode(nested)
+    fine = ShoveAsideCall(3, 0, "box", None, ((0.0, 1.0), (1.5, 2.0)), "ok", 1.0)
+    assert decode("ShoveAsideCall", encode(fine)) == fine
