@@ -54,6 +54,17 @@ def _v(p: Point | list[float]) -> list[float]:
     return [float(p[0]), -float(p[1])]
 
 
+#: world to view for arrays of points: the view is y-down
+_FLIP = np.array([1.0, -1.0])
+
+
+def _view(points: Any) -> np.ndarray:
+    """``_v`` for a whole array of points at once (rerun converts arrays far faster than
+    nested lists)."""
+    out: np.ndarray = np.asarray(points, dtype=np.float64).reshape(-1, 2) * _FLIP
+    return out
+
+
 def _closed(poly: list[Any]) -> list[list[float]]:
     pts = [_v(p) for p in poly]
     return [*pts, pts[0]]
@@ -109,6 +120,10 @@ class RerunDrawer:
         self._time_set = -1
         self._texts: list[tuple[int, str, str]] = []
         self._rows: list[tuple[int, list[float]]] = []
+        self._where = np.zeros((0, 2))
+        self._slides: list[tuple[int, Point, tuple[Point, ...]]] = []
+        self._reached: list[tuple[int, list[int]]] = []
+        self._moved: set[str] = set()
 
     def log(self, path: str, *args: Any, static: bool = False) -> None:
         # most events draw nothing: move the timeline only for those that do
@@ -133,6 +148,29 @@ class RerunDrawer:
                 columns=rr.TextLog.columns(text=list(texts), level=list(levels)),
             )
             self._texts = []
+        if self._slides:
+            steps, ends, paths = zip(*self._slides, strict=True)
+            self.rec.send_columns(
+                "/world/robot",
+                indexes=[rr.TimeColumn("step", sequence=list(steps))],
+                columns=[
+                    *rr.Ellipses2D.columns(
+                        centers=_view(ends), half_sizes=np.full((len(ends), 2), self.radius)
+                    ),
+                    *rr.LineStrips2D.columns(strips=[_view(p) for p in paths]),
+                ],
+            )
+            self._slides = []
+        if self._reached:
+            steps, sets = zip(*self._reached, strict=True)
+            self.rec.send_columns(
+                "/world/graph/reached",
+                indexes=[rr.TimeColumn("step", sequence=list(steps))],
+                columns=rr.Points2D.columns(
+                    positions=_view([self.positions[n] for nodes in sets for n in nodes])
+                ).partition([len(nodes) for nodes in sets]),
+            )
+            self._reached = []
         if self._rows:
             steps, values = zip(*self._rows, strict=True)
             self.rec.send_columns(
@@ -175,7 +213,7 @@ class RerunDrawer:
             self.log(
                 f"/world/objects/{o['id']}/shape",
                 rr.LineStrips2D(
-                    [_closed(p) for p in o["parts"]],
+                    [_view([*p, p[0]]) for p in o["parts"]],
                     colors=[shade],
                     radii=0.07 if not math.isfinite(w) else 0.045,
                     labels=[label] + [""] * (len(o["parts"]) - 1),
@@ -192,6 +230,18 @@ class RerunDrawer:
                 colors=[[30, 120, 255, 255], [255, 140, 0, 255]],
                 labels=["s", "t"],
             ),
+            static=True,
+        )
+        self.log(
+            "/world/graph/reached",
+            rr.Points2D.from_fields(radii=0.09, colors=[[30, 120, 255, 255]]),
+            static=True,
+        )
+        # the styles of the robot's disk and trail, which the slides send as columns
+        self.log(
+            "/world/robot",
+            rr.Ellipses2D.from_fields(colors=[[30, 120, 255, 255]], line_radii=0.04),
+            rr.LineStrips2D.from_fields(colors=[[30, 120, 255, 200]], radii=0.025),
             static=True,
         )
         self._robot(tuple(robot["start"]))
@@ -214,25 +264,31 @@ class RerunDrawer:
         self.positions[ev.node] = ev.position
         self.costs[ev.node] = ev.node_cost
 
+    def _strips(self, edges: Any) -> np.ndarray:
+        """Edges (u, v, ...) as two-point strips in view coordinates."""
+        ends = np.array([(e[0], e[1]) for e in edges], dtype=np.intp).reshape(-1, 2)
+        out: np.ndarray = self._where[ends] * _FLIP
+        return out
+
     def on_EdgesAdded(self, ev: EdgesAdded) -> None:
         self.edges = list(ev.edges)
         nodes = sorted(self.positions)
+        # node positions by id, for drawing edges and paths as arrays
+        self._where = np.zeros((max(nodes, default=-1) + 1, 2))
+        for n in nodes:
+            self._where[n] = self.positions[n]
         f_max = max(self.costs.values(), default=0.0)
         self.log(
             "/world/graph/subgoals",
             rr.Points2D(
-                [_v(self.positions[n]) for n in nodes],
+                self._where[nodes] * _FLIP,
                 radii=0.06,
-                colors=[cost_colour(self.costs[n], f_max) for n in nodes],
+                colors=np.array([cost_colour(self.costs[n], f_max) for n in nodes], np.uint8),
             ),
         )
         self.log(
             "/world/graph/edges",
-            rr.LineStrips2D(
-                [[_v(self.positions[u]), _v(self.positions[v])] for u, v, _ in ev.edges],
-                colors=[[150, 150, 150, 90]],
-                radii=0.01,
-            ),
+            rr.LineStrips2D(self._strips(ev.edges), colors=[[150, 150, 150, 90]], radii=0.01),
         )
         self.text(f"subgoal graph: {len(nodes)} nodes, {len(ev.edges)} edges")
 
@@ -253,13 +309,11 @@ class RerunDrawer:
         self.counts["local_calls"] += 1
 
     def on_SlideProgress(self, ev: SlideProgress) -> None:
-        # the disk and its trail in one call: rerun's per-call cost is what adds up
-        p = ev.path[-1]
-        self.log(
-            "/world/robot",
-            self._disk(p),
-            rr.LineStrips2D([[_v(q) for q in ev.path]], colors=[[30, 120, 255, 200]], radii=0.025),
-        )
+        # the disk where the slide ends and its trail, sent as columns with the series:
+        # rerun's per-call cost is what adds up
+        self._slides.append((self._step, ev.path[-1], ev.path))
+        if len(self._slides) >= SERIES_BATCH:
+            self.flush_series()
 
     def on_ShoveAsideCall(self, ev: ShoveAsideCall) -> None:
         self.counts["shove_aside_calls"] += 1
@@ -277,6 +331,7 @@ class RerunDrawer:
         )
 
     def on_ObjectMoved(self, ev: ObjectMoved) -> None:
+        self._moved.add(ev.object_id)
         dx, dy = ev.path[-1]
         self.log(f"/world/objects/{ev.object_id}", rr.Transform3D(translation=[dx, -dy, 0.0]))
 
@@ -299,24 +354,14 @@ class RerunDrawer:
         self.counts["deletions"] += 1
         self.log(
             "/world/graph/deleted",
-            rr.LineStrips2D(
-                [[_v(self.positions[u]), _v(self.positions[v])] for u, v in self.deleted],
-                colors=[[220, 30, 30, 255]],
-                radii=0.03,
-            ),
+            rr.LineStrips2D(self._strips(self.deleted), colors=[[220, 30, 30, 255]], radii=0.03),
         )
         self._stats()
 
     def on_SubgoalPromoted(self, ev: SubgoalPromoted) -> None:
         self.promoted.append(ev.node)
-        self.log(
-            "/world/graph/reached",
-            rr.Points2D(
-                [_v(self.positions[n]) for n in self.promoted],
-                radii=0.09,
-                colors=[[30, 120, 255, 255]],
-            ),
-        )
+        # every subgoal reached so far, a row per promotion, sent as columns with the series
+        self._reached.append((self._step, list(self.promoted)))
         self._stats()
 
     def _stats(self) -> None:
@@ -331,11 +376,13 @@ class RerunDrawer:
             self.flush_series()
 
     def on_RunResult(self, ev: RunResult) -> None:
-        paths = [[_v(p) for p in m["path"]] for m in ev.plan if m["kind"] == "robot"]
+        paths = [_view(m["path"]) for m in ev.plan if m["kind"] == "robot"]
         if paths:
             self.log("/world/plan", rr.LineStrips2D(paths, colors=[[200, 0, 120, 255]], radii=0.04))
         for oid, (dx, dy) in ev.final_offsets.items():
-            self.log(f"/world/objects/{oid}", rr.Transform3D(translation=[dx, -dy, 0.0]))
+            # an object never moved is still where the scene put it
+            if oid in self._moved or dx or dy:
+                self.log(f"/world/objects/{oid}", rr.Transform3D(translation=[dx, -dy, 0.0]))
         self.robot_length = float(ev.cost["robot_length"])
         self.work = float(ev.cost["work"])
         self._stats()
