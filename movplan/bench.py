@@ -210,6 +210,40 @@ def bench_paper_mode(repeats: int, quick: bool) -> None:
         print(f"  {sc.name:<20} paper: {cells[0]}   default: {cells[1]}")
 
 
+def bench_runs(repeats: int, quick: bool) -> None:
+    """slide and shove_aside checking runs of steps per call against one step per call,
+    interleaved run by run: medians, the ratio, and whether the events agree."""
+    from .events import MemorySink
+    from .local_planner import one_step_per_call
+    from .testing import first_difference
+
+    print("\nstraight runs: steps checked in batches vs one step per call (median)")
+    scenes = [load_scene(p) for p in paper_scenes()]
+    scenes.append(parse_scene(make_warehouse(*((20.0, 30) if quick else (50.0, 200)), seed=0)))
+    for sc in scenes:
+        times: dict[str, list[float]] = {"batched": [], "single": []}
+        sinks = {"batched": MemorySink(), "single": MemorySink()}
+        plan(sc, sink=sinks["batched"])
+        with one_step_per_call():
+            plan(sc, sink=sinks["single"])
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            plan(sc)
+            times["batched"].append(time.perf_counter() - t0)
+            with one_step_per_call():
+                t0 = time.perf_counter()
+                plan(sc)
+                times["single"].append(time.perf_counter() - t0)
+        same = first_difference(
+            sinks["batched"].events, sinks["single"].events, rel_tol=1e-9, abs_tol=1e-12
+        )
+        a, b = statistics.median(times["batched"]), statistics.median(times["single"])
+        print(
+            f"  {sc.name:<24} batched {a * 1000:7.1f} ms   single {b * 1000:7.1f} ms   "
+            f"({b / a:4.2f}x)   events {'the same' if same is None else 'DIFFER: ' + same}"
+        )
+
+
 def compare_global_planners(paths: list[Path], seeds: list[int], repeats: int) -> str:
     """A markdown table: the grid and Voronoi global planners on each scene and seed."""
     rows = [
@@ -252,3 +286,4 @@ def run_all(repeats: int = 5, quick: bool = False) -> None:
     bench_repair(repeats, quick)
     bench_scale(repeats, quick)
     bench_paper_mode(repeats, quick)
+    bench_runs(repeats, quick)

@@ -12,6 +12,8 @@ one must move.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -41,11 +43,29 @@ _SIN = np.sin(np.array(SHOVE_ANGLES))
 SLIDE_ANGLES = tuple(math.radians(a) for a in (0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75))
 
 
-#: straight runs (slide toward the goal, shove_aside along the gradient) check this many
-#: steps in one call at first, doubling while they all stand; it only saves numpy calls,
-#: the steps taken are the ones single steps would take
-_RUN_MIN = 4
-_RUN_MAX = 64
+@dataclass
+class _Runs:
+    """How many steps slide and shove_aside check in one call: ``low`` at first, doubling
+    while they all stand, up to ``high``. It only saves numpy calls: the steps taken are the
+    ones single steps would take (``one_step_per_call`` is the reference)."""
+
+    low: int = 4
+    high: int = 64
+
+
+RUNS = _Runs()
+
+
+@contextmanager
+def one_step_per_call() -> Iterator[None]:
+    """Check each step of slide and shove_aside in a call of its own: the plain loop the
+    batched runs are tested against (same events) and measured against (``movplan bench``)."""
+    saved = (RUNS.low, RUNS.high)
+    RUNS.low = RUNS.high = 1
+    try:
+        yield
+    finally:
+        RUNS.low, RUNS.high = saved
 
 
 @dataclass(frozen=True, slots=True)
@@ -116,7 +136,7 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     d_cur = dist_fn(cur[None, :], -np.inf)[0]
     reached = False
     steps = 0
-    run = _RUN_MIN
+    run = RUNS.low
     choice = 0  # the heading the last step took
     while steps < prm.max_slide_steps:
         # guess that the next steps take the same heading as the last, and check them all
@@ -162,7 +182,7 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
         steps += taken
         if blocked:
             break
-        run = min(2 * run, _RUN_MAX) if taken == len(starts) else _RUN_MIN
+        run = min(2 * run, RUNS.high) if taken == len(starts) else RUNS.low
     ctx.sink.emit(SlideProgress(ctx.tick(), tuple(_pt(p) for p in path), len(path) - 1, reached))
     return path, reached
 
@@ -291,7 +311,7 @@ def shove_aside(
         headings = SHOVE_ANGLES[: prm.shove_headings]
         n_head = len(headings)
         steps = 0
-        run = _RUN_MIN
+        run = RUNS.low
         # d(B, W) and its gradient where b stands, None when b has moved since
         d0, g0 = union_point_separations(world.offsets[b][None, :], 0.0, cw, sd_here)
         sep: tuple[float, Array] | None = (float(d0[0]), g0[0])
@@ -328,7 +348,7 @@ def shove_aside(
                 piece.extend(p.copy() for p in path[:taken])
                 steps += taken
                 outcome = "separated"
-                run = min(2 * run, _RUN_MAX) if taken == extra + 1 else _RUN_MIN
+                run = min(2 * run, RUNS.high) if taken == extra + 1 else RUNS.low
                 continue
             steps += 1
             climbs: Array | None = None

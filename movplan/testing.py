@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -18,8 +19,23 @@ def without_wall_clock(event: Event) -> Event:
     return dataclasses.replace(event, **zeroed)
 
 
-def first_difference(a: Sequence[Event], b: Sequence[Event]) -> str | None:
-    """Where two event streams first differ (wall clock aside), or ``None``."""
+def _same(x: Any, y: Any, rel_tol: float, abs_tol: float) -> bool:
+    if isinstance(x, float) and isinstance(y, float):
+        return x == y or math.isclose(x, y, rel_tol=rel_tol, abs_tol=abs_tol)
+    if isinstance(x, tuple | list) and isinstance(y, tuple | list):
+        if len(x) != len(y):
+            return False
+        return all(_same(p, q, rel_tol, abs_tol) for p, q in zip(x, y, strict=True))
+    if isinstance(x, dict) and isinstance(y, dict):
+        return x.keys() == y.keys() and all(_same(x[k], y[k], rel_tol, abs_tol) for k in x)
+    return bool(x == y)
+
+
+def first_difference(
+    a: Sequence[Event], b: Sequence[Event], rel_tol: float = 0.0, abs_tol: float = 0.0
+) -> str | None:
+    """Where two event streams first differ (wall clock aside), or ``None``; numbers may
+    differ within ``rel_tol``/``abs_tol`` (``math.isclose``), exactly by default."""
     for i, (x, y) in enumerate(zip(a, b, strict=False)):
         x, y = without_wall_clock(x), without_wall_clock(y)
         if type(x) is not type(y):
@@ -27,15 +43,17 @@ def first_difference(a: Sequence[Event], b: Sequence[Event]) -> str | None:
         if x != y:
             for f in dataclasses.fields(x):
                 vx, vy = getattr(x, f.name), getattr(y, f.name)
-                if vx != vy:
+                if not _same(vx, vy, rel_tol, abs_tol):
                     return f"event {i} ({type(x).__name__}).{f.name}: {vx!r} vs {vy!r}"
     if len(a) != len(b):
         return f"lengths differ: {len(a)} vs {len(b)} events"
     return None
 
 
-def assert_runs_equal(a: Sequence[Event], b: Sequence[Event]) -> None:
+def assert_runs_equal(
+    a: Sequence[Event], b: Sequence[Event], rel_tol: float = 0.0, abs_tol: float = 0.0
+) -> None:
     """Fail with the first divergence unless the two event streams are the same run."""
-    diff = first_difference(a, b)
+    diff = first_difference(a, b, rel_tol, abs_tol)
     if diff is not None:
         raise AssertionError(diff)

@@ -13,7 +13,13 @@ from hypothesis import strategies as st
 
 from movplan import MemorySink, PlanParams, load_scene, parse_scene, plan, resolve_params
 from movplan.check import check_plan
-from movplan.events import CandidateSequence, EdgeDeleted, ShoveAsideCall, SubgoalSampled
+from movplan.events import (
+    CandidateSequence,
+    EdgeDeleted,
+    ObjectMoved,
+    ShoveAsideCall,
+    SubgoalSampled,
+)
 from movplan.global_planner import PlanResult
 from movplan.testing import assert_runs_equal, first_difference
 
@@ -287,3 +293,20 @@ def test_step_checks_judge_each_heading_on_its_own() -> None:
     robot = np.array([4.0 - 0.3, 4.5])
     whys, _ = _steps(w, np.array([[-0.01, 0.0]]), robot)
     assert whys == [""]
+
+
+@pytest.mark.parametrize(
+    "name", ["paper/fig2", "paper/fig4", "paper/fig5", "examples/chain", "examples/doorway"]
+)
+def test_batched_runs_take_the_steps_single_steps_take(name: str) -> None:
+    """slide and shove_aside check runs of steps in one call; checking each step on its own
+    must give the same run (numbers to rounding: a run reuses its first step's gradient)."""
+    from movplan.local_planner import one_step_per_call
+
+    scene = load_scene(SCENES / f"{name}.json")
+    batched, single = MemorySink(), MemorySink()
+    plan(scene, sink=batched)
+    with one_step_per_call():
+        plan(scene, sink=single)
+    assert_runs_equal(batched.events, single.events, rel_tol=1e-9, abs_tol=1e-12)
+    assert sum(isinstance(e, ObjectMoved) for e in batched.events) > 0
