@@ -315,96 +315,10 @@ def _union_depth_enumerate(pieces: Sequence[Array], r: float) -> tuple[float, Ar
     """Exact distance from the origin (inside the union) to the union's boundary.
 
     The nearest boundary point is a foot on an offset edge, a foot on an arc, or a point where
-    two pieces' boundaries cross; we enumerate all three kinds and keep the nearest that is not
-    strictly inside any piece.
+    two pieces' boundaries cross; ``_union_depth_padded`` enumerates all three kinds and keeps
+    the nearest that is not strictly inside any piece.
     """
-    seg_a: list[Array] = []
-    seg_b: list[Array] = []
-    seg_owner: list[int] = []
-    circ: list[Array] = []
-    circ_owner: list[int] = []
-    for idx, m in enumerate(pieces):
-        a = m
-        b = np.roll(m, -1, axis=0)
-        e = b - a
-        length = np.hypot(e[:, 0], e[:, 1])
-        keep = length > 0
-        normal = np.stack([e[:, 1], -e[:, 0]], axis=1)[keep] / length[keep][:, None]
-        seg_a.append(a[keep] + r * normal)
-        seg_b.append(b[keep] + r * normal)
-        seg_owner.extend([idx] * int(keep.sum()))
-        circ.append(m)
-        circ_owner.extend([idx] * len(m))
-    sa = np.concatenate(seg_a)
-    sb = np.concatenate(seg_b)
-    so = np.array(seg_owner)
-    cc = np.concatenate(circ)
-    co = np.array(circ_owner)
-    cands: list[Array] = [sa, sb]
-
-    # feet of the origin on each offset edge
-    e = sb - sa
-    l2 = np.einsum("kd,kd->k", e, e)
-    t = np.clip(np.einsum("kd,kd->k", -sa, e) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
-    cands.append(sa + t[:, None] * e)
-    if r > 0:
-        norm = np.hypot(cc[:, 0], cc[:, 1])
-        safe = np.where(norm > 0, norm, 1.0)
-        cands.append(cc - r * cc / safe[:, None])
-        cands.append(cc + r * cc / safe[:, None])
-    else:
-        cands.append(cc)
-
-    # segment-segment crossings between different pieces
-    i, j = np.nonzero(so[:, None] != so[None, :])
-    if len(i):
-        p, d1 = sa[i], e[i]
-        q, d2 = sa[j], e[j]
-        den = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        ok = np.abs(den) > 1e-15
-        qp = q - p
-        s1 = (qp[:, 0] * d2[:, 1] - qp[:, 1] * d2[:, 0]) / np.where(ok, den, 1.0)
-        s2 = (qp[:, 0] * d1[:, 1] - qp[:, 1] * d1[:, 0]) / np.where(ok, den, 1.0)
-        ok &= (s1 >= -1e-12) & (s1 <= 1 + 1e-12) & (s2 >= -1e-12) & (s2 <= 1 + 1e-12)
-        cands.append((p + s1[:, None] * d1)[ok])
-    if r > 0:
-        # segment-circle crossings
-        i, j = np.nonzero(so[:, None] != co[None, :])
-        if len(i):
-            p, d = sa[i], e[i]
-            f = p - cc[j]
-            a2 = np.einsum("kd,kd->k", d, d)
-            b2 = 2 * np.einsum("kd,kd->k", f, d)
-            c2 = np.einsum("kd,kd->k", f, f) - r * r
-            disc = b2 * b2 - 4 * a2 * c2
-            ok = (disc >= 0) & (a2 > 0)
-            root = np.sqrt(np.where(ok, disc, 0.0))
-            for sign in (-1.0, 1.0):
-                s = (-b2 + sign * root) / np.where(a2 > 0, 2 * a2, 1.0)
-                good = ok & (s >= 0) & (s <= 1)
-                cands.append((p + s[:, None] * d)[good])
-        # circle-circle crossings (equal radii)
-        i, j = np.nonzero(co[:, None] < co[None, :])
-        if len(i):
-            c1, c2 = cc[i], cc[j]
-            dv = c2 - c1
-            dist = np.hypot(dv[:, 0], dv[:, 1])
-            ok = (dist > 0) & (dist <= 2 * r)
-            half = np.where(ok, dist / 2, 0.0)
-            h = np.sqrt(np.maximum(r * r - half * half, 0.0))
-            mid = c1 + dv / 2
-            perp = np.stack([-dv[:, 1], dv[:, 0]], axis=1) / np.where(ok, dist, 1.0)[:, None]
-            cands.append((mid + h[:, None] * perp)[ok])
-            cands.append((mid - h[:, None] * perp)[ok])
-
-    pts = np.concatenate(cands)
-    sd = point_signed_distances(pts, pad(list(pieces))) - r
-    scale = 1.0 + float(np.abs(pts).max())
-    valid = sd.min(axis=1) >= -_EPS * scale
-    pts = pts[valid]
-    norms = np.hypot(pts[:, 0], pts[:, 1])
-    k = int(np.argmin(norms))
-    return -float(norms[k]), pts[k]
+    return _union_depth_padded(np.zeros(2), pad(list(pieces)), r)
 
 
 def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[float, Array]:
