@@ -112,13 +112,14 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
             if m["kind"] == "robot":
                 path.extend(tuple(p) for p in m["path"])
         state = {k: tuple(v) for k, v in result.final_offsets.items()}
-    goal = tuple(scene["robot"]["goal"])
+    start = scene["robot"]["start"]
     frames.append(
         Frame(
             f"step {events[-1].step}: {status}"
             + (f", cost {result.cost['total']:.2f}" if result is not None else ""),
             state,
-            robot=path[-1] if path else (float(goal[0]), float(goal[1])),
+            # without a plan the robot never left s
+            robot=path[-1] if path else (float(start[0]), float(start[1])),
             path=path,
         )
     )

@@ -42,6 +42,13 @@ def test_frames_show_objects_before_and_after(tmp_path: Path) -> None:
     assert shove.before is not None and shove.w is not None
     assert shove.before["triangle"] != shove.offsets["triangle"]
     assert frames[-1].path and frames[-1].path[-1] == tuple(scene["robot"]["goal"])
+    assert frames[-1].robot == tuple(scene["robot"]["goal"])
+
+
+def test_a_failed_run_ends_with_the_robot_where_it_started(tmp_path: Path) -> None:
+    scene, frames = frames_of(read_log(good_log(tmp_path, "fig5")))
+    assert not frames[-1].path
+    assert frames[-1].robot == tuple(scene["robot"]["start"])
 
 
 def test_cli_render(tmp_path: Path) -> None:
