@@ -132,7 +132,7 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     span = float(np.hypot(*(goal - pos)))
     near = world.near(goal - span, goal + span, world.radius + prm.step)
     dist_fn = world.robot_distance_fn(near)
-    multi = np.array([len(world.base_parts[int(o)]) > 1 for o in near], dtype=bool)
+    multi = world.multi_part[near]
     d_cur = dist_fn(cur[None, :], -np.inf)[0]
     reached = False
     steps = 0
@@ -422,11 +422,6 @@ def _run_length(
     same = (d[:n_free] <= 0) & (np.abs(g[:n_free] - grad[None, :]).max(axis=1) <= 1e-12)
     taken = 1 + (int(np.argmin(same)) if not same.all() else n_free)
     return taken, (float(d[taken - 1]), g[taken - 1])
-
-
-def _rotate(v: Array, angle: float) -> Array:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
 
 
 def _step_checks(
