@@ -339,9 +339,19 @@ def shove_aside(
             extra = min(run, prm.max_shove_steps - steps) - 1
             step = prm.shove_step * dirs[:1]
             path = np.cumsum(np.vstack([here[None, :], np.repeat(step, extra + 1, 0)]), 0)[1:]
-            rows = np.vstack([news, path[1:]])
-            heres = np.vstack([np.repeat(here[None, :], len(news), axis=0), path[:-1]])
-            whys, hits = _step_checks(world, b, heres, rows, chain, robot, tol)
+            # the gradient step and its run first: the other headings only when it is blocked
+            whys, hits = _step_checks(
+                world, b, np.vstack([here[None, :], path[:-1]]), path, chain, robot, tol
+            )
+            if whys[0] and n_head > 1:
+                more = _step_checks(
+                    world, b, np.repeat(here[None, :], n_head - 1, 0), news[1:], chain, robot, tol
+                )
+                whys = [whys[0], *more[0], *whys[1:]]
+                hits = [hits[0], *more[1], *hits[1:]]
+            else:
+                whys = [whys[0], *[""] * (n_head - 1), *whys[1:]]
+                hits = [hits[0], *[[]] * (n_head - 1), *hits[1:]]
             if not whys[0] and not hits[0]:
                 taken, sep = _run_length(whys[len(news) :], hits[len(news) :], path, cw, grad)
                 world.offsets[b] = path[taken - 1].copy()
