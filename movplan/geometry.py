@@ -544,8 +544,15 @@ def union_point_distances(
     """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     sd = point_signed_distances(pts, pieces) - radius
-    out: Array = np.minimum.reduceat(sd, first, axis=1)
-    sizes = np.diff(np.append(first, len(pieces.count)))
+    n_pieces = len(pieces.count)
+    if len(first) == 1:  # one union, the usual question
+        out: Array = sd.min(axis=1, keepdims=True)
+        if n_pieces == 1 or refine_above >= 0:
+            return out
+        sizes = np.array([n_pieces])
+    else:
+        out = np.minimum.reduceat(sd, first, axis=1)
+        sizes = np.diff(np.append(first, n_pieces))
     rows, cols = np.nonzero((out < 0) & (out > refine_above) & (sizes > 1)[None, :])
     if not len(rows):
         return out

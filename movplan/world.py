@@ -47,7 +47,9 @@ class World:
         self.radius = scene.robot.radius
         # shared by every copy: the shapes never change, only the offsets
         self._pair_pieces: dict[tuple[int, int], Padded] = {}
-        self._groups: dict[tuple[int, tuple[int, ...]], tuple[Padded, NDArray[np.intp]]] = {}
+        self._groups: dict[
+            tuple[int, tuple[int, ...]], tuple[Padded, NDArray[np.intp], NDArray[np.intp]]
+        ] = {}
 
     def copy(self) -> World:
         w = object.__new__(World)
@@ -90,10 +92,10 @@ class World:
             sets = [pad_vertices(neg, self.pads[b].count)] + [self._pieces(b, o) for o in objs]
             sizes = [len(p.count) for p in sets]
             owner = np.repeat(np.array([self.n, *objs], dtype=np.intp), sizes)
-            got = self._groups[key] = (concat(sets), owner)
-        base, owner = got
+            first = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)
+            got = self._groups[key] = (concat(sets), owner, first)
+        base, owner, first = got
         shift = np.vstack([self.offsets, robot[None, :]])[owner]
-        first = np.flatnonzero(np.diff(owner, prepend=-1))
         pieces = Padded(
             base.start + shift[:, None, :],
             base.unit,
