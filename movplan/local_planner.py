@@ -479,15 +479,16 @@ def _step_checks(
     sd = point_signed_distances(both, pieces)
     sd[:, : first[1] if len(first) > 1 else len(pieces.count)] -= world.radius
     lower = np.minimum.reduceat(sd, first, axis=1)
-    sizes = np.diff(np.append(first, len(pieces.count)))
+    # a union in the robot's column when b has parts; in an object's when either has
+    multi = world.multi_part[b] | world.multi_part[near]
     robot_d = lower[h_count:, 0]
     d = lower[h_count:, 1:]
     was_in = np.nonzero(lower[:h_count, 0] < 0)[0]
-    if len(was_in) and sizes[0] > 1:
+    if len(was_in) and world.multi_part[b]:
         robot_d[was_in] = union_point_distances(
             robot - news[was_in], world.radius, world.pads[b], _ONE, -tol, decide_at=-tol
         )[:, 0]
-    rows, cols = np.nonzero((lower[:h_count, 1:] < 0) & (sizes[1:] > 1)[None, :])
+    rows, cols = np.nonzero((lower[:h_count, 1:] < 0) & multi[None, :])
     for col in np.unique(cols):
         r = rows[cols == col]
         one = world.contact_set(b, int(near[col]))
