@@ -164,7 +164,9 @@ class World:
                 return np.zeros((len(np.reshape(centers, (-1, 2))), 0))
 
             return nothing
-        mask = np.isin(self.part_owner, objs)
+        chosen = np.zeros(self.n, dtype=bool)
+        chosen[objs] = True
+        mask = chosen[self.part_owner]
         shifted = self.shifted(mask)
         first = np.searchsorted(self.part_owner[mask], objs)
         radius = self.radius
