@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
 from movplan import MemorySink, PlanParams, load_scene, parse_scene, plan, resolve_params
@@ -23,7 +23,7 @@ from movplan.events import (
 from movplan.global_planner import PlanResult
 from movplan.testing import assert_runs_equal, first_difference
 
-from .conftest import PAPER, SCENES
+from .conftest import PAPER, SCENES, convex_polygons
 
 
 def run(name: str, **overrides: Any) -> tuple[Any, PlanResult, MemorySink, PlanParams]:
@@ -310,3 +310,140 @@ def test_batched_runs_take_the_steps_single_steps_take(name: str) -> None:
         plan(scene, sink=single)
     assert_runs_equal(batched.events, single.events, rel_tol=1e-9, abs_tol=1e-12)
     assert sum(isinstance(e, ObjectMoved) for e in batched.events) > 0
+
+
+def _reference_steps(
+    world: Any, news: np.ndarray, chain: tuple[int, ...], robot: np.ndarray, tol: float
+) -> list[tuple[str, list[int]]]:
+    """What a step of object 0 to each of ``news`` must give, by definition, object by object
+    with the generalized distance (the separating-axis formulation, not the planner's
+    collision sets): blocked by the border, the robot, or the first object penetrated past
+    the tolerance or unable to give way; otherwise the movable objects penetrated give way.
+    Steps within rounding of a threshold are left out (``assume``)."""
+    from movplan.geometry import Disk, generalized_distance
+    from movplan.local_planner import _ROUNDING
+
+    bar = tol + _ROUNDING
+    out = []
+    for new in news:
+        parts_new = world.parts(0, new)
+        lo = np.min([p.min(axis=0) for p in parts_new], axis=0)
+        hi = np.max([p.max(axis=0) for p in parts_new], axis=0)
+        disk = Disk((float(robot[0]), float(robot[1])), world.radius)
+        d_robot = generalized_distance(disk, parts_new).distance
+        assume(abs(d_robot + bar) > 1e-7)
+        want, colliders = "", []
+        if max(*(world.ws_min - lo), *(hi - world.ws_max)) > bar:
+            want = "blocked_by_border"
+        elif d_robot < -bar:
+            want = "blocked_by_robot"
+        else:
+            for o in range(1, world.n):
+                if chain and o == chain[-1]:
+                    continue
+                parts_o = world.parts(o)
+                o_lo = np.min([p.min(axis=0) for p in parts_o], axis=0)
+                o_hi = np.max([p.max(axis=0) for p in parts_o], axis=0)
+                if (o_lo > hi).any() or (o_hi < lo).any():
+                    continue
+                d = generalized_distance(parts_new, parts_o).distance
+                assume(abs(d) > 1e-9 and abs(d + bar) > 1e-7)
+                if d >= 0:
+                    continue
+                if d < -bar or not world.movable[o] or o in chain:
+                    want, colliders = f"blocked_by:{world.ids[o]}", []
+                    break
+                colliders.append(o)
+        event(want.split(":")[0] or ("give way" if colliders else "free"))
+        out.append((want, colliders))
+    return out
+
+
+def _apart_world(objects: list, movable: list[bool], spread: float = 20.0) -> Any:
+    """A world of ``objects`` (lists of parts), kept apart in the scene, offsets all zero."""
+    from movplan.world import World
+
+    doc: dict[str, Any] = {
+        "format": "movplan.scene/1",
+        "name": "steps",
+        "workspace": {"min": [-4.0, -4.0], "max": [spread * len(objects) + 4.0, 4.0]},
+        "robot": {"radius": 0.3, "start": [-3.5, -3.5], "goal": [-3.5, 3.5]},
+        "objects": [],
+    }
+    for i, parts in enumerate(objects):
+        obj: dict[str, Any] = {
+            "id": f"o{i}",
+            "parts": [(np.asarray(p, dtype=float) + [spread * i, 0.0]).tolist() for p in parts],
+        }
+        obj.update({"weight": 1.0} if movable[i] else {"movable": False})
+        doc["objects"].append(obj)
+    world = World(parse_scene(doc))
+    world.offsets[:, 0] = -spread * np.arange(len(objects))
+    return world
+
+
+def _steps_from_here(data: st.DataObject, here: np.ndarray, tol: float) -> np.ndarray:
+    steps = []
+    for _ in range(3):
+        angle = data.draw(st.floats(0.0, 2 * math.pi))
+        length = data.draw(st.floats(0.01, tol))
+        steps.append(here + length * np.array([math.cos(angle), math.sin(angle)]))
+    return np.array(steps)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(
+        st.lists(convex_polygons(center=1.0, size=1.0), min_size=1, max_size=2),
+        min_size=2,
+        max_size=4,
+    ),
+    st.data(),
+)
+def test_step_checks_agree_with_the_generalized_distance(
+    objects: list, data: st.DataObject
+) -> None:
+    """The batched step check against ``_reference_steps`` on random unions brought
+    together at random."""
+    from movplan.local_planner import _step_checks
+
+    tol = 0.3  # large, so that contacts within it are common
+    world = _apart_world(objects, [True] + [data.draw(st.booleans()) for _ in objects[1:]])
+    jitter = st.floats(-1.0, 1.0).map(lambda v: round(v, 4))
+    for i in range(len(objects)):
+        world.offsets[i] += [data.draw(jitter), data.draw(jitter)]
+    robot = np.array([data.draw(jitter) * 2.5, data.draw(jitter) * 2.5])
+    chain: tuple[int, ...] = tuple(data.draw(st.sampled_from([(), (1,), (2, 1)][: len(objects)])))
+    news = _steps_from_here(data, world.offsets[0], tol)
+    heres = np.repeat(world.offsets[0][None, :], len(news), axis=0)
+    whys, hits = _step_checks(world, 0, heres, news, chain, robot, tol)
+    assert list(zip(whys, hits, strict=True)) == _reference_steps(world, news, chain, robot, tol)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.floats(0.3, 1.5), st.floats(0.3, 1.5), st.floats(0.2, 0.8), st.floats(0.2, 0.8), st.data()
+)
+def test_step_checks_in_the_inner_corner_of_an_l(
+    arm_x: float, arm_y: float, w: float, h: float, data: st.DataObject
+) -> None:
+    """Where a union is deeper than its parts: a box stepping about in the inner corner of an
+    L, from inside it or not, against ``_reference_steps``."""
+    from movplan.local_planner import _step_checks
+
+    tol = 0.1
+    # the L's arms meet at the origin and reach right and up; its inner corner is (t, t)
+    t = 0.3
+    ell = [
+        [[0, 0], [arm_x + t, 0], [arm_x + t, t], [0, t]],
+        [[0, t], [t, t], [t, arm_y + t], [0, arm_y + t]],
+    ]
+    box = [[t, t], [t + w, t], [t + w, t + h], [t, t + h]]
+    world = _apart_world([[box], ell], [True, data.draw(st.booleans())])
+    near = st.floats(-0.12, 0.12).map(lambda v: round(v, 5))
+    world.offsets[0] += [data.draw(near), data.draw(near)]
+    robot = np.array([3.0, 3.0])
+    news = _steps_from_here(data, world.offsets[0], tol)
+    heres = np.repeat(world.offsets[0][None, :], len(news), axis=0)
+    whys, hits = _step_checks(world, 0, heres, news, (), robot, tol)
+    assert list(zip(whys, hits, strict=True)) == _reference_steps(world, news, (), robot, tol)
