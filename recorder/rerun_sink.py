@@ -12,6 +12,7 @@ The same drawing code serves the live sink and the replay of a log (``replay`` p
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import uuid
@@ -47,6 +48,8 @@ Point = tuple[float, float]
 #: text-log lines and stats rows buffered before they go out as columns; small enough that
 #: a live viewer still follows the run
 SERIES_BATCH = 32
+#: rows buffered for a file, which no one watches until it is complete
+FILE_BATCH = 4096
 
 
 def _v(p: Point | list[float]) -> list[float]:
@@ -83,6 +86,7 @@ def cost_colour(f: float, f_max: float) -> list[int]:
     return [int(40 + 215 * x), int(180 - 150 * x), 60, 255]
 
 
+@functools.cache
 def blueprint() -> rrb.Blueprint:
     # a white page, as in the paper's figures, so black means immovable
     return rrb.Blueprint(
@@ -103,8 +107,11 @@ def blueprint() -> rrb.Blueprint:
 class RerunDrawer:
     """Turns events into rerun archetypes on a given recording stream."""
 
-    def __init__(self, rec: rr.RecordingStream) -> None:
+    def __init__(self, rec: rr.RecordingStream, live: bool = True) -> None:
         self.rec = rec
+        # a live viewer gets the robot at every slide; a file gets everything in few calls
+        self._series_batch = SERIES_BATCH if live else FILE_BATCH
+        self._robot_batch = 1 if live else FILE_BATCH
         self.positions: dict[int, Point] = {}
         self.costs: dict[int, float] = {}
         self.edges: list[tuple[int, int, float]] = []
@@ -134,7 +141,7 @@ class RerunDrawer:
 
     def text(self, msg: str, level: str = "INFO") -> None:
         self._texts.append((self._step, msg, level))
-        if len(self._texts) >= SERIES_BATCH:
+        if len(self._texts) >= self._series_batch:
             self.flush_series()
 
     def flush_series(self) -> None:
@@ -148,6 +155,21 @@ class RerunDrawer:
                 columns=rr.TextLog.columns(text=list(texts), level=list(levels)),
             )
             self._texts = []
+        self.flush_robot()
+        if self._rows:
+            steps, values = zip(*self._rows, strict=True)
+            self.rec.send_columns(
+                "/stats",
+                indexes=[rr.TimeColumn("step", sequence=list(steps))],
+                # each row holds one value per series
+                columns=rr.Scalars.columns(scalars=np.array(values).ravel()).partition(
+                    [len(values[0])] * len(values)
+                ),
+            )
+            self._rows = []
+
+    def flush_robot(self) -> None:
+        """Send the buffered slides (the robot's disk and trail) and reached subgoals."""
         if self._slides:
             steps, ends, paths = zip(*self._slides, strict=True)
             self.rec.send_columns(
@@ -167,21 +189,14 @@ class RerunDrawer:
                 "/world/graph/reached",
                 indexes=[rr.TimeColumn("step", sequence=list(steps))],
                 columns=rr.Points2D.columns(
-                    positions=_view([self.positions[n] for nodes in sets for n in nodes])
+                    positions=_view([self.positions[n] for nodes in sets for n in nodes]),
+                    radii=np.full(sum(len(nodes) for nodes in sets), 0.09),
+                    colors=np.tile(
+                        np.array([30, 120, 255, 255], np.uint8), (sum(map(len, sets)), 1)
+                    ),
                 ).partition([len(nodes) for nodes in sets]),
             )
             self._reached = []
-        if self._rows:
-            steps, values = zip(*self._rows, strict=True)
-            self.rec.send_columns(
-                "/stats",
-                indexes=[rr.TimeColumn("step", sequence=list(steps))],
-                # each row holds one value per series
-                columns=rr.Scalars.columns(scalars=np.array(values).ravel()).partition(
-                    [len(values[0])] * len(values)
-                ),
-            )
-            self._rows = []
 
     def draw(self, ev: Event) -> None:
         self._step = ev.step
@@ -232,19 +247,12 @@ class RerunDrawer:
             ),
             static=True,
         )
-        self.log(
-            "/world/graph/reached",
-            rr.Points2D.from_fields(radii=0.09, colors=[[30, 120, 255, 255]]),
-            static=True,
-        )
-        # the styles of the robot's disk and trail, which the slides send as columns
+        # the robot at s, with the styles its slides (sent as columns, positions only) keep
         self.log(
             "/world/robot",
-            rr.Ellipses2D.from_fields(colors=[[30, 120, 255, 255]], line_radii=0.04),
+            self._disk(tuple(robot["start"])),
             rr.LineStrips2D.from_fields(colors=[[30, 120, 255, 200]], radii=0.025),
-            static=True,
         )
-        self._robot(tuple(robot["start"]))
 
     def _disk(self, p: Point) -> rr.Ellipses2D:
         return rr.Ellipses2D(
@@ -253,9 +261,6 @@ class RerunDrawer:
             colors=[[30, 120, 255, 255]],
             line_radii=0.04,
         )
-
-    def _robot(self, p: Point) -> None:
-        self.log("/world/robot", self._disk(p))
 
     def on_GridBuilt(self, ev: GridBuilt) -> None:
         self.text(f"grid {ev.nx} x {ev.ny} cells of {ev.cell_size:g}")
@@ -312,8 +317,8 @@ class RerunDrawer:
         # the disk where the slide ends and its trail, sent as columns with the series:
         # rerun's per-call cost is what adds up
         self._slides.append((self._step, ev.path[-1], ev.path))
-        if len(self._slides) >= SERIES_BATCH:
-            self.flush_series()
+        if len(self._slides) >= self._robot_batch:
+            self.flush_robot()
 
     def on_ShoveAsideCall(self, ev: ShoveAsideCall) -> None:
         self.counts["shove_aside_calls"] += 1
@@ -362,6 +367,8 @@ class RerunDrawer:
         self.promoted.append(ev.node)
         # every subgoal reached so far, a row per promotion, sent as columns with the series
         self._reached.append((self._step, list(self.promoted)))
+        if len(self._reached) >= self._robot_batch:
+            self.flush_robot()
         self._stats()
 
     def _stats(self) -> None:
@@ -372,7 +379,7 @@ class RerunDrawer:
             self._named = True
         values = [self.robot_length, self.work, *(float(v) for v in self.counts.values())]
         self._rows.append((self._step, values))
-        if len(self._rows) >= SERIES_BATCH:
+        if len(self._rows) >= self._series_batch:
             self.flush_series()
 
     def on_RunResult(self, ev: RunResult) -> None:
@@ -440,7 +447,7 @@ class RerunSink:
         else:
             raise WriterError(f"unknown rerun target {self.kind!r}")
         self.rec = rec
-        self.drawer = RerunDrawer(rec)
+        self.drawer = RerunDrawer(rec, live=self.kind in ("spawn", "connect"))
 
     def emit(self, event: Event) -> None:
         if self.rec is None:
