@@ -463,7 +463,7 @@ class RerunSink:
             return
         if self.drawer is not None:
             self.drawer.flush_series()
-        self.rec.flush()
+        # disconnecting flushes and writes the footer
         self.rec.disconnect()
         if self.kind == "file" and self.tmp is not None:
             os.replace(self.tmp, Path(str(self.where)))
