@@ -352,18 +352,27 @@ def shove_aside(
             else:
                 whys = [whys[0], *[""] * (n_head - 1), *whys[1:]]
                 hits = [hits[0], *[[]] * (n_head - 1), *hits[1:]]
+            chosen = None
             if not whys[0] and not hits[0]:
-                taken, sep = _run_length(whys[len(news) :], hits[len(news) :], path, cw, grad)
+                taken, sep, contact = _run_length(
+                    whys[len(news) :], hits[len(news) :], path, cw, grad
+                )
                 world.offsets[b] = path[taken - 1].copy()
                 piece.extend(p.copy() for p in path[:taken])
                 steps += taken
                 outcome = "separated"
-                run = min(2 * run, RUNS.high) if taken == extra + 1 else RUNS.low
-                continue
+                if not contact:
+                    run = min(2 * run, RUNS.high) if taken == extra + 1 else RUNS.low
+                    continue
+                # the run ends in a contact: the gradient step a single step would take next
+                run = RUNS.low
+                chosen = (path[taken], dirs[0], contact)
+                sep = None
             steps += 1
             climbs: Array | None = None
-            chosen = None
             for h, a in enumerate(headings):
+                if chosen is not None:
+                    break
                 if whys[h]:
                     outcome = whys[h]
                     continue
@@ -422,16 +431,21 @@ def shove_aside(
 
 def _run_length(
     whys: list[str], hits: list[list[int]], path: Array, cw: Padded, grad: Array
-) -> tuple[int, tuple[float, Array]]:
+) -> tuple[int, tuple[float, Array], list[int]]:
     """How many steps of a straight run stand, its first being free: each later one must be
     free of every contact too, and start where d(B, W) <= 0 still has the same gradient
-    (to rounding). Also d(B, W) and its gradient where the run ends."""
+    (to rounding). Also d(B, W) and its gradient where the run ends, and, when the step after
+    it would be taken into a contact (no block, the same gradient), the objects it
+    penetrates; a single step would take that step next, handing the contact on."""
     free = np.array([not w and not h for w, h in zip(whys, hits, strict=True)], dtype=bool)
     n_free = int(np.argmin(free)) if not free.all() else len(free)
     d, g = union_point_separations(path[: n_free + 1], 0.0, cw)
-    same = (d[:n_free] <= 0) & (np.abs(g[:n_free] - grad[None, :]).max(axis=1) <= 1e-12)
-    taken = 1 + (int(np.argmin(same)) if not same.all() else n_free)
-    return taken, (float(d[taken - 1]), g[taken - 1])
+    same = (d <= 0) & (np.abs(g - grad[None, :]).max(axis=1) <= 1e-12)
+    taken = 1 + (int(np.argmin(same[:n_free])) if not same[:n_free].all() else n_free)
+    contact: list[int] = []
+    if taken == n_free + 1 and n_free < len(whys) and not whys[n_free] and same[n_free]:
+        contact = hits[n_free]
+    return taken, (float(d[taken - 1]), g[taken - 1]), contact
 
 
 def _step_checks(
