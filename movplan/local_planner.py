@@ -357,17 +357,18 @@ def shove_aside(
                 taken, sep, contact = _run_length(
                     whys[len(news) :], hits[len(news) :], path, cw, grad
                 )
-                world.offsets[b] = path[taken - 1].copy()
-                piece.extend(p.copy() for p in path[:taken])
-                steps += taken
-                outcome = "separated"
                 if not contact:
+                    world.offsets[b] = path[taken - 1].copy()
+                    piece.extend(p.copy() for p in path[:taken])
+                    steps += taken
+                    outcome = "separated"
                     run = min(2 * run, RUNS.high) if taken == extra + 1 else RUNS.low
                     continue
-                # the run ends in a contact: the gradient step a single step would take next
+                # the run ends in a contact: its last step is handled as a chosen one
+                piece.extend(p.copy() for p in path[: taken - 1])
+                steps += taken - 1
                 run = RUNS.low
-                chosen = (path[taken], dirs[0], contact)
-                sep = None
+                chosen = (path[taken - 1], dirs[0], contact)
             steps += 1
             climbs: Array | None = None
             for h, a in enumerate(headings):
@@ -434,18 +435,19 @@ def _run_length(
 ) -> tuple[int, tuple[float, Array], list[int]]:
     """How many steps of a straight run stand, its first being free: each later one must be
     free of every contact too, and start where d(B, W) <= 0 still has the same gradient
-    (to rounding). Also d(B, W) and its gradient where the run ends, and, when the step after
-    it would be taken into a contact (no block, the same gradient), the objects it
-    penetrates; a single step would take that step next, handing the contact on."""
+    (to rounding). When the step after them goes into a contact (no block, the same
+    gradient), it stands too, as the single step taken next would, and the objects it
+    penetrates come back to hand the contact on. Also d(B, W) and its gradient where the
+    run ends."""
     free = np.array([not w and not h for w, h in zip(whys, hits, strict=True)], dtype=bool)
     n_free = int(np.argmin(free)) if not free.all() else len(free)
-    d, g = union_point_separations(path[: n_free + 1], 0.0, cw)
+    # the distances up to the step after the free ones, where a contact would start
+    d, g = union_point_separations(path[: n_free + 2], 0.0, cw)
     same = (d <= 0) & (np.abs(g - grad[None, :]).max(axis=1) <= 1e-12)
     taken = 1 + (int(np.argmin(same[:n_free])) if not same[:n_free].all() else n_free)
-    contact: list[int] = []
     if taken == n_free + 1 and n_free < len(whys) and not whys[n_free] and same[n_free]:
-        contact = hits[n_free]
-    return taken, (float(d[taken - 1]), g[taken - 1]), contact
+        return taken + 1, (float(d[taken]), g[taken]), hits[n_free]
+    return taken, (float(d[taken - 1]), g[taken - 1]), []
 
 
 def _step_checks(
