@@ -312,6 +312,32 @@ def test_batched_runs_take_the_steps_single_steps_take(name: str) -> None:
     assert sum(isinstance(e, ObjectMoved) for e in batched.events) > 0
 
 
+@settings(
+    max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True
+)
+@given(random_scenes(), st.floats(1.0, 1.9))
+def test_batched_runs_agree_on_random_scenes(doc: dict[str, Any], grow: float) -> None:
+    """The same agreement on random scenes, their objects grown so that paths are blocked
+    and L has to push (scenes whose grown objects overlap are left out)."""
+    from movplan.errors import SceneError
+    from movplan.local_planner import one_step_per_call
+
+    for obj in doc["objects"]:
+        for part in obj["parts"]:
+            c = np.mean(part, axis=0)
+            part[:] = (c + grow * (np.asarray(part) - c)).tolist()
+    try:
+        scene = parse_scene(doc)
+    except SceneError:
+        assume(False)
+    batched, single = MemorySink(), MemorySink()
+    plan(scene, sink=batched)
+    with one_step_per_call():
+        plan(scene, sink=single)
+    event("objects moved" if any(isinstance(e, ObjectMoved) for e in batched.events) else "none")
+    assert_runs_equal(batched.events, single.events, rel_tol=1e-9, abs_tol=1e-12)
+
+
 def _reference_steps(
     world: Any, news: np.ndarray, chain: tuple[int, ...], robot: np.ndarray, tol: float
 ) -> list[tuple[str, list[int]]]:
