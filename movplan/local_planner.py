@@ -370,25 +370,13 @@ def shove_aside(
                 run = RUNS.low
                 chosen = (path[taken - 1], dirs[0], contact)
             steps += 1
-            climbs: Array | None = None
-            for h, a in enumerate(headings):
-                if chosen is not None:
+            if chosen is None:
+                h, why = _first_heading(headings, whys, news, cw, sep_d)
+                if h < 0:
+                    outcome = why or outcome
                     break
-                if whys[h]:
-                    outcome = whys[h]
-                    continue
-                # off the gradient, a step must still climb d(B, W)
-                if a != 0.0:
-                    if climbs is None:
-                        floor = sep_d + 1e-12
-                        climbs = union_point_distances(news, 0.0, cw, _ONE, floor)[:, 0]
-                    if climbs[h] <= sep_d + 1e-12:
-                        continue
                 chosen = (news[h], dirs[h], hits[h])
                 sep = None
-                break
-            if chosen is None:
-                break
             new, heading, colliders = chosen
             outcome = "separated"
             world.offsets[b] = new
@@ -428,6 +416,27 @@ def shove_aside(
             )
         )
     return all_clear
+
+
+def _first_heading(
+    headings: tuple[float, ...], whys: list[str], news: Array, cw: Padded, sep_d: float
+) -> tuple[int, str]:
+    """The first heading whose step may be taken and, off the gradient, still climbs
+    d(B, W) from ``sep_d``: its index (-1 if none) and the last reason a heading was
+    blocked ("" if none was)."""
+    why = ""
+    climbs: Array | None = None
+    for h, a in enumerate(headings):
+        if whys[h]:
+            why = whys[h]
+            continue
+        if a != 0.0:
+            if climbs is None:
+                climbs = union_point_distances(news, 0.0, cw, _ONE, sep_d + 1e-12)[:, 0]
+            if climbs[h] <= sep_d + 1e-12:
+                continue
+        return h, why
+    return -1, why
 
 
 def _run_length(
