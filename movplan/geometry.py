@@ -527,13 +527,14 @@ def union_point_distances(
     points: Array,
     radius: float,
     pieces: Padded,
-    first: NDArray[np.intp],
+    first: NDArray[np.intp] | None = None,
     refine_above: float = -np.inf,
     decide_at: float | None = None,
 ) -> Array:
     """Exact d(disk of ``radius`` at each point, each union), (N, U).
 
-    Union ``u`` is ``pieces[first[u]:first[u + 1]]`` (with ``radius`` 0 and Minkowski pieces,
+    Union ``u`` is ``pieces[first[u]:first[u + 1]]``, all pieces one union when ``first`` is
+    None (with ``radius`` 0 and Minkowski pieces,
     the generalized distance of a translated union). The deepest piece bounds an overlap
     from below; it is the exact depth unless its way out lands inside another piece of the
     same union, which only overlaps above ``refine_above`` are checked for, all at once.
@@ -545,6 +546,8 @@ def union_point_distances(
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     sd = point_signed_distances(pts, pieces) - radius
     n_pieces = len(pieces.count)
+    if first is None:
+        first = np.zeros(1, dtype=np.intp)
     if len(first) == 1:  # one union, the usual question
         out: Array = sd.min(axis=1, keepdims=True)
         if n_pieces == 1 or refine_above >= 0:

@@ -245,7 +245,6 @@ class Pusher:
         return got
 
 
-_ONE = np.zeros(1, dtype=np.intp)
 #: floating-point allowance on the contact tolerance (the checkers allow 1e-7)
 _ROUNDING = 1e-9
 
@@ -432,7 +431,7 @@ def _first_heading(
             continue
         if a != 0.0:
             if climbs is None:
-                climbs = union_point_distances(news, 0.0, cw, _ONE, sep_d + 1e-12)[:, 0]
+                climbs = union_point_distances(news, 0.0, cw, refine_above=sep_d + 1e-12)[:, 0]
             if climbs[h] <= sep_d + 1e-12:
                 continue
         return h, why
@@ -511,13 +510,15 @@ def _step_checks(
     was_in = np.nonzero(lower[:h_count, 0] < 0)[0]
     if len(was_in) and world.multi_part[b]:
         robot_d[was_in] = union_point_distances(
-            robot - news[was_in], world.radius, world.pads[b], _ONE, -tol, decide_at=-tol
+            robot - news[was_in], world.radius, world.pads[b], refine_above=-tol, decide_at=-tol
         )[:, 0]
     rows, cols = np.nonzero((lower[:h_count, 1:] < 0) & multi[None, :])
     for col in np.unique(cols):
         r = rows[cols == col]
         one = world.contact_set(b, int(near[col]))
-        d[r, col] = union_point_distances(news[r], 0.0, one, _ONE, -tol, decide_at=-tol)[:, 0]
+        d[r, col] = union_point_distances(news[r], 0.0, one, refine_above=-tol, decide_at=-tol)[
+            :, 0
+        ]
     for h in range(h_count):
         if border[h] > tol:
             whys[h] = "blocked_by_border"

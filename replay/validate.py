@@ -69,7 +69,6 @@ SLACK = 1e-7
 #: the re-check samples motions this many times more finely than the planner stepped
 REFINE = 4
 NS_PER_STEP = 1_000_000
-_ONE = np.zeros(1, dtype=np.intp)
 REFUSALS = {"immovable", "over_capacity", "too_deep"}
 
 
@@ -181,7 +180,9 @@ class GeometryCheck:
         r = np.asarray(robot, dtype=np.float64)
         rel = r[None, :] - samples  # the robot seen from the object's frame
         # exact where a union could be deeper than its deepest part
-        d_r = union_point_distances(rel, w.radius, base, _ONE, -self.tol, decide_at=-self.tol)[:, 0]
+        d_r = union_point_distances(
+            rel, w.radius, base, refine_above=-self.tol, decide_at=-self.tol
+        )[:, 0]
         if d_r.min() < -self.tol:
             self.ck.add(seq, f"{oid!r} penetrates the robot by {-d_r.min():.4f}")
         for other in w.near(lo, hi, 0.0):
@@ -191,7 +192,7 @@ class GeometryCheck:
             # the object's offsets at which it meets the other: its depth there is exact
             # wherever the answer could exceed the tolerance
             depth = -union_point_distances(
-                samples, 0.0, w.contact_set(k, o), _ONE, -self.tol, decide_at=-self.tol
+                samples, 0.0, w.contact_set(k, o), refine_above=-self.tol, decide_at=-self.tol
             )[:, 0]
             worst = int(np.argmax(depth))
             if depth[worst] > self.tol:

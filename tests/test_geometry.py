@@ -213,6 +213,6 @@ def test_union_distance_is_the_point_distance_in_the_collision_set(
     from movplan.geometry import minkowski_pieces, pad, union_point_distances
 
     pieces = minkowski_pieces(pad(a), pad(b))
-    via_pieces = union_point_distances(np.array([t]), 0.0, pieces, np.array([0]))[0, 0]
+    via_pieces = union_point_distances(np.array([t]), 0.0, pieces)[0, 0]
     moved = [p + np.array(t) for p in a]
     assert math.isclose(via_pieces, generalized_distance(moved, b).distance, abs_tol=1e-9)
