@@ -274,33 +274,6 @@ def _point_signed_distances_small(pts: Array, polys: Padded) -> Array:
     return out
 
 
-def _point_convex(point: Array, poly: Array) -> tuple[float, Array, Array]:
-    """Signed distance from ``point`` to a convex polygon, the boundary point that realises
-    it, and the outward unit direction there (the normal of the nearest edge when the point is
-    inside or on the boundary, else from the nearest point toward ``point``)."""
-    a = poly
-    b = np.roll(poly, -1, axis=0)
-    e = b - a
-    length2 = np.einsum("kd,kd->k", e, e)
-    rel = point - a
-    t = np.clip(np.einsum("kd,kd->k", rel, e) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
-    foot = a + t[:, None] * e
-    dist = np.hypot(*(point - foot).T)
-    length = np.sqrt(length2)
-    normal = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.where(length > 0, length, 1.0)[:, None]
-    s = np.einsum("kd,kd->k", rel, normal)
-    if float(s.max()) <= 0.0:
-        j = int(np.argmax(s))
-        n_in: Array = normal[j]
-        return float(s[j]), point - s[j] * normal[j], n_in
-    j = int(np.argmin(dist))
-    gap = point - foot[j]
-    # on the boundary up to rounding, the gap's direction is noise: use the edge's normal
-    tiny = 1e-12 * (1.0 + float(np.abs(point).max()))
-    n_out: Array = gap / dist[j] if dist[j] > tiny else normal[j]
-    return float(dist[j]), foot[j], n_out
-
-
 # ------------------------------------------------------------ union of rounded convex pieces
 
 
@@ -385,41 +358,6 @@ def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[f
     return -float(norms[k]), rel[k]
 
 
-def union_signed_distance(pieces: Sequence[Array], r: float = 0.0) -> Separation:
-    """Signed distance from the origin to ``U (piece (+) D_r)``, with the separating direction.
-
-    The pieces are the convex collision sets of the translations of A; the returned direction
-    is the translation of A along which the distance grows fastest.
-    """
-    best_out = (np.inf, np.array([1.0, 0.0]))
-    deepest = (np.inf, -1, np.zeros(2))
-    for idx, m in enumerate(pieces):
-        sd, q, n = _point_convex(np.zeros(2), m)
-        d = sd - r
-        if d > 0:
-            if d < best_out[0]:
-                best_out = (d, n)
-        elif d < deepest[0]:
-            deepest = (d, idx, q)
-    if deepest[1] < 0:
-        d, n = best_out
-        return Separation(float(d), _unit(n))
-    d, idx, q = deepest
-    # escape point of the deepest piece: out through its nearest boundary point, then the
-    # rounding radius further along the outward direction there
-    _s, q, u = _point_convex(np.zeros(2), pieces[idx])
-    p = q + r * u
-    if len(pieces) > 1:
-        others = [x for i, x in enumerate(pieces) if i != idx]
-        sd_others = point_signed_distances(p[None, :], pad(others))[0] - r
-        scale = 1.0 + float(np.abs(p).max())
-        if float(sd_others.min()) < -_EPS * scale:
-            d, p = _union_depth_enumerate(pieces, r)
-    if float(np.hypot(*p)) == 0.0:
-        return Separation(0.0, _unit(u))
-    return Separation(float(d), _unit(p))
-
-
 # ------------------------------------------------------------------------ public interface
 
 
@@ -489,15 +427,16 @@ def union_point_separations(
 
 def _escape_points(points: Array, polys: Padded, radius: float) -> Array:
     """Per row, where ``points[i]`` leaves convex ``polys[i]`` rounded by ``radius`` along
-    its nearest way out (``_point_convex``, batched)."""
+    its nearest way out."""
     q, u = _nearest_exits(points, polys)
     out: Array = q + radius * u
     return out
 
 
 def _nearest_exits(points: Array, polys: Padded) -> tuple[Array, Array]:
-    """Per row, ``_point_convex`` of ``points[i]`` and ``polys[i]``: the nearest boundary
-    point and the outward direction there."""
+    """Per row, the point of convex ``polys[i]``'s boundary nearest ``points[i]`` and the
+    outward direction there: the nearest edge's normal when the point is inside or on the
+    boundary, else the way from that boundary point toward the point."""
     s = np.einsum("mkd,md->mk", polys.normal, points) - polys.offset
     rows = np.arange(len(points))
     j_in = np.argmax(s, axis=1)
@@ -612,9 +551,9 @@ def union_union_distance(pa: Padded, pb: Padded) -> Separation:
     d2, _ = padded_pair_distances(translate(qa, t), qb)
     if float(d2.min()) >= -_EPS * (1.0 + float(np.abs(t).max())):
         return Separation(float(d[k]), (float(u[k, 0]), float(u[k, 1])))
-    parts_a, parts_b = unpad(pa), unpad(pb)
-    pieces = [minkowski_difference(parts_b[j], parts_a[i]) for i, j in zip(ia, ib, strict=True)]
-    return union_signed_distance(pieces, 0.0)
+    # otherwise the origin's exact distance in the union of the collision sets
+    d_all, u_all = union_point_separations(np.zeros((1, 2)), 0.0, minkowski_pieces(pa, pb))
+    return Separation(float(d_all[0]), (float(u_all[0, 0]), float(u_all[0, 1])))
 
 
 def convex_pair_distances(
