@@ -19,15 +19,16 @@ def without_wall_clock(event: Event) -> Event:
     return dataclasses.replace(event, **zeroed)
 
 
-def _same(x: Any, y: Any, rel_tol: float, abs_tol: float) -> bool:
+def same_values(x: Any, y: Any, rel_tol: float = 0.0, abs_tol: float = 0.0) -> bool:
+    """Equal, looking into tuples, lists and dicts, floats within ``rel_tol``/``abs_tol``."""
     if isinstance(x, float) and isinstance(y, float):
         return x == y or math.isclose(x, y, rel_tol=rel_tol, abs_tol=abs_tol)
     if isinstance(x, tuple | list) and isinstance(y, tuple | list):
         if len(x) != len(y):
             return False
-        return all(_same(p, q, rel_tol, abs_tol) for p, q in zip(x, y, strict=True))
+        return all(same_values(p, q, rel_tol, abs_tol) for p, q in zip(x, y, strict=True))
     if isinstance(x, dict) and isinstance(y, dict):
-        return x.keys() == y.keys() and all(_same(x[k], y[k], rel_tol, abs_tol) for k in x)
+        return x.keys() == y.keys() and all(same_values(x[k], y[k], rel_tol, abs_tol) for k in x)
     return bool(x == y)
 
 
@@ -43,7 +44,7 @@ def first_difference(
         if x != y:
             for f in dataclasses.fields(x):
                 vx, vy = getattr(x, f.name), getattr(y, f.name)
-                if not _same(vx, vy, rel_tol, abs_tol):
+                if not same_values(vx, vy, rel_tol, abs_tol):
                     return f"event {i} ({type(x).__name__}).{f.name}: {vx!r} vs {vy!r}"
     if len(a) != len(b):
         return f"lengths differ: {len(a)} vs {len(b)} events"

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 import subprocess
 import sys
 from pathlib import Path
@@ -11,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from movplan import load_scene, resolve_params
+from movplan.testing import same_values
 from recorder.record import record_plan
 from recorder.suite import parse_seeds, run_suite
 from replay.diff import diff_runs, diff_suites
@@ -37,19 +37,9 @@ def test_golden_logs_still_reproduce(name: str, tmp_path: Path) -> None:
     d = diff_runs(read_log(golden), read_log(fresh))
     assert d.equivalent, f"behaviour changed: {d.first}; re-record with tests/golden/regenerate.py"
     expected = json.loads((golden.parent / f"{name}.summary.json").read_text())
-    assert _same_summary(expected_summary(fresh), expected)
-
-
-def _same_summary(a: object, b: object) -> bool:
-    """Equal, floats to the diff's own tolerance: summed costs move in the last digit
-    when the arithmetic is reordered."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(_same_summary(a[k], b[k]) for k in a)
-    if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(_same_summary(x, y) for x, y in zip(a, b, strict=True))
-    if isinstance(a, float) and isinstance(b, float):
-        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
-    return a == b
+    # floats to the diff's own tolerance: summed costs move in the last digit when the
+    # arithmetic is reordered
+    assert same_values(expected_summary(fresh), expected, rel_tol=1e-9, abs_tol=1e-12)
 
 
 def test_same_seed_is_equivalent_and_another_seed_differs(tmp_path: Path) -> None:
