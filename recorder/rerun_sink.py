@@ -68,9 +68,9 @@ def _view(points: Any) -> np.ndarray:
     return out
 
 
-def _closed(poly: list[Any]) -> list[list[float]]:
-    pts = [_v(p) for p in poly]
-    return [*pts, pts[0]]
+def _closed(poly: Any) -> np.ndarray:
+    """A polygon as a closed strip in view coordinates."""
+    return _view([*poly, poly[0]])
 
 
 def weight_shade(weight: float, max_weight: float) -> list[int]:
@@ -228,7 +228,7 @@ class RerunDrawer:
             self.log(
                 f"/world/objects/{o['id']}/shape",
                 rr.LineStrips2D(
-                    [_view([*p, p[0]]) for p in o["parts"]],
+                    [_closed(p) for p in o["parts"]],
                     colors=[shade],
                     radii=0.07 if not math.isfinite(w) else 0.045,
                     labels=[label] + [""] * (len(o["parts"]) - 1),
@@ -304,7 +304,9 @@ class RerunDrawer:
         self.log(
             "/world/candidate",
             rr.LineStrips2D(
-                [[_v(self.positions[n]) for n in ev.nodes]], colors=[[40, 90, 230, 255]], radii=0.05
+                [_view([self.positions[n] for n in ev.nodes])],
+                colors=[[40, 90, 230, 255]],
+                radii=0.05,
             ),
         )
         self.text(f"candidate sequence of {len(ev.nodes)} subgoals, cost {ev.cost:.3f}")
