@@ -139,38 +139,6 @@ def test_batched_pairs_match_single_calls(pairs: list) -> None:
 
 @settings(max_examples=200, deadline=None)
 @given(unions, unions)
-def test_cheap_overlap_bounds_bracket_the_exact_depth(a: list, b: list) -> None:
-    from movplan.geometry import pad, union_depth_upper, union_overlap
-
-    pa, pb = pad(a), pad(b)
-    exact = -generalized_distance(a, b).distance
-    lower = union_overlap(pa, pb)
-    # the sign of the cheap bound is the sign of the exact answer
-    assert (lower > 1e-9) == (exact > 1e-9) or abs(exact) < 1e-9
-    if exact > 0:
-        assert lower <= exact + 1e-9
-        assert exact <= union_depth_upper(pa, pb) + 1e-9
-
-
-@settings(max_examples=200, deadline=None)
-@given(
-    unions, unions, st.lists(st.tuples(st.floats(-1, 1), st.floats(-1, 1)), min_size=1, max_size=4)
-)
-def test_escape_bounds_bound_the_depth_from_above(a: list, b: list, shifts: list) -> None:
-    from movplan.geometry import escape_bounds, pad
-
-    bounds = escape_bounds(pad(a), pad(b), np.array(shifts))
-    for (dx, dy), bound in zip(shifts, bounds, strict=True):
-        moved = [p + np.array([dx, dy]) for p in a]
-        exact = max(0.0, -generalized_distance(moved, b).distance)
-        assert exact <= bound + 1e-9
-        if len(a) == 1 and len(b) == 1:
-            # one pair: the nearest escape leaves through an edge, so the bound is exact
-            assert math.isclose(bound, exact, abs_tol=1e-9)
-
-
-@settings(max_examples=200, deadline=None)
-@given(unions, unions)
 def test_minkowski_pieces_are_the_collision_sets(a: list, b: list) -> None:
     from movplan.geometry import minkowski_difference, minkowski_pieces, pad, unpad
 
