@@ -48,7 +48,7 @@ class World:
         # shared by every copy: the shapes never change, only the offsets
         self._pair_pieces: dict[tuple[int, int], Padded] = {}
         self._groups: dict[
-            tuple[int, tuple[int, ...]], tuple[Padded, NDArray[np.intp], NDArray[np.intp]]
+            tuple[int, tuple[int, ...], bool], tuple[Padded, NDArray[np.intp], NDArray[np.intp]]
         ] = {}
 
     def copy(self) -> World:
@@ -77,25 +77,30 @@ class World:
         return pieces
 
     def contact_sets(
-        self, b: int, objs: tuple[int, ...], robot: Array
+        self, b: int, objs: tuple[int, ...], robot: Array | None = None
     ) -> tuple[Padded, NDArray[np.intp]]:
-        """The robot's and ``contact_set`` of each of ``objs``, stacked: union ``u`` is
-        ``pieces[first[u]:first[u + 1]]``, the robot's first. The robot's pieces are where
-        b's offset puts it within the robot's radius of ``robot``: subtract the radius."""
-        key = (b, objs)
+        """``contact_set`` of each of ``objs``, stacked: union ``u`` is
+        ``pieces[first[u]:first[u + 1]]``. With ``robot``, the robot's set comes first: where
+        b's offset puts it within the robot's radius of ``robot`` (subtract the radius)."""
+        key = (b, objs, robot is not None)
         got = self._groups.get(key)
         if got is None:
-            # -B is B turned half a turn: still counter-clockwise, padded like the pairs
-            k2 = 2 * self.pads[b].start.shape[1]
-            neg = np.zeros((len(self.pads[b].count), k2, 2))
-            neg[:, : self.pads[b].start.shape[1]] = -self.pads[b].start
-            sets = [pad_vertices(neg, self.pads[b].count)] + [self._pieces(b, o) for o in objs]
+            sets = [self._pieces(b, o) for o in objs]
+            members = list(objs)
+            if robot is not None:
+                # -B is B turned half a turn: still counter-clockwise, padded like the pairs
+                k2 = 2 * self.pads[b].start.shape[1]
+                neg = np.zeros((len(self.pads[b].count), k2, 2))
+                neg[:, : self.pads[b].start.shape[1]] = -self.pads[b].start
+                sets.insert(0, pad_vertices(neg, self.pads[b].count))
+                members.insert(0, self.n)
             sizes = [len(p.count) for p in sets]
-            owner = np.repeat(np.array([self.n, *objs], dtype=np.intp), sizes)
+            owner = np.repeat(np.array(members, dtype=np.intp), sizes)
             first = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)
             got = self._groups[key] = (concat(sets), owner, first)
         base, owner, first = got
-        shift = np.vstack([self.offsets, robot[None, :]])[owner]
+        where = self.offsets if robot is None else np.vstack([self.offsets, robot[None, :]])
+        shift = where[owner]
         pieces = Padded(
             base.start + shift[:, None, :],
             base.unit,

@@ -54,9 +54,7 @@ from movplan.events import (
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
-from movplan.geometry import (
-    union_point_distances,
-)
+from movplan.geometry import union_point_distances
 from movplan.params import PlanParams
 from movplan.scene import Scene, parse_scene
 from movplan.world import World
@@ -185,23 +183,24 @@ class GeometryCheck:
         )[:, 0]
         if d_r.min() < -self.tol:
             self.ck.add(seq, f"{oid!r} penetrates the robot by {-d_r.min():.4f}")
-        for other in w.near(lo, hi, 0.0):
-            o = int(other)
-            if o == k:
-                continue
-            # the object's offsets at which it meets the other: its depth there is exact
-            # wherever the answer could exceed the tolerance
-            depth = -union_point_distances(
-                samples, 0.0, w.contact_set(k, o), refine_above=-self.tol, decide_at=-self.tol
-            )[:, 0]
-            worst = int(np.argmax(depth))
-            if depth[worst] > self.tol:
-                self.ck.add(
-                    seq,
-                    f"{oid!r} penetrates {w.ids[o]!r} by {depth[worst]:.4f} at offset "
-                    f"({samples[worst][0]:.3f}, {samples[worst][1]:.3f})",
-                )
-                break
+        others = [int(o) for o in w.near(lo, hi, 0.0) if o != k]
+        if not others:
+            return
+        # the object's offsets at which it meets each other one, all in one call: its depth
+        # there is exact wherever the answer could exceed the tolerance
+        pieces, first = w.contact_sets(k, tuple(others))
+        depth = -union_point_distances(
+            samples, 0.0, pieces, first, refine_above=-self.tol, decide_at=-self.tol
+        )
+        deep = np.nonzero((depth > self.tol).any(axis=0))[0]
+        if len(deep):
+            col = int(deep[0])
+            worst = int(np.argmax(depth[:, col]))
+            self.ck.add(
+                seq,
+                f"{oid!r} penetrates {w.ids[others[col]]!r} by {depth[worst, col]:.4f} at "
+                f"offset ({samples[worst][0]:.3f}, {samples[worst][1]:.3f})",
+            )
 
 
 def validate(log: Log, *, rerun_planner: bool = False) -> Report:
