@@ -25,6 +25,9 @@ from numpy.typing import NDArray
 Array: TypeAlias = NDArray[np.float64]
 
 _EPS = 1e-9
+#: point_signed_distances takes hypot (slower per element, fewer calls) below this many
+#: point-edge pairs
+_HYPOT_BELOW = 1024
 
 
 @dataclass(frozen=True, slots=True)
@@ -96,6 +99,7 @@ class Padded:
     length: Array  # (P, K)
     normal: Array  # (P, K, 2) outward unit normals
     offset: Array  # (P, K) normal . start
+    along: Array  # (P, K) unit . start
     count: NDArray[np.int64]  # (P,) real vertex count
 
 
@@ -114,7 +118,8 @@ def pad(polys: Sequence[Array], k_max: int | None = None) -> Padded:
     unit = edge / np.where(length > 0, length, 1.0)[..., None]
     normal = np.stack([unit[..., 1], -unit[..., 0]], axis=-1)
     offset = np.einsum("pkd,pkd->pk", normal, start)
-    return Padded(start, unit, length, normal, offset, counts)
+    along = np.einsum("pkd,pkd->pk", unit, start)
+    return Padded(start, unit, length, normal, offset, along, counts)
 
 
 def pad_vertices(verts: Array, counts: NDArray[np.int64]) -> Padded:
@@ -130,7 +135,8 @@ def pad_vertices(verts: Array, counts: NDArray[np.int64]) -> Padded:
     unit = edge / np.where(length > 0, length, 1.0)[..., None]
     normal = np.stack([unit[..., 1], -unit[..., 0]], axis=-1)
     offset = np.einsum("pkd,pkd->pk", normal, start)
-    return Padded(start, unit, length, normal, offset, counts)
+    along = np.einsum("pkd,pkd->pk", unit, start)
+    return Padded(start, unit, length, normal, offset, along, counts)
 
 
 def concat(pds: Sequence[Padded]) -> Padded:
@@ -143,6 +149,7 @@ def concat(pds: Sequence[Padded]) -> Padded:
         np.concatenate([p.length for p in pds]),
         np.concatenate([p.normal for p in pds]),
         np.concatenate([p.offset for p in pds]),
+        np.concatenate([p.along for p in pds]),
         np.concatenate([p.count for p in pds]),
     )
 
@@ -198,12 +205,26 @@ def minkowski_pieces(pa: Padded, pb: Padded) -> Padded:
 def translate(pd: Padded, offset: Array) -> Padded:
     """The same polygons moved by ``offset``: only the start points and offsets change."""
     o = np.asarray(offset, dtype=np.float64)
-    return Padded(pd.start + o, pd.unit, pd.length, pd.normal, pd.offset + pd.normal @ o, pd.count)
+    return Padded(
+        pd.start + o,
+        pd.unit,
+        pd.length,
+        pd.normal,
+        pd.offset + pd.normal @ o,
+        pd.along + pd.unit @ o,
+        pd.count,
+    )
 
 
 def take(pd: Padded, idx: NDArray[np.int64]) -> Padded:
     return Padded(
-        pd.start[idx], pd.unit[idx], pd.length[idx], pd.normal[idx], pd.offset[idx], pd.count[idx]
+        pd.start[idx],
+        pd.unit[idx],
+        pd.length[idx],
+        pd.normal[idx],
+        pd.offset[idx],
+        pd.along[idx],
+        pd.count[idx],
     )
 
 
@@ -227,12 +248,9 @@ def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 18) -
     out = np.empty((n, p_count))
     if not n or not p_count:
         return out
-    unit = polys.unit.reshape(-1, 2)
-    normal = polys.normal.reshape(-1, 2)
-    start = polys.start.reshape(-1, 2)
-    frame_t = unit.T.copy()
-    frame_s = normal.T.copy()
-    bias_t = np.einsum("kd,kd->k", start, unit)
+    frame_t = polys.unit.reshape(-1, 2).T.copy()
+    frame_s = polys.normal.reshape(-1, 2).T.copy()
+    bias_t = polys.along.reshape(-1)
     bias_s = polys.offset.reshape(-1)
     length = polys.length.reshape(-1)
     rows = max(1, chunk // max(1, p_count * k))
@@ -257,19 +275,25 @@ def _point_signed_distances_small(pts: Array, polys: Padded) -> Array:
     """``point_signed_distances`` in one block, with as few numpy calls as it takes: the
     planner asks about a few points and pieces at a time, where call overhead is the cost."""
     p_count, k = polys.offset.shape
-    unit = polys.unit.reshape(-1, 2)
     s = pts @ polys.normal.reshape(-1, 2).T
     s -= polys.offset.reshape(-1)
-    t = pts @ unit.T
-    t -= np.einsum("kd,kd->k", polys.start.reshape(-1, 2), unit)
+    t = pts @ polys.unit.reshape(-1, 2).T
+    t -= polys.along.reshape(-1)
     inside = s.reshape(-1, p_count, k).max(axis=2)
     c = np.maximum(t, 0.0)
     np.minimum(c, polys.length.reshape(-1), out=c)
     t -= c
-    t *= t
-    s *= s
-    t += s
-    outside = np.sqrt(t.reshape(-1, p_count, k).min(axis=2))
+    if t.size <= _HYPOT_BELOW:
+        # one call beats three while calls, not elements, are the cost
+        gap = np.hypot(t, s)
+    else:
+        t *= t
+        s *= s
+        t += s
+        gap = t
+    outside = gap.reshape(-1, p_count, k).min(axis=2)
+    if gap is t:
+        outside = np.sqrt(outside)
     out: Array = np.where(inside <= 0.0, inside, outside)
     return out
 

@@ -268,7 +268,9 @@ def shove_aside(
 
     ``chain`` holds the objects being moved further up the recursion (with their weights in
     ``chain_weight``): they cannot give way, and their weight counts against the robot's push
-    capacity. Returns whether every target was separated from W.
+    capacity. Every target overlaps W (d(B, W) <= 0) when the call starts; one that an
+    earlier target's shove moves out of W is skipped. Returns whether every target was
+    separated from W.
     """
     prm = ctx.params
     tol = prm.contact_tolerance
@@ -276,11 +278,15 @@ def shove_aside(
     from_object = world.ids[chain[-1]] if chain else None
     ctx.max_depth = max(ctx.max_depth, depth)
     w_shape = pusher.shape
-    for b in targets:
-        cw = pusher.pieces(world, b)
-        sd_here = point_signed_distances(world.offsets[b][None, :], cw)
-        if float(sd_here.min()) > 0:
-            continue
+    standing = world.offsets[targets]
+    for i, b in enumerate(targets):
+        cw: Padded | None = None
+        sd_here: Array | None = None
+        if i and (world.offsets[b] != standing[i]).any():
+            cw = pusher.pieces(world, b)
+            sd_here = point_signed_distances(world.offsets[b][None, :], cw)
+            if float(sd_here.min()) > 0:
+                continue
         ctx.shove_calls += 1
         outcome = "separated"
         if not world.movable[b]:
@@ -305,12 +311,15 @@ def shove_aside(
             )
             all_clear = False
             continue
+        if cw is None:
+            cw = pusher.pieces(world, b)
         piece = [world.offsets[b].copy()]
         weight_here = chain_weight + float(world.weight[b])
         headings = SHOVE_ANGLES[: prm.shove_headings]
         n_head = len(headings)
         steps = 0
         run = RUNS.low
+        inside_w = False  # known to be in W's contact set without asking
         # d(B, W) and its gradient where b stands, None when b has moved since
         d0, g0 = union_point_separations(world.offsets[b][None, :], 0.0, cw, sd_here)
         sep: tuple[float, Array] | None = (float(d0[0]), g0[0])
@@ -367,16 +376,18 @@ def shove_aside(
                 piece.extend(p.copy() for p in path[: taken - 1])
                 steps += taken - 1
                 run = RUNS.low
-                chosen = (path[taken - 1], dirs[0], contact)
+                chosen = (path[taken - 1], path[taken - 2], contact)
             steps += 1
             if chosen is None:
                 h, why = _first_heading(headings, whys, news, cw, sep_d)
                 if h < 0:
                     outcome = why or outcome
                     break
-                chosen = (news[h], dirs[h], hits[h])
+                chosen = (news[h], here, hits[h])
                 sep = None
-            new, heading, colliders = chosen
+            # prev: where b stood before this step, with d(B, W) <= 0 there (else it
+            # would not have stepped)
+            new, prev, colliders = chosen
             outcome = "separated"
             world.offsets[b] = new
             piece.append(new.copy())
@@ -384,6 +395,7 @@ def shove_aside(
                 # hand the contact on: the penetrated objects must move out of b's way first
                 _flush(world, b, piece, ctx)
                 piece = [new.copy()]
+                before = world.offsets[colliders]
                 shove_aside(
                     world,
                     Pusher(world.padded(b), b),
@@ -394,18 +406,22 @@ def shove_aside(
                     robot,
                     ctx,
                 )
+                # one that did not move is still penetrated as deep as the step check found
                 still = [
-                    c for c in colliders if _overlap(world.offsets[b], world.contact_set(b, c)) < 0
+                    c
+                    for c, was in zip(colliders, before, strict=True)
+                    if (world.offsets[c] == was).all()
+                    or _overlap(world.offsets[b], world.contact_set(b, c)) < 0
                 ]
                 if still:
                     outcome = f"blocked_by:{world.ids[still[0]]}"
                     # step back out of the contact the others could not clear
-                    sep = None
-                    world.offsets[b] = new - prm.shove_step * heading
-                    piece.append(world.offsets[b].copy())
+                    world.offsets[b] = prev.copy()
+                    piece.append(prev.copy())
+                    inside_w = True
                     break
         _flush(world, b, piece, ctx)
-        if (sep[0] if sep is not None else _overlap(world.offsets[b], cw)) <= 0:
+        if inside_w or (sep[0] if sep is not None else _overlap(world.offsets[b], cw)) <= 0:
             all_clear = False
             if outcome == "separated":
                 outcome = "not_separated"

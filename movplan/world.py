@@ -107,6 +107,7 @@ class World:
             base.length,
             base.normal,
             base.offset + np.einsum("pkd,pd->pk", base.normal, shift),
+            base.along + np.einsum("pkd,pd->pk", base.unit, shift),
             base.count,
         )
         return pieces, first
@@ -127,13 +128,15 @@ class World:
                 pd.length[mask],
                 pd.normal[mask],
                 pd.offset[mask],
+                pd.along[mask],
                 pd.count[mask],
             )
             owner = owner[mask]
         shift = self.offsets[owner][:, None, :]
         start = pd.start + shift
         offset = np.einsum("pkd,pkd->pk", pd.normal, start)
-        return dataclasses.replace(pd, start=start, offset=offset)
+        along = np.einsum("pkd,pkd->pk", pd.unit, start)
+        return dataclasses.replace(pd, start=start, offset=offset, along=along)
 
     def near(self, lo: Array, hi: Array, margin: float) -> NDArray[np.intp]:
         """Indices of objects whose boxes come within ``margin`` of the box [lo, hi]."""
