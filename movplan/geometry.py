@@ -274,28 +274,60 @@ def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 18) -
 def _point_signed_distances_small(pts: Array, polys: Padded) -> Array:
     """``point_signed_distances`` in one block, with as few numpy calls as it takes: the
     planner asks about a few points and pieces at a time, where call overhead is the cost."""
+    return _edge_frames(pts, polys)[2]
+
+
+def _edge_frames(pts: Array, polys: Padded) -> tuple[Array, Array, Array]:
+    """Each point in every edge's frame, all in one block: ``s`` (N, P, K) across the edge
+    (positive outside), ``e`` (N, P, K) along it past the segment's nearer end (0 beside
+    the segment), and the signed distances (N, P) they give. The nearest way out of a
+    polygon is read off the same frames (``_exits``)."""
     p_count, k = polys.offset.shape
     s = pts @ polys.normal.reshape(-1, 2).T
     s -= polys.offset.reshape(-1)
-    t = pts @ polys.unit.reshape(-1, 2).T
-    t -= polys.along.reshape(-1)
-    inside = s.reshape(-1, p_count, k).max(axis=2)
-    c = np.maximum(t, 0.0)
+    e = pts @ polys.unit.reshape(-1, 2).T
+    e -= polys.along.reshape(-1)
+    c = np.maximum(e, 0.0)
     np.minimum(c, polys.length.reshape(-1), out=c)
-    t -= c
-    if t.size <= _HYPOT_BELOW:
+    e -= c
+    s3 = s.reshape(-1, p_count, k)
+    e3 = e.reshape(-1, p_count, k)
+    inside: Array = np.maximum.reduce(s3, axis=2)
+    outside: Array
+    if s.size <= _HYPOT_BELOW:
         # one call beats three while calls, not elements, are the cost
-        gap = np.hypot(t, s)
+        outside = np.minimum.reduce(np.hypot(e3, s3), axis=2)
     else:
-        t *= t
-        s *= s
-        t += s
-        gap = t
-    outside = gap.reshape(-1, p_count, k).min(axis=2)
-    if gap is t:
-        outside = np.sqrt(outside)
-    out: Array = np.where(inside <= 0.0, inside, outside)
-    return out
+        outside = np.sqrt(np.minimum.reduce(e3 * e3 + s3 * s3, axis=2))
+    sd: Array = np.where(inside <= 0.0, inside, outside)
+    return s3, e3, sd
+
+
+def _exits(pts: Array, normal: Array, unit: Array, s: Array, e: Array) -> tuple[Array, Array]:
+    """Per row, the point of convex polygon ``i`` (edge normals and directions (N, K, 2),
+    ``_edge_frames`` of ``pts[i]`` (N, K)) nearest ``pts[i]`` on its boundary, and the
+    outward direction there: the nearest edge's normal when the point is inside or on the
+    boundary, else the way from that boundary point toward the point."""
+    rows = np.arange(len(pts))
+    j_in = np.argmax(s, axis=1)
+    s_in = s[rows, j_in]
+    u = normal[rows, j_in]
+    q = pts - s_in[:, None] * u
+    out = np.nonzero(s_in > 0.0)[0]
+    if not len(out):
+        return q, u
+    # outside: the nearest point of the nearest edge, and the way from there to the point
+    so, eo = s[out], e[out]
+    j_out = np.argmin(eo * eo + so * so, axis=1)
+    sub = np.arange(len(out))
+    n_out, u_out = normal[out, j_out], unit[out, j_out]
+    gap = so[sub, j_out][:, None] * n_out + eo[sub, j_out][:, None] * u_out
+    d_out = np.hypot(gap[:, 0], gap[:, 1])
+    q[out] = pts[out] - gap
+    tiny = 1e-12 * (1.0 + np.abs(pts[out]).max(axis=1))
+    safe = np.where(d_out > tiny, d_out, 1.0)[:, None]
+    u[out] = np.where((d_out > tiny)[:, None], gap / safe, n_out)
+    return q, u
 
 
 # ------------------------------------------------------------ union of rounded convex pieces
@@ -420,18 +452,25 @@ def disk_union_distance(center: Array, radius: float, pb: Padded) -> Separation:
 
 
 def union_point_separations(
-    points: Array, radius: float, pieces: Padded, sd: Array | None = None
+    points: Array, radius: float, pieces: Padded, chunk: int = 1 << 16
 ) -> tuple[Array, Array]:
     """``disk_union_distance`` for many disk centres against one union, exact: the
-    distances (N,) and the directions (N, 2) the disk should move to increase them.
-    ``sd``, if the caller has it, is ``point_signed_distances(points, pieces) - radius``."""
+    distances (N,) and the directions (N, 2) the disk should move to increase them."""
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    if sd is None:
-        sd = point_signed_distances(pts, pieces) - radius
-    rows = np.arange(len(pts))
+    n = len(pts)
+    rows_per = max(1, chunk // max(1, pieces.offset.size))
+    if n > rows_per:
+        parts = [
+            union_point_separations(pts[lo : lo + rows_per], radius, pieces, chunk)
+            for lo in range(0, n, rows_per)
+        ]
+        return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+    s, e, sd = _edge_frames(pts, pieces)
+    sd -= radius
+    rows = np.arange(n)
     k = np.argmin(sd, axis=1)
     d = sd[rows, k]
-    q, u = _nearest_exits(pts, take(pieces, k))
+    q, u = _exits(pts, pieces.normal[k], pieces.unit[k], s[rows, k], e[rows, k])
     t = q + radius * u - pts
     dirs = u.copy()
     inside = np.nonzero(d <= 0)[0]
@@ -520,8 +559,26 @@ def union_point_distances(
         out = np.minimum.reduceat(sd, first, axis=1)
         sizes = np.diff(np.append(first, n_pieces))
     rows, cols = np.nonzero((out < 0) & (out > refine_above) & (sizes > 1)[None, :])
-    if not len(rows):
-        return out
+    if len(rows):
+        refine_unions(pts, radius, pieces, first, sd, out, rows, cols, decide_at)
+    return out
+
+
+def refine_unions(
+    pts: Array,
+    radius: float,
+    pieces: Padded,
+    first: NDArray[np.intp],
+    sd: Array,
+    out: Array,
+    rows: NDArray[np.intp],
+    cols: NDArray[np.intp],
+    decide_at: float | None = None,
+) -> None:
+    """The exact step of ``union_point_distances`` for callers that have the per-piece
+    distances ``sd`` (N, P, radius subtracted) already: entries ``out[rows[i], cols[i]]``
+    (overlaps, each union of more than one piece) become the union's exact d, in place."""
+    sizes = np.diff(np.append(first, len(pieces.count)))
     lo, hi = first[cols], first[cols] + sizes[cols]
     j = np.arange(sd.shape[1])[None, :]
     own = (j >= lo[:, None]) & (j < hi[:, None])
@@ -538,7 +595,6 @@ def union_point_distances(
         ):
             continue
         out[r, c] = _union_depth_padded(pts[r], take(pieces, own_idx), radius)[0]
-    return out
 
 
 def _free_exit(

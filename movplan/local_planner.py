@@ -26,6 +26,7 @@ from .geometry import (
     minkowski_pieces,
     pad,
     point_signed_distances,
+    refine_unions,
     union_point_distances,
     union_point_separations,
 )
@@ -281,11 +282,9 @@ def shove_aside(
     standing = world.offsets[targets]
     for i, b in enumerate(targets):
         cw: Padded | None = None
-        sd_here: Array | None = None
         if i and (world.offsets[b] != standing[i]).any():
             cw = pusher.pieces(world, b)
-            sd_here = point_signed_distances(world.offsets[b][None, :], cw)
-            if float(sd_here.min()) > 0:
+            if _overlap(world.offsets[b], cw) > 0:
                 continue
         ctx.shove_calls += 1
         outcome = "separated"
@@ -321,7 +320,7 @@ def shove_aside(
         run = RUNS.low
         inside_w = False  # known to be in W's contact set without asking
         # d(B, W) and its gradient where b stands, None when b has moved since
-        d0, g0 = union_point_separations(world.offsets[b][None, :], 0.0, cw, sd_here)
+        d0, g0 = union_point_separations(world.offsets[b][None, :], 0.0, cw)
         sep: tuple[float, Array] | None = (float(d0[0]), g0[0])
         while True:
             if steps >= prm.max_shove_steps:
@@ -528,29 +527,28 @@ def _step_checks(
         robot_d[was_in] = union_point_distances(
             robot - news[was_in], world.radius, world.pads[b], refine_above=-tol, decide_at=-tol
         )[:, 0]
-    rows, cols = np.nonzero((lower[:h_count, 1:] < 0) & multi[None, :])
-    for col in np.unique(cols):
-        r = rows[cols == col]
-        one = world.contact_set(b, int(near[col]))
-        d[r, col] = union_point_distances(news[r], 0.0, one, refine_above=-tol, decide_at=-tol)[
-            :, 0
-        ]
-    for h in range(h_count):
-        if border[h] > tol:
+    # the exact depth of a union only where b started inside it and its deepest piece leaves
+    # the answer open: from outside, one step cannot go deeper than tol
+    rows, cols = np.nonzero((lower[:h_count, 1:] < 0) & multi[None, :] & (d < 0) & (d > -tol))
+    if len(rows):
+        refine_unions(news, 0.0, pieces, first, sd[h_count:], lower[h_count:], rows, cols + 1, -tol)
+    contact = reach[:, near] & (d < 0)
+    gives = world.movable[near]
+    for c in chain:
+        gives = gives & (near != c)
+    # a contact deeper than tol, or with what cannot give way, blocks the step
+    hard = contact & ((d < -tol) | ~gives[None, :])
+    blocked_border = border > tol
+    blocked_robot = robot_d < -tol
+    for h in np.nonzero(blocked_border | blocked_robot | contact.any(axis=1))[0]:
+        if blocked_border[h]:
             whys[h] = "blocked_by_border"
-            continue
-        if robot_d[h] < -tol:
+        elif blocked_robot[h]:
             whys[h] = "blocked_by_robot"
-            continue
-        for col, obj in enumerate(near):
-            other = int(obj)
-            if not reach[h, other] or d[h, col] >= 0:
-                continue
-            if d[h, col] < -tol or not world.movable[other] or other in chain:
-                whys[h] = f"blocked_by:{world.ids[other]}"
-                hits[h] = []
-                break
-            hits[h].append(other)
+        elif hard[h].any():
+            whys[h] = f"blocked_by:{world.ids[int(near[int(np.argmax(hard[h]))])]}"
+        else:
+            hits[h] = [int(o) for o in near[contact[h]]]
     return whys, hits
 
 
