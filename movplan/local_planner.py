@@ -17,7 +17,6 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
 
 from .events import ObjectMoved, ShoveAsideCall, Sink, SlideProgress
 from .geometry import (
@@ -81,8 +80,9 @@ class Motion:
 
     @property
     def length(self) -> float:
-        p = np.asarray(self.path)
-        return float(np.hypot(*np.diff(p, axis=0).T).sum()) if len(p) > 1 else 0.0
+        # most paths are a few points long: plain floats beat building an array
+        p = self.path
+        return math.fsum(map(math.dist, p[:-1], p[1:]))
 
 
 @dataclass
@@ -133,18 +133,19 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
     span = float(np.hypot(*(goal - pos)))
     near = world.near(goal - span, goal + span, world.radius + prm.step)
     dist_fn = world.robot_distance_fn(near)
-    multi = world.multi_part[near]
-    d_cur = dist_fn(cur[None, :], -np.inf)[0]
+    multi = world.multi_part[near].tolist()
+    d_cur: list[float] = dist_fn(cur[None, :], -np.inf)[0].tolist()
     reached = False
     steps = 0
     run = RUNS.low
     choice = 0  # the heading the last step took
+    n_first = len(SLIDE_ANGLES)
     while steps < prm.max_slide_steps:
         # guess that the next steps take the same heading as the last, and check them all
         # in one call: at each guessed position the headings before it (which must all
         # fail), it, and at the first position every heading. The steps kept are those
         # single steps take: the guess only decides how many are checked at once.
-        rows, owner, starts = _slide_candidates(
+        rows, starts = _slide_candidates(
             cur, goal, prm.step, choice, min(run, prm.max_slide_steps - steps)
         )
         if not len(starts):
@@ -152,29 +153,36 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
             break
         # the deepest part of each object first: a union's exact depth only where a
         # candidate is otherwise admissible and inside a multi-part object
-        d_all = dist_fn(rows, 0.0)
-        ok_rows = world.robot_border_penetration(rows) <= 1e-12
-        ok_rows &= np.hypot(*(goal - rows).T) < starts[owner] - 1e-12
+        d_all = dist_fn(rows, 0.0).tolist()
+        ok_rows = (
+            (world.robot_border_penetration(rows) <= 1e-12)
+            & (
+                np.hypot(*(goal - rows).T)
+                < np.repeat(starts, [n_first] + [choice + 1] * (len(starts) - 1)) - 1e-12
+            )
+        ).tolist()
         taken = 0
         blocked = False
+        # the decisions themselves on plain floats: a few numbers per candidate
         for i in range(len(starts)):
-            floor = np.maximum(np.minimum(d_cur, 0.0), -tol) - 1e-12
-            mine = np.nonzero(owner == i)[0]
-            ok = ok_rows[mine] & (d_all[mine] >= floor).all(axis=1)
+            floor = [max(min(x, 0.0), -tol) - 1e-12 for x in d_cur]
+            lo = 0 if i == 0 else n_first + (i - 1) * (choice + 1)
+            hi = n_first if i == 0 else lo + choice + 1
             k = -1
-            for j in np.nonzero(ok)[0]:
-                row = mine[j]
-                if (multi & (d_all[row] < 0)).any():
-                    d_all[row] = dist_fn(rows[row][None, :], -np.inf)[0]
-                    if not (d_all[row] >= floor).all():
+            for row in range(lo, hi):
+                if not ok_rows[row] or any(x < f for x, f in zip(d_all[row], floor, strict=True)):
+                    continue
+                if any(m and x < 0 for m, x in zip(multi, d_all[row], strict=True)):
+                    d_all[row] = dist_fn(rows[row][None, :], -np.inf)[0].tolist()
+                    if any(x < f for x, f in zip(d_all[row], floor, strict=True)):
                         continue
-                k = int(j)
+                k = row - lo
                 break
             if k < 0:
                 # none of the headings checked here: blocked if they were all of them
-                blocked = len(mine) == len(SLIDE_ANGLES)
+                blocked = hi - lo == n_first
                 break
-            cur, d_cur = rows[mine[k]].copy(), d_all[mine[k]]
+            cur, d_cur = rows[lo + k].copy(), d_all[lo + k]
             path.append(cur)
             taken += 1
             if k != choice:
@@ -190,15 +198,14 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
 
 def _slide_candidates(
     cur: Array, goal: Array, step: float, choice: int, count: int
-) -> tuple[Array, NDArray[np.intp], Array]:
+) -> tuple[Array, Array]:
     """slide's candidate steps along a guessed path: from ``cur`` every heading, then from
     each position the guess (heading ``choice`` every time) reaches, headings 0..choice.
-    Returns the candidates, the position each belongs to, and each position's distance to
-    the goal; the positions stop at the goal."""
+    Returns the candidates (every heading of the first position, then ``choice + 1`` per
+    position) and each position's distance to the goal; the positions stop at the goal."""
     x, y = float(cur[0]), float(cur[1])
     gx, gy = float(goal[0]), float(goal[1])
     rows: list[tuple[float, float]] = []
-    owner: list[int] = []
     starts: list[float] = []
     for i in range(count):
         dx, dy = gx - x, gy - y
@@ -215,12 +222,10 @@ def _slide_candidates(
                 rows.append(
                     (x + length * math.cos(heading + a), y + length * math.sin(heading + a))
                 )
-            owner.append(i)
         starts.append(dist)
         x, y = rows[len(rows) - n + choice]
     return (
         np.array(rows, dtype=np.float64).reshape(-1, 2),
-        np.array(owner, dtype=np.intp),
         np.array(starts),
     )
 
