@@ -466,26 +466,27 @@ def union_point_separations(
         ]
         return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
     s, e, sd = _edge_frames(pts, pieces)
-    sd -= radius
     rows = np.arange(n)
     k = np.argmin(sd, axis=1)
-    d = sd[rows, k]
+    # (+ 0.0 turns a -0.0 into 0.0: an exact touch reads the same however it was reached)
+    d = sd[rows, k] - radius + 0.0
+    # the deepest piece's way out is the union's, with its direction, unless it lands in
+    # another piece: only then is the union's boundary enumerated
     q, u = _exits(pts, pieces.normal[k], pieces.unit[k], s[rows, k], e[rows, k])
-    t = q + radius * u - pts
-    dirs = u.copy()
-    inside = np.nonzero(d <= 0)[0]
-    if len(inside) and len(pieces.count) > 1:
-        after = point_signed_distances(pts[inside] + t[inside], pieces) - radius
-        after[np.arange(len(inside)), k[inside]] = np.inf
-        scale = 1.0 + np.abs(pts[inside]).max(axis=1)
-        for i in inside[after.min(axis=1) < -_EPS * scale]:
-            d[i], t[i] = _union_depth_padded(pts[i], pieces, radius)
-    if len(inside):
-        norm = np.hypot(t[inside, 0], t[inside, 1])
-        moved = norm > 0
-        dirs[inside[moved]] = t[inside[moved]] / norm[moved][:, None]
-        d[inside[~moved]] = 0.0
-    return d, dirs
+    if len(pieces.count) > 1:
+        inside = np.nonzero(d <= 0)[0]
+        if len(inside):
+            after = point_signed_distances(q[inside] + radius * u[inside], pieces) - radius
+            after[np.arange(len(inside)), k[inside]] = np.inf
+            scale = 1.0 + np.abs(pts[inside]).max(axis=1)
+            for i in inside[after.min(axis=1) < -_EPS * scale]:
+                d[i], t = _union_depth_padded(pts[i], pieces, radius)
+                norm = float(np.hypot(t[0], t[1]))
+                if norm > 0:
+                    u[i] = t / norm
+                else:
+                    d[i] = 0.0
+    return d, u
 
 
 def _escape_points(points: Array, polys: Padded, radius: float) -> Array:

@@ -17,6 +17,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .events import ObjectMoved, ShoveAsideCall, Sink, SlideProgress
 from .geometry import (
@@ -255,6 +256,7 @@ class Pusher:
 _ROUNDING = 1e-9
 
 
+
 def _overlap(point: Array, pieces: Padded) -> float:
     """Minus the deepest piece's depth: < 0 iff the interiors meet, 0 when they touch."""
     return float(point_signed_distances(point[None, :], pieces).min())
@@ -352,12 +354,28 @@ def shove_aside(
             step = prm.shove_step * dirs[:1]
             path = np.cumsum(np.vstack([here[None, :], np.repeat(step, extra + 1, 0)]), 0)[1:]
             # the gradient step and its run first: the other headings only when it is blocked
-            whys, hits = _step_checks(
-                world, b, np.vstack([here[None, :], path[:-1]]), path, chain, robot, tol
+            # (each position's distances are computed once: a run's steps share their ends)
+            n_run = len(path)
+            whys, hits = _steps(
+                world,
+                b,
+                np.vstack([here[None, :], path]),
+                np.arange(n_run),
+                np.arange(1, n_run + 1),
+                chain,
+                robot,
+                tol,
             )
             if whys[0] and n_head > 1:
-                more = _step_checks(
-                    world, b, np.repeat(here[None, :], n_head - 1, 0), news[1:], chain, robot, tol
+                more = _steps(
+                    world,
+                    b,
+                    np.vstack([here[None, :], news[1:]]),
+                    np.zeros(n_head - 1, dtype=np.intp),
+                    np.arange(1, n_head),
+                    chain,
+                    robot,
+                    tol,
                 )
                 whys = [whys[0], *more[0], *whys[1:]]
                 hits = [hits[0], *more[1], *hits[1:]]
@@ -496,9 +514,28 @@ def _step_checks(
     or only touching at ``heres[i]`` it gets at most that deep: only contacts ``b`` is
     already inside need the exact depth of a union.
     """
+    n = len(news)
+    return _steps(
+        world, b, np.vstack([heres, news]), np.arange(n), np.arange(n, 2 * n), chain, robot, tol
+    )
+
+
+def _steps(
+    world: World,
+    b: int,
+    pts: Array,
+    frm: NDArray[np.intp],
+    to: NDArray[np.intp],
+    chain: tuple[int, ...],
+    robot: Array,
+    tol: float,
+) -> tuple[list[str], list[list[int]]]:
+    """``_step_checks`` of the steps from ``pts[frm[i]]`` to ``pts[to[i]]``: positions that
+    several steps share are asked about once."""
     # a step of exactly the tolerance from a touching contact lands at depth tol up to
     # rounding, so the bar gets a rounding allowance
     tol = tol + _ROUNDING
+    news = pts[to]
     h_count = len(news)
     whys = [""] * h_count
     hits: list[list[int]] = [[] for _ in range(h_count)]
@@ -519,24 +556,24 @@ def _step_checks(
     near = np.nonzero(reach.any(axis=0))[0]
     # the robot and every object in reach in one call, at each step's start and end
     pieces, first = world.contact_sets(b, tuple(int(o) for o in near), robot)
-    both = np.vstack([heres, news])
-    sd = point_signed_distances(both, pieces)
+    sd = point_signed_distances(pts, pieces)
     sd[:, : first[1] if len(first) > 1 else len(pieces.count)] -= world.radius
-    lower = np.minimum.reduceat(sd, first, axis=1)
+    lowest = np.minimum.reduceat(sd, first, axis=1)
+    start, lower = lowest[frm], lowest[to]
     # a union in the robot's column when b has parts; in an object's when either has
     multi = world.multi_part[b] | world.multi_part[near]
-    robot_d = lower[h_count:, 0]
-    d = lower[h_count:, 1:]
-    was_in = np.nonzero(lower[:h_count, 0] < 0)[0]
+    robot_d = lower[:, 0]
+    d = lower[:, 1:]
+    was_in = np.nonzero(start[:, 0] < 0)[0]
     if len(was_in) and world.multi_part[b]:
         robot_d[was_in] = union_point_distances(
             robot - news[was_in], world.radius, world.pads[b], refine_above=-tol, decide_at=-tol
         )[:, 0]
     # the exact depth of a union only where b started inside it and its deepest piece leaves
     # the answer open: from outside, one step cannot go deeper than tol
-    rows, cols = np.nonzero((lower[:h_count, 1:] < 0) & multi[None, :] & (d < 0) & (d > -tol))
+    rows, cols = np.nonzero((start[:, 1:] < 0) & multi[None, :] & (d < 0) & (d > -tol))
     if len(rows):
-        refine_unions(news, 0.0, pieces, first, sd[h_count:], lower[h_count:], rows, cols + 1, -tol)
+        refine_unions(news, 0.0, pieces, first, sd[to], lower, rows, cols + 1, -tol)
     contact = reach[:, near] & (d < 0)
     gives = world.movable[near]
     for c in chain:
