@@ -15,6 +15,7 @@ which is exact in general. The largest pairwise depth alone is only a lower boun
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TypeAlias
@@ -487,6 +488,83 @@ def union_point_separations(
                 else:
                     d[i] = 0.0
     return d, u
+
+
+class PieceLists:
+    """A padded set's real edges as plain floats, for one-point questions: with a few
+    pieces of a few edges, numpy's cost per call would be most of the time. The answers are
+    those of ``point_signed_distances`` and ``union_point_separations`` (radius 0), to
+    rounding; a point queried is taken relative to the pieces' frame (minus ``shift``)."""
+
+    __slots__ = ("edges",)
+
+    def __init__(self, pd: Padded) -> None:
+        cols = zip(
+            pd.normal[..., 0].tolist(),
+            pd.normal[..., 1].tolist(),
+            pd.offset.tolist(),
+            pd.unit[..., 0].tolist(),
+            pd.unit[..., 1].tolist(),
+            pd.along.tolist(),
+            pd.length.tolist(),
+            pd.count.tolist(),
+            strict=True,
+        )
+        self.edges = [list(zip(*c[:7], strict=True))[: c[7]] for c in cols]
+
+    def signed_distances(self, qx: float, qy: float) -> list[float]:
+        return [self._piece(edges, qx, qy)[0] for edges in self.edges]
+
+    def lowest(self, qx: float, qy: float) -> float:
+        """The least piece distance: < 0 iff the point is inside the union."""
+        return min(self._piece(edges, qx, qy)[0] for edges in self.edges)
+
+    @staticmethod
+    def _piece(
+        edges: list[tuple[float, ...]], qx: float, qy: float
+    ) -> tuple[float, int, float, float]:
+        """Signed distance to one piece, and its nearest edge with the point's frame there
+        (across, and along past the segment's end)."""
+        best, j_in = -math.inf, 0
+        for j, (nx, ny, off, *_) in enumerate(edges):
+            sv = nx * qx + ny * qy - off
+            if sv > best:
+                best, j_in = sv, j
+        if best <= 0.0:
+            return best, j_in, best, 0.0
+        gap, j_out, s_out, e_out = math.inf, 0, 0.0, 0.0
+        for j, (nx, ny, off, ux, uy, al, ln) in enumerate(edges):
+            sv = nx * qx + ny * qy - off
+            t = ux * qx + uy * qy - al
+            ev = t - (0.0 if t < 0.0 else ln if t > ln else t)
+            g = math.hypot(ev, sv)
+            if g < gap:
+                gap, j_out, s_out, e_out = g, j, sv, ev
+        return gap, j_out, s_out, e_out
+
+    def separation(self, qx: float, qy: float, scale: float) -> tuple[float, float, float] | None:
+        """d of the point to the union and the direction that increases it fastest, or
+        None where only the union's enumeration can tell (the deepest piece's way out lands
+        inside another piece). ``scale`` is 1 + the largest absolute coordinate of the
+        point where it stands, which rounding is measured against."""
+        found = [self._piece(edges, qx, qy) for edges in self.edges]
+        k = min(range(len(found)), key=lambda i: found[i][0])
+        d, j, sv, ev = found[k]
+        nx, ny, _, ux, uy, _, _ = self.edges[k][j]
+        if d <= 0.0:
+            ex, ey, dx, dy = qx - sv * nx, qy - sv * ny, nx, ny
+        else:
+            gx, gy = sv * nx + ev * ux, sv * ny + ev * uy
+            ex, ey = qx - gx, qy - gy
+            if d > 1e-12 * scale:
+                dx, dy = gx / d, gy / d
+            else:
+                dx, dy = nx, ny
+        if d <= 0.0 and len(found) > 1:
+            for i, edges in enumerate(self.edges):
+                if i != k and self._piece(edges, ex, ey)[0] < -_EPS * scale:
+                    return None
+        return d + 0.0, dx, dy
 
 
 def _escape_points(points: Array, polys: Padded, radius: float) -> Array:

@@ -23,6 +23,7 @@ from .events import ObjectMoved, ShoveAsideCall, Sink, SlideProgress
 from .geometry import (
     Array,
     Padded,
+    PieceLists,
     minkowski_pieces,
     pad,
     point_signed_distances,
@@ -38,8 +39,8 @@ from .world import World
 #: shove_aside's headings off the gradient of d(B, W); the first ``shove_headings`` are tried
 SHOVE_ANGLES = tuple(math.radians(a) for a in (0, 30, -30, 60, -60, 90, -90))
 
-_COS = np.cos(np.array(SHOVE_ANGLES))
-_SIN = np.sin(np.array(SHOVE_ANGLES))
+#: rotations by SHOVE_ANGLES: ``_TURNS @ g`` is every heading off direction g
+_TURNS = np.array([[[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]] for a in SHOVE_ANGLES])
 
 SLIDE_ANGLES = tuple(math.radians(a) for a in (0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75))
 
@@ -242,6 +243,7 @@ class Pusher:
     shape: Padded
     obj: int | None = None
     _pieces: dict[int, Padded] = field(default_factory=dict)
+    _lists: dict[int, PieceLists] = field(default_factory=dict)
 
     def pieces(self, world: World, b: int) -> Padded:
         if self.obj is not None:
@@ -251,15 +253,39 @@ class Pusher:
             got = self._pieces[b] = minkowski_pieces(world.pads[b], self.shape)
         return got
 
+    def lists(self, world: World, b: int) -> tuple[PieceLists, float, float]:
+        """``pieces`` for one-point questions (``World.contact_lists``)."""
+        if self.obj is not None:
+            return world.contact_lists(b, self.obj)
+        got = self._lists.get(b)
+        if got is None:
+            got = self._lists[b] = PieceLists(self.pieces(world, b))
+        return got, 0.0, 0.0
+
+    def overlap(self, world: World, b: int) -> float:
+        """Minus b's deepest piece depth in W where it stands: < 0 iff the interiors meet,
+        0 when they touch."""
+        return _lowest(world, b, self.lists(world, b))
+
+    def separation(self, world: World, b: int) -> tuple[float, Array]:
+        """d(B, W) where b stands, and the direction that increases it fastest."""
+        lists, sx, sy = self.lists(world, b)
+        px, py = world.offsets[b].tolist()
+        got = lists.separation(px - sx, py - sy, 1.0 + max(abs(px), abs(py)))
+        if got is None:
+            d, g = union_point_separations(world.offsets[b][None, :], 0.0, self.pieces(world, b))
+            return float(d[0]), g[0]
+        return got[0], np.array(got[1:])
+
+
+def _lowest(world: World, b: int, query: tuple[PieceLists, float, float]) -> float:
+    lists, sx, sy = query
+    px, py = world.offsets[b].tolist()
+    return lists.lowest(px - sx, py - sy)
+
 
 #: floating-point allowance on the contact tolerance (the checkers allow 1e-7)
 _ROUNDING = 1e-9
-
-
-
-def _overlap(point: Array, pieces: Padded) -> float:
-    """Minus the deepest piece's depth: < 0 iff the interiors meet, 0 when they touch."""
-    return float(point_signed_distances(point[None, :], pieces).min())
 
 
 def shove_aside(
@@ -288,11 +314,8 @@ def shove_aside(
     w_shape = pusher.shape
     standing = world.offsets[targets]
     for i, b in enumerate(targets):
-        cw: Padded | None = None
-        if i and (world.offsets[b] != standing[i]).any():
-            cw = pusher.pieces(world, b)
-            if _overlap(world.offsets[b], cw) > 0:
-                continue
+        if i and (world.offsets[b] != standing[i]).any() and pusher.overlap(world, b) > 0:
+            continue
         ctx.shove_calls += 1
         outcome = "separated"
         if not world.movable[b]:
@@ -317,8 +340,7 @@ def shove_aside(
             )
             all_clear = False
             continue
-        if cw is None:
-            cw = pusher.pieces(world, b)
+        cw = pusher.pieces(world, b)
         piece = [world.offsets[b].copy()]
         weight_here = chain_weight + float(world.weight[b])
         headings = SHOVE_ANGLES[: prm.shove_headings]
@@ -327,39 +349,34 @@ def shove_aside(
         run = RUNS.low
         inside_w = False  # known to be in W's contact set without asking
         # d(B, W) and its gradient where b stands, None when b has moved since
-        d0, g0 = union_point_separations(world.offsets[b][None, :], 0.0, cw)
-        sep: tuple[float, Array] | None = (float(d0[0]), g0[0])
+        sep: tuple[float, Array] | None = pusher.separation(world, b)
         while True:
             if steps >= prm.max_shove_steps:
                 outcome = "step_budget"
                 break
             here = world.offsets[b].copy()
             if sep is None:
-                d_here, g_here = union_point_separations(here[None, :], 0.0, cw)
-                sep = (float(d_here[0]), g_here[0])
+                sep = pusher.separation(world, b)
             sep_d, grad = sep
             if sep_d > 0:
                 break
-            dirs = np.stack(
-                [
-                    _COS[:n_head] * grad[0] - _SIN[:n_head] * grad[1],
-                    _SIN[:n_head] * grad[0] + _COS[:n_head] * grad[1],
-                ],
-                axis=1,
-            )
+            dirs = _TURNS[:n_head] @ grad
             news = here + prm.shove_step * dirs
             # beyond the gradient step, a straight run of further gradient steps is
             # checked in the same call; it only saves calls, the steps are the same
-            extra = min(run, prm.max_shove_steps - steps) - 1
-            step = prm.shove_step * dirs[:1]
-            path = np.cumsum(np.vstack([here[None, :], np.repeat(step, extra + 1, 0)]), 0)[1:]
+            n_run = min(run, prm.max_shove_steps - steps)
+            # summed step by step, as single steps would reach them
+            run_pts = np.empty((n_run + 1, 2))
+            run_pts[0] = here
+            run_pts[1:] = prm.shove_step * dirs[0]
+            np.cumsum(run_pts, axis=0, out=run_pts)
+            path = run_pts[1:]
             # the gradient step and its run first: the other headings only when it is blocked
             # (each position's distances are computed once: a run's steps share their ends)
-            n_run = len(path)
             whys, hits = _steps(
                 world,
                 b,
-                np.vstack([here[None, :], path]),
+                run_pts,
                 np.arange(n_run),
                 np.arange(1, n_run + 1),
                 chain,
@@ -392,7 +409,7 @@ def shove_aside(
                     piece.extend(p.copy() for p in path[:taken])
                     steps += taken
                     outcome = "separated"
-                    run = min(2 * run, RUNS.high) if taken == extra + 1 else RUNS.low
+                    run = min(2 * run, RUNS.high) if taken == n_run else RUNS.low
                     continue
                 # the run ends in a contact: its last step is handled as a chosen one
                 piece.extend(p.copy() for p in path[: taken - 1])
@@ -433,7 +450,7 @@ def shove_aside(
                     c
                     for c, was in zip(colliders, before, strict=True)
                     if (world.offsets[c] == was).all()
-                    or _overlap(world.offsets[b], world.contact_set(b, c)) < 0
+                    or _lowest(world, b, world.contact_lists(b, c)) < 0
                 ]
                 if still:
                     outcome = f"blocked_by:{world.ids[still[0]]}"
@@ -443,7 +460,7 @@ def shove_aside(
                     inside_w = True
                     break
         _flush(world, b, piece, ctx)
-        if inside_w or (sep[0] if sep is not None else _overlap(world.offsets[b], cw)) <= 0:
+        if inside_w or (sep[0] if sep is not None else pusher.overlap(world, b)) <= 0:
             all_clear = False
             if outcome == "separated":
                 outcome = "not_separated"
@@ -650,11 +667,7 @@ def local_move(world: World, start: Array, goal: Array, ctx: Context) -> LocalRe
         rect = sweep_rectangle(pos, goal, w.radius)
         pusher = Pusher(pad([rect]))
         lo, hi = rect.min(axis=0), rect.max(axis=0)
-        targets = [
-            int(i)
-            for i in w.near(lo, hi, 0.0)
-            if _overlap(w.offsets[int(i)], pusher.pieces(w, int(i))) <= 0
-        ]
+        targets = [int(i) for i in w.near(lo, hi, 0.0) if pusher.overlap(w, int(i)) <= 0]
         if not targets:
             outcome = "blocked_without_obstacle"
             break

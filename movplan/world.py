@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 from .geometry import (
     Array,
     Padded,
+    PieceLists,
     concat,
     minkowski_pieces,
     pad,
@@ -47,6 +48,7 @@ class World:
         self.radius = scene.robot.radius
         # shared by every copy: the shapes never change, only the offsets
         self._pair_pieces: dict[tuple[int, int], Padded] = {}
+        self._pair_lists: dict[tuple[int, int], PieceLists] = {}
         self._groups: dict[
             tuple[int, tuple[int, ...], bool], tuple[Padded, NDArray[np.intp], NDArray[np.intp]]
         ] = {}
@@ -69,6 +71,15 @@ class World:
         """The offsets at which object ``b`` meets object ``o`` (as ``o`` stands now), as
         convex pieces: d(B at offset t, O) is the signed distance of t to their union."""
         return translate(self._pieces(b, o), self.offsets[o])
+
+    def contact_lists(self, b: int, o: int) -> tuple[PieceLists, float, float]:
+        """``contact_set`` for one-point questions: the pieces as plain floats, in the frame
+        where ``o`` stands at its scene position, and ``o``'s offset to subtract."""
+        got = self._pair_lists.get((b, o))
+        if got is None:
+            got = self._pair_lists[(b, o)] = PieceLists(self._pieces(b, o))
+        sx, sy = self.offsets[o].tolist()
+        return got, sx, sy
 
     def _pieces(self, b: int, o: int) -> Padded:
         pieces = self._pair_pieces.get((b, o))
