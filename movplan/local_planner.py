@@ -556,23 +556,29 @@ def _steps(
     h_count = len(news)
     whys = [""] * h_count
     hits: list[list[int]] = [[] for _ in range(h_count)]
+    # every object the box of all the steps reaches: a penetration (d < 0) needs the boxes
+    # to meet, so the distances themselves tell which of them each step reaches
     base = world.base_bounds[b]
-    lo = base[:2] + news
-    hi = base[2:] + news
-    border = np.maximum(np.maximum(world.ws_min - lo, hi - world.ws_max).max(axis=1), 0.0)
+    lo = base[:2] + news.min(axis=0)
+    hi = base[2:] + news.max(axis=0)
+    if (lo >= world.ws_min).all() and (hi <= world.ws_max).all():
+        border = np.zeros(h_count)
+    else:
+        past = np.maximum(world.ws_min - (base[:2] + news), base[2:] + news - world.ws_max)
+        border = np.maximum(past.max(axis=1), 0.0)
     bounds = world.bounds()
     reach = (
-        (bounds[None, :, 0] <= hi[:, None, 0])
-        & (bounds[None, :, 2] >= lo[:, None, 0])
-        & (bounds[None, :, 1] <= hi[:, None, 1])
-        & (bounds[None, :, 3] >= lo[:, None, 1])
+        (bounds[:, 0] <= hi[0])
+        & (bounds[:, 2] >= lo[0])
+        & (bounds[:, 1] <= hi[1])
+        & (bounds[:, 3] >= lo[1])
     )
-    reach[:, b] = False
+    reach[b] = False
     if chain:
-        reach[:, chain[-1]] = False
-    near = np.nonzero(reach.any(axis=0))[0]
+        reach[chain[-1]] = False
+    near = np.nonzero(reach)[0]
     # the robot and every object in reach in one call, at each step's start and end
-    pieces, first = world.contact_sets(b, tuple(int(o) for o in near), robot)
+    pieces, first = world.contact_sets(b, tuple(near.tolist()), robot)
     sd = point_signed_distances(pts, pieces)
     sd[:, : first[1] if len(first) > 1 else len(pieces.count)] -= world.radius
     lowest = np.minimum.reduceat(sd, first, axis=1)
@@ -591,7 +597,7 @@ def _steps(
     rows, cols = np.nonzero((start[:, 1:] < 0) & multi[None, :] & (d < 0) & (d > -tol))
     if len(rows):
         refine_unions(news, 0.0, pieces, first, sd[to], lower, rows, cols + 1, -tol)
-    contact = reach[:, near] & (d < 0)
+    contact = d < 0
     gives = world.movable[near]
     for c in chain:
         gives = gives & (near != c)
