@@ -636,6 +636,8 @@ def union_point_distances(
         sizes = np.array([n_pieces])
     else:
         out = np.minimum.reduceat(sd, first, axis=1)
+        if refine_above >= 0:
+            return out
         sizes = np.diff(np.append(first, n_pieces))
     rows, cols = np.nonzero((out < 0) & (out > refine_above) & (sizes > 1)[None, :])
     if len(rows):
