@@ -515,21 +515,29 @@ class PieceLists:
     def signed_distances(self, qx: float, qy: float) -> list[float]:
         return [self._piece(edges, qx, qy)[0] for edges in self.edges]
 
-    def lowest(self, qx: float, qy: float) -> float:
-        """The least piece distance: < 0 iff the point is inside the union."""
-        return min(self._piece(edges, qx, qy)[0] for edges in self.edges)
+    def depth(self, qx: float, qy: float) -> float:
+        """The least piece distance where it is <= 0 (minus the deepest penetration, 0 for
+        a touch); a positive number, not a distance, when the point is clear of them all:
+        for the questions that only ask for the sign."""
+        return min(self._across(edges, qx, qy)[0] for edges in self.edges)
 
     @staticmethod
-    def _piece(
-        edges: list[tuple[float, ...]], qx: float, qy: float
-    ) -> tuple[float, int, float, float]:
-        """Signed distance to one piece, and its nearest edge with the point's frame there
-        (across, and along past the segment's end)."""
+    def _across(edges: list[tuple[float, ...]], qx: float, qy: float) -> tuple[float, int]:
+        """The largest distance across an edge (the signed distance when <= 0), and which."""
         best, j_in = -math.inf, 0
         for j, (nx, ny, off, *_) in enumerate(edges):
             sv = nx * qx + ny * qy - off
             if sv > best:
                 best, j_in = sv, j
+        return best, j_in
+
+    @classmethod
+    def _piece(
+        cls, edges: list[tuple[float, ...]], qx: float, qy: float
+    ) -> tuple[float, int, float, float]:
+        """Signed distance to one piece, and its nearest edge with the point's frame there
+        (across, and along past the segment's end)."""
+        best, j_in = cls._across(edges, qx, qy)
         if best <= 0.0:
             return best, j_in, best, 0.0
         gap, j_out, s_out, e_out = math.inf, 0, 0.0, 0.0
@@ -547,24 +555,24 @@ class PieceLists:
         None where only the union's enumeration can tell (the deepest piece's way out lands
         inside another piece). ``scale`` is 1 + the largest absolute coordinate of the
         point where it stands, which rounding is measured against."""
+        across = [self._across(edges, qx, qy) for edges in self.edges]
+        k = min(range(len(across)), key=lambda i: across[i][0])
+        d, j = across[k]
+        if d <= 0.0:
+            # inside: the nearest edge of the deepest piece is the way out
+            nx, ny = self.edges[k][j][:2]
+            ex, ey = qx - d * nx, qy - d * ny
+            for i, edges in enumerate(self.edges):
+                if i != k and self._across(edges, ex, ey)[0] < -_EPS * scale:
+                    return None
+            return d + 0.0, nx, ny
         found = [self._piece(edges, qx, qy) for edges in self.edges]
         k = min(range(len(found)), key=lambda i: found[i][0])
         d, j, sv, ev = found[k]
         nx, ny, _, ux, uy, _, _ = self.edges[k][j]
-        if d <= 0.0:
-            ex, ey, dx, dy = qx - sv * nx, qy - sv * ny, nx, ny
-        else:
-            gx, gy = sv * nx + ev * ux, sv * ny + ev * uy
-            ex, ey = qx - gx, qy - gy
-            if d > 1e-12 * scale:
-                dx, dy = gx / d, gy / d
-            else:
-                dx, dy = nx, ny
-        if d <= 0.0 and len(found) > 1:
-            for i, edges in enumerate(self.edges):
-                if i != k and self._piece(edges, ex, ey)[0] < -_EPS * scale:
-                    return None
-        return d + 0.0, dx, dy
+        if d <= 1e-12 * scale:
+            return d, nx, ny
+        return d, (sv * nx + ev * ux) / d, (sv * ny + ev * uy) / d
 
 
 def _escape_points(points: Array, polys: Padded, radius: float) -> Array:

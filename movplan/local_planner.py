@@ -263,9 +263,9 @@ class Pusher:
         return got, 0.0, 0.0
 
     def overlap(self, world: World, b: int) -> float:
-        """Minus b's deepest piece depth in W where it stands: < 0 iff the interiors meet,
-        0 when they touch."""
-        return _lowest(world, b, self.lists(world, b))
+        """Where b stands, < 0 iff it meets W's interior, 0 when they touch (as
+        ``PieceLists.depth``: only the sign is a distance's)."""
+        return _depth(world, b, self.lists(world, b))
 
     def separation(self, world: World, b: int) -> tuple[float, Array]:
         """d(B, W) where b stands, and the direction that increases it fastest."""
@@ -278,10 +278,11 @@ class Pusher:
         return got[0], np.array(got[1:])
 
 
-def _lowest(world: World, b: int, query: tuple[PieceLists, float, float]) -> float:
+def _depth(world: World, b: int, query: tuple[PieceLists, float, float]) -> float:
+    """``PieceLists.depth`` of b's offset in a set (pieces, shift)."""
     lists, sx, sy = query
     px, py = world.offsets[b].tolist()
-    return lists.lowest(px - sx, py - sy)
+    return lists.depth(px - sx, py - sy)
 
 
 #: floating-point allowance on the contact tolerance (the checkers allow 1e-7)
@@ -450,7 +451,7 @@ def shove_aside(
                     c
                     for c, was in zip(colliders, before, strict=True)
                     if (world.offsets[c] == was).all()
-                    or _lowest(world, b, world.contact_lists(b, c)) < 0
+                    or _depth(world, b, world.contact_lists(b, c)) < 0
                 ]
                 if still:
                     outcome = f"blocked_by:{world.ids[still[0]]}"
