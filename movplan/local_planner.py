@@ -12,9 +12,10 @@ one must move.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 from numpy.typing import NDArray
@@ -267,13 +268,15 @@ class Pusher:
         ``PieceLists.depth``: only the sign is a distance's)."""
         return _depth(world, b, self.lists(world, b))
 
-    def separation(self, world: World, b: int) -> tuple[float, Array]:
-        """d(B, W) where b stands, and the direction that increases it fastest."""
+    def separation(self, world: World, b: int, at: Array | None = None) -> tuple[float, Array]:
+        """d(B, W) with b where it stands (or at offset ``at``), and the direction that
+        increases it fastest."""
         lists, sx, sy = self.lists(world, b)
-        px, py = world.offsets[b].tolist()
+        point = world.offsets[b] if at is None else at
+        px, py = point.tolist()
         got = lists.separation(px - sx, py - sy, 1.0 + max(abs(px), abs(py)))
         if got is None:
-            d, g = union_point_separations(world.offsets[b][None, :], 0.0, self.pieces(world, b))
+            d, g = union_point_separations(point[None, :], 0.0, self.pieces(world, b))
             return float(d[0]), g[0]
         return got[0], np.array(got[1:])
 
@@ -403,7 +406,11 @@ def shove_aside(
             chosen = None
             if not whys[0] and not hits[0]:
                 taken, sep, contact = _run_length(
-                    whys[len(news) :], hits[len(news) :], path, cw, grad
+                    whys[len(news) :],
+                    hits[len(news) :],
+                    path,
+                    grad,
+                    partial(pusher.separation, world, b),
                 )
                 if not contact:
                     world.offsets[b] = path[taken - 1].copy()
@@ -495,23 +502,40 @@ def _first_heading(
 
 
 def _run_length(
-    whys: list[str], hits: list[list[int]], path: Array, cw: Padded, grad: Array
+    whys: list[str],
+    hits: list[list[int]],
+    path: Array,
+    grad: Array,
+    separation: Callable[[Array], tuple[float, Array]],
 ) -> tuple[int, tuple[float, Array], list[int]]:
     """How many steps of a straight run stand, its first being free: each later one must be
     free of every contact too, and start where d(B, W) <= 0 still has the same gradient
     (to rounding). When the step after them goes into a contact (no block, the same
     gradient), it stands too, as the single step taken next would, and the objects it
     penetrates come back to hand the contact on. Also d(B, W) and its gradient where the
-    run ends."""
-    free = np.array([not w and not h for w, h in zip(whys, hits, strict=True)], dtype=bool)
-    n_free = int(np.argmin(free)) if not free.all() else len(free)
-    # the distances up to the step after the free ones, where a contact would start
-    d, g = union_point_separations(path[: n_free + 2], 0.0, cw)
-    same = (d <= 0) & (np.abs(g - grad[None, :]).max(axis=1) <= 1e-12)
-    taken = 1 + (int(np.argmin(same[:n_free])) if not same[:n_free].all() else n_free)
-    if taken == n_free + 1 and n_free < len(whys) and not whys[n_free] and same[n_free]:
-        return taken + 1, (float(d[taken]), g[taken]), hits[n_free]
-    return taken, (float(d[taken - 1]), g[taken - 1]), []
+    run ends. ``whys`` and ``hits`` are the checks of the steps after the first, which ends
+    at ``path[0]``; ``separation`` gives d(B, W) and its gradient at an offset, asked for
+    in order and only as far as the answer needs."""
+    n_free = 0
+    while n_free < len(whys) and not whys[n_free] and not hits[n_free]:
+        n_free += 1
+    seps: list[tuple[float, Array]] = []
+
+    def sep(i: int) -> tuple[float, Array]:
+        while len(seps) <= i:
+            seps.append(separation(path[len(seps)]))
+        return seps[i]
+
+    def same(i: int) -> bool:
+        d, g = sep(i)
+        return d <= 0 and bool(np.abs(g - grad).max() <= 1e-12)
+
+    taken = 1
+    while taken <= n_free and same(taken - 1):
+        taken += 1
+    if taken == n_free + 1 and n_free < len(whys) and not whys[n_free] and same(n_free):
+        return taken + 1, sep(taken), hits[n_free]
+    return taken, sep(taken - 1), []
 
 
 def _step_checks(
