@@ -260,7 +260,7 @@ class Pusher:
             return world.contact_lists(b, self.obj)
         got = self._lists.get(b)
         if got is None:
-            got = self._lists[b] = PieceLists(self.pieces(world, b))
+            got = self._lists[b] = PieceLists.minkowski(world.pads[b], self.shape)
         return got, 0.0, 0.0
 
     def overlap(self, world: World, b: int) -> float:
@@ -344,7 +344,6 @@ def shove_aside(
             )
             all_clear = False
             continue
-        cw = pusher.pieces(world, b)
         piece = [world.offsets[b].copy()]
         weight_here = chain_weight + float(world.weight[b])
         headings = SHOVE_ANGLES[: prm.shove_headings]
@@ -426,7 +425,9 @@ def shove_aside(
                 chosen = (path[taken - 1], path[taken - 2], contact)
             steps += 1
             if chosen is None:
-                h, why = _first_heading(headings, whys, news, cw, sep_d)
+                h, why = _first_heading(
+                    headings, whys, news, sep_d, partial(pusher.separation, world, b)
+                )
                 if h < 0:
                     outcome = why or outcome
                     break
@@ -481,22 +482,22 @@ def shove_aside(
 
 
 def _first_heading(
-    headings: tuple[float, ...], whys: list[str], news: Array, cw: Padded, sep_d: float
+    headings: tuple[float, ...],
+    whys: list[str],
+    news: Array,
+    sep_d: float,
+    separation: Callable[[Array], tuple[float, Array]],
 ) -> tuple[int, str]:
     """The first heading whose step may be taken and, off the gradient, still climbs
     d(B, W) from ``sep_d``: its index (-1 if none) and the last reason a heading was
-    blocked ("" if none was)."""
+    blocked ("" if none was). ``separation`` gives d(B, W) at an offset."""
     why = ""
-    climbs: Array | None = None
     for h, a in enumerate(headings):
         if whys[h]:
             why = whys[h]
             continue
-        if a != 0.0:
-            if climbs is None:
-                climbs = union_point_distances(news, 0.0, cw, refine_above=sep_d + 1e-12)[:, 0]
-            if climbs[h] <= sep_d + 1e-12:
-                continue
+        if a != 0.0 and separation(news[h])[0] <= sep_d + 1e-12:
+            continue
         return h, why
     return -1, why
 
