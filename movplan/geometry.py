@@ -587,17 +587,18 @@ class PieceLists:
         """The least piece distance where it is <= 0 (minus the deepest penetration, 0 for
         a touch); a positive number, not a distance, when the point is clear of them all:
         for the questions that only ask for the sign."""
-        return min(self._across(edges, qx, qy)[0] for edges in self.edges)
+        return min(
+            max([nx * qx + ny * qy - off for nx, ny, off, _, _, _, _ in edges])
+            for edges in self.edges
+        )
 
     @staticmethod
     def _across(edges: list[_Edge], qx: float, qy: float) -> tuple[float, int]:
-        """The largest distance across an edge (the signed distance when <= 0), and which."""
-        best, j_in = -math.inf, 0
-        for j, (nx, ny, off, *_) in enumerate(edges):
-            sv = nx * qx + ny * qy - off
-            if sv > best:
-                best, j_in = sv, j
-        return best, j_in
+        """The largest distance across an edge (the signed distance when <= 0), and which
+        (the first such)."""
+        vals = [nx * qx + ny * qy - off for nx, ny, off, _, _, _, _ in edges]
+        best = max(vals)
+        return best, vals.index(best)
 
     @classmethod
     def _piece(cls, edges: list[_Edge], qx: float, qy: float) -> tuple[float, int, float, float]:
