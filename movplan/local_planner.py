@@ -587,11 +587,10 @@ def _steps(
     base = world.base_bounds[b]
     lo = base[:2] + news.min(axis=0)
     hi = base[2:] + news.max(axis=0)
-    if (lo >= world.ws_min).all() and (hi <= world.ws_max).all():
-        border = np.zeros(h_count)
-    else:
+    blocked_border: list[bool] | None = None
+    if not (lo >= world.ws_min).all() or not (hi <= world.ws_max).all():
         past = np.maximum(world.ws_min - (base[:2] + news), base[2:] + news - world.ws_max)
-        border = np.maximum(past.max(axis=1), 0.0)
+        blocked_border = (past.max(axis=1) > tol).tolist()
     bounds = world.bounds()
     reach = (
         (bounds[:, 0] <= hi[0])
@@ -629,17 +628,22 @@ def _steps(
         gives = gives & (near != c)
     # a contact deeper than tol, or with what cannot give way, blocks the step
     hard = contact & ((d < -tol) | ~gives[None, :])
-    blocked_border = border > tol
-    blocked_robot = robot_d < -tol
-    for h in np.nonzero(blocked_border | blocked_robot | contact.any(axis=1))[0]:
-        if blocked_border[h]:
+    blocked_robot = (robot_d < -tol).tolist()
+    # the decisions on plain values, a few per step
+    objs = near.tolist()
+    first_hard = [-1] * h_count
+    if objs:
+        first_hard = np.where(hard.any(axis=1), np.argmax(hard, axis=1), -1).tolist()
+    touching = contact.tolist()
+    for h in range(h_count):
+        if blocked_border is not None and blocked_border[h]:
             whys[h] = "blocked_by_border"
         elif blocked_robot[h]:
             whys[h] = "blocked_by_robot"
-        elif hard[h].any():
-            whys[h] = f"blocked_by:{world.ids[int(near[int(np.argmax(hard[h]))])]}"
-        else:
-            hits[h] = [int(o) for o in near[contact[h]]]
+        elif first_hard[h] >= 0:
+            whys[h] = f"blocked_by:{world.ids[objs[first_hard[h]]]}"
+        elif any(touching[h]):
+            hits[h] = [o for o, t in zip(objs, touching[h], strict=True) if t]
     return whys, hits
 
 

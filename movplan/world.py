@@ -110,22 +110,22 @@ class World:
             first = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)
             got = self._groups[key] = (concat(sets), owner, first)
         base, owner, first = got
-        where = self.offsets if robot is None else np.vstack([self.offsets, robot[None, :]])
+        where = self.offsets if robot is None else np.concatenate((self.offsets, robot[None, :]))
         shift = where[owner]
         pieces = Padded(
             base.start + shift[:, None, :],
             base.unit,
             base.length,
             base.normal,
-            base.offset + np.einsum("pkd,pd->pk", base.normal, shift),
-            base.along + np.einsum("pkd,pd->pk", base.unit, shift),
+            base.offset + np.matmul(base.normal, shift[:, :, None])[..., 0],
+            base.along + np.matmul(base.unit, shift[:, :, None])[..., 0],
             base.count,
         )
         return pieces, first
 
     def bounds(self) -> Array:
         """(n, 4) bounding boxes at the current offsets."""
-        return self.base_bounds + np.hstack([self.offsets, self.offsets])
+        return self.base_bounds + np.concatenate((self.offsets, self.offsets), axis=1)
 
     def shifted(self, mask: NDArray[np.bool_] | None = None) -> Padded:
         """All parts (or those selected by ``mask``), padded, at the current offsets."""
