@@ -105,8 +105,9 @@ class Context:
         return self.step
 
 
-def _pt(v: Array) -> tuple[float, float]:
-    return (float(v[0]), float(v[1]))
+def _pts(points: Array | list[Array]) -> tuple[tuple[float, float], ...]:
+    """Positions as the plain tuples events carry."""
+    return tuple((x, y) for x, y in np.asarray(points, dtype=np.float64).tolist())
 
 
 def sweep_rectangle(start: Array, goal: Array, radius: float) -> Array:
@@ -195,7 +196,7 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
         if blocked:
             break
         run = min(2 * run, RUNS.high) if taken == len(starts) else RUNS.low
-    ctx.sink.emit(SlideProgress(ctx.tick(), tuple(_pt(p) for p in path), len(path) - 1, reached))
+    ctx.sink.emit(SlideProgress(ctx.tick(), _pts(path), len(path) - 1, reached))
     return path, reached
 
 
@@ -315,7 +316,7 @@ def shove_aside(
     all_clear = True
     from_object = world.ids[chain[-1]] if chain else None
     ctx.max_depth = max(ctx.max_depth, depth)
-    w_shape = pusher.shape
+    w_pts = _pts(pusher.shape.start[0, : pusher.shape.count[0]])
     standing = world.offsets[targets]
     for i, b in enumerate(targets):
         if i and (world.offsets[b] != standing[i]).any() and pusher.overlap(world, b) > 0:
@@ -328,7 +329,6 @@ def shove_aside(
             outcome = "over_capacity"
         elif depth >= prm.max_shove_depth:
             outcome = "too_deep"
-        w_pts = tuple(_pt(p) for p in w_shape.start[0, : w_shape.count[0]])
         if outcome != "separated":
             ctx.sink.emit(
                 ShoveAsideCall(
@@ -661,7 +661,7 @@ def _steps(
 def _flush(world: World, b: int, piece: list[Array], ctx: Context) -> None:
     if len(piece) < 2:
         return
-    m = Motion("object", tuple(_pt(p) for p in piece), world.ids[b], float(world.weight[b]))
+    m = Motion("object", _pts(piece), world.ids[b], float(world.weight[b]))
     ctx.motions.append(m)
     ctx.sink.emit(ObjectMoved(ctx.tick(), m.id or "", m.path, m.length, m.weight))
 
@@ -700,7 +700,7 @@ def local_move(world: World, start: Array, goal: Array, ctx: Context) -> LocalRe
     def run_slide(p: Array) -> tuple[Array, bool, int]:
         path, ok = slide(w, p, goal, ctx)
         if len(path) > 1:
-            ctx.motions.append(Motion("robot", tuple(_pt(x) for x in path)))
+            ctx.motions.append(Motion("robot", _pts(path)))
         return path[-1], ok, len(path) - 1
 
     pos, reached, n = run_slide(pos)
