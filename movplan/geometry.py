@@ -272,6 +272,18 @@ def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 18) -
     return out
 
 
+def point_depths(points: Array, polys: Padded) -> Array:
+    """``point_signed_distances`` where a point is inside or on a polygon (<= 0); outside, a
+    positive number no larger than the distance: for questions that ask only whether and
+    how deep. The largest distance across an edge, and nothing else."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    p_count, k = polys.offset.shape
+    s = pts @ polys.normal.reshape(-1, 2).T
+    s -= polys.offset.reshape(-1)
+    out: Array = np.maximum.reduce(s.reshape(-1, p_count, k), axis=2)
+    return out
+
+
 def _point_signed_distances_small(pts: Array, polys: Padded) -> Array:
     """``point_signed_distances`` in one block, with as few numpy calls as it takes: the
     planner asks about a few points and pieces at a time, where call overhead is the cost."""

@@ -27,8 +27,10 @@ from .geometry import (
     PieceLists,
     minkowski_pieces,
     pad,
+    point_depths,
     point_signed_distances,
     refine_unions,
+    translate,
     union_point_distances,
     union_point_separations,
 )
@@ -602,37 +604,35 @@ def _steps(
     if chain:
         reach[chain[-1]] = False
     near = np.nonzero(reach)[0]
-    # the robot (when its box meets theirs) and every object in reach in one call, at each
-    # step's start and end
+    # the robot (when its box meets theirs) and the objects in reach, at each step's start
+    # and end
     rx, ry = robot.tolist()
     r = world.radius
     with_robot = rx - r <= hi[0] and rx + r >= lo[0] and ry - r <= hi[1] and ry + r >= lo[1]
     robot_d = np.full(h_count, np.inf)
-    if not with_robot and not len(near):
-        d = np.zeros((h_count, 0))
-    else:
-        pieces, first = world.contact_sets(b, tuple(near.tolist()), robot if with_robot else None)
-        sd = point_signed_distances(pts, pieces)
-        if with_robot:
-            sd[:, : first[1] if len(first) > 1 else len(pieces.count)] -= r
+    if with_robot:
+        sd_r = point_signed_distances(pts, translate(world.robot_set(b), robot)).min(axis=1) - r
+        robot_d = sd_r[to]
+        was_in = np.nonzero(sd_r[frm] < 0)[0]
+        if len(was_in) and world.multi_part[b]:
+            robot_d[was_in] = union_point_distances(
+                robot - news[was_in], r, world.pads[b], refine_above=-tol, decide_at=-tol
+            )[:, 0]
+    if len(near):
+        pieces, first = world.contact_sets(b, tuple(near.tolist()))
+        # objects are asked only whether and how deep b is inside: the depth kernel
+        sd = point_depths(pts, pieces)
         lowest = np.minimum.reduceat(sd, first, axis=1)
-        start, lower = lowest[frm], lowest[to]
-        col = 1 if with_robot else 0
-        d = lower[:, col:]
-        if with_robot:
-            robot_d = lower[:, 0]
-            was_in = np.nonzero(start[:, 0] < 0)[0]
-            if len(was_in) and world.multi_part[b]:
-                robot_d[was_in] = union_point_distances(
-                    robot - news[was_in], r, world.pads[b], refine_above=-tol, decide_at=-tol
-                )[:, 0]
+        start, d = lowest[frm], lowest[to]
         # a union in an object's column when either has parts
         multi = world.multi_part[b] | world.multi_part[near]
         # the exact depth of a union only where b started inside it and its deepest piece
         # leaves the answer open: from outside, one step cannot go deeper than tol
-        rows, cols = np.nonzero((start[:, col:] < 0) & multi[None, :] & (d < 0) & (d > -tol))
+        rows, cols = np.nonzero((start < 0) & multi[None, :] & (d < 0) & (d > -tol))
         if len(rows):
-            refine_unions(news, 0.0, pieces, first, sd[to], lower, rows, cols + col, -tol)
+            refine_unions(news, 0.0, pieces, first, sd[to], d, rows, cols, -tol)
+    else:
+        d = np.zeros((h_count, 0))
     contact = d < 0
     gives = world.movable[near]
     for c in chain:

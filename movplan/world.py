@@ -49,8 +49,9 @@ class World:
         # shared by every copy: the shapes never change, only the offsets
         self._pair_pieces: dict[tuple[int, int], Padded] = {}
         self._pair_lists: dict[tuple[int, int], PieceLists] = {}
+        self._robot_sets: dict[int, Padded] = {}
         self._groups: dict[
-            tuple[int, tuple[int, ...], bool], tuple[Padded, NDArray[np.intp], NDArray[np.intp]]
+            tuple[int, tuple[int, ...]], tuple[Padded, NDArray[np.intp], NDArray[np.intp]]
         ] = {}
 
     def copy(self) -> World:
@@ -72,6 +73,15 @@ class World:
         convex pieces: d(B at offset t, O) is the signed distance of t to their union."""
         return translate(self._pieces(b, o), self.offsets[o])
 
+    def robot_set(self, b: int) -> Padded:
+        """The offsets at which object ``b`` meets a robot centred at the origin (rounded by
+        the radius: subtract it): -B, parts turned half a turn (still counter-clockwise)."""
+        got = self._robot_sets.get(b)
+        if got is None:
+            pb = self.pads[b]
+            got = self._robot_sets[b] = pad_vertices(-pb.start, pb.count)
+        return got
+
     def contact_lists(self, b: int, o: int) -> tuple[PieceLists, float, float]:
         """``contact_set`` for one-point questions: the pieces as plain floats, in the frame
         where ``o`` stands at its scene position, and ``o``'s offset to subtract."""
@@ -87,31 +97,19 @@ class World:
             pieces = self._pair_pieces[(b, o)] = minkowski_pieces(self.pads[b], self.pads[o])
         return pieces
 
-    def contact_sets(
-        self, b: int, objs: tuple[int, ...], robot: Array | None = None
-    ) -> tuple[Padded, NDArray[np.intp]]:
+    def contact_sets(self, b: int, objs: tuple[int, ...]) -> tuple[Padded, NDArray[np.intp]]:
         """``contact_set`` of each of ``objs``, stacked: union ``u`` is
-        ``pieces[first[u]:first[u + 1]]``. With ``robot``, the robot's set comes first: where
-        b's offset puts it within the robot's radius of ``robot`` (subtract the radius)."""
-        key = (b, objs, robot is not None)
+        ``pieces[first[u]:first[u + 1]]``."""
+        key = (b, objs)
         got = self._groups.get(key)
         if got is None:
             sets = [self._pieces(b, o) for o in objs]
-            members = list(objs)
-            if robot is not None:
-                # -B is B turned half a turn: still counter-clockwise, padded like the pairs
-                k2 = 2 * self.pads[b].start.shape[1]
-                neg = np.zeros((len(self.pads[b].count), k2, 2))
-                neg[:, : self.pads[b].start.shape[1]] = -self.pads[b].start
-                sets.insert(0, pad_vertices(neg, self.pads[b].count))
-                members.insert(0, self.n)
             sizes = [len(p.count) for p in sets]
-            owner = np.repeat(np.array(members, dtype=np.intp), sizes)
+            owner = np.repeat(np.array(objs, dtype=np.intp), sizes)
             first = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)
             got = self._groups[key] = (concat(sets), owner, first)
         base, owner, first = got
-        where = self.offsets if robot is None else np.concatenate((self.offsets, robot[None, :]))
-        shift = where[owner]
+        shift = self.offsets[owner]
         pieces = Padded(
             base.start + shift[:, None, :],
             base.unit,
