@@ -184,3 +184,59 @@ def test_union_distance_is_the_point_distance_in_the_collision_set(
     via_pieces = union_point_distances(np.array([t]), 0.0, pieces)[0, 0]
     moved = [p + np.array(t) for p in a]
     assert math.isclose(via_pieces, generalized_distance(moved, b).distance, abs_tol=1e-9)
+
+
+@settings(max_examples=300, deadline=None)
+@given(unions, unions, st.tuples(st.floats(-3, 3), st.floats(-3, 3)), st.floats(-1, 1))
+def test_piece_lists_answer_as_the_batched_queries(
+    a: list, b: list, t: tuple[float, float], shift: float
+) -> None:
+    """The plain-float path the local planner asks one-point questions on, against the
+    numpy queries: the same distances, depths, and d(A + t, B) with its direction."""
+    from movplan.geometry import (
+        PieceLists,
+        minkowski_pieces,
+        pad,
+        point_depths,
+        point_signed_distances,
+        translate,
+        union_point_separations,
+    )
+
+    base = minkowski_pieces(pad(a), pad(b))
+    lists = PieceLists(base)
+    # the lists stay in the pieces' frame: a shifted set is asked with the point shifted back
+    moved = translate(base, np.array([shift, -shift]))
+    p = np.array(t)
+    q = (t[0] - shift, t[1] + shift)
+    sd = point_signed_distances(p[None, :], moved)[0]
+    assert np.allclose(lists.signed_distances(*q), sd, rtol=0, atol=1e-9)
+    depth = lists.depth(*q)
+    if sd.min() <= -1e-9:
+        assert math.isclose(depth, sd.min(), abs_tol=1e-9)
+    elif sd.min() >= 1e-9:
+        assert 0 < depth <= sd.min() + 1e-12
+    assert np.allclose(point_depths(p[None, :], moved)[0][sd <= 0], sd[sd <= 0], atol=1e-12)
+    assert (point_depths(p[None, :], moved)[0][sd > 1e-12] > 0).all()
+    got = lists.separation(*q, 1.0 + max(abs(t[0]), abs(t[1])))
+    d, u = union_point_separations(p[None, :], 0.0, moved)
+    if got is None:
+        # only a union the point is inside can need its boundary enumerated
+        assert len(a) * len(b) > 1 and d[0] <= 1e-9
+    else:
+        assert math.isclose(got[0], d[0], abs_tol=1e-9)
+        assert np.allclose(got[1:], u[0], atol=1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(unions, convex_polygons(center=1.0, size=3.0))
+def test_piece_lists_minkowski_is_the_padded_merge(a: list, w: np.ndarray) -> None:
+    """W's pieces merged on plain floats are the vectorised merge's, edge for edge."""
+    from movplan.geometry import PieceLists, minkowski_pieces, pad
+
+    pa, pw = pad(a, 8), pad([w])
+    fast = PieceLists.minkowski(pa, pw).edges
+    ref = PieceLists(minkowski_pieces(pa, pw)).edges
+    assert [len(p) for p in fast] == [len(p) for p in ref]
+    for piece, expected in zip(fast, ref, strict=True):
+        assert np.allclose(np.array(piece), np.array(expected), rtol=0, atol=1e-12)

@@ -473,3 +473,35 @@ def test_step_checks_in_the_inner_corner_of_an_l(
     heres = np.repeat(world.offsets[0][None, :], len(news), axis=0)
     whys, hits = _step_checks(world, 0, heres, news, (), robot, tol)
     assert list(zip(whys, hits, strict=True)) == _reference_steps(world, news, (), robot, tol)
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    st.lists(
+        st.lists(convex_polygons(center=1.0, size=1.0), min_size=1, max_size=2),
+        min_size=2,
+        max_size=4,
+    ),
+    st.data(),
+)
+def test_a_run_asked_once_per_position_is_its_steps_asked_one_by_one(
+    objects: list, data: st.DataObject
+) -> None:
+    """shove_aside checks a straight run with each position's distances computed once
+    (``_steps``): the same answers as each step checked in a call of its own."""
+    from movplan.local_planner import _step_checks, _steps
+
+    tol = 0.3
+    world = _apart_world(objects, [True] + [data.draw(st.booleans()) for _ in objects[1:]])
+    jitter = st.floats(-1.0, 1.0).map(lambda v: round(v, 4))
+    for i in range(len(objects)):
+        world.offsets[i] += [data.draw(jitter), data.draw(jitter)]
+    robot = np.array([data.draw(jitter) * 2.5, data.draw(jitter) * 2.5])
+    angle = data.draw(st.floats(0.0, 2 * math.pi))
+    step = data.draw(st.floats(0.01, tol)) * np.array([math.cos(angle), math.sin(angle)])
+    n = data.draw(st.integers(1, 8))
+    pts = np.cumsum(np.vstack([world.offsets[0][None, :], np.repeat(step[None, :], n, 0)]), 0)
+    whys, hits = _steps(world, 0, pts, np.arange(n), np.arange(1, n + 1), (), robot, tol)
+    for i in range(n):
+        one = _step_checks(world, 0, pts[i : i + 1], pts[i + 1 : i + 2], (), robot, tol)
+        assert (whys[i], hits[i]) == (one[0][0], one[1][0])
