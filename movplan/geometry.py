@@ -698,6 +698,7 @@ def union_point_distances(
     first: NDArray[np.intp] | None = None,
     refine_above: float = -np.inf,
     decide_at: float | None = None,
+    overlaps_only: bool = False,
 ) -> Array:
     """Exact d(disk of ``radius`` at each point, each union), (N, U).
 
@@ -710,9 +711,17 @@ def union_point_distances(
     Callers that only ask whether d < ``decide_at`` pass it: an overlap that some piece's
     free way out proves no deeper than ``-decide_at`` then keeps the deepest piece's value,
     which answers that question as the exact one would, without the exact enumeration.
+
+    With ``overlaps_only`` (points, radius 0) a positive entry is only a positive number, not
+    the distance: for callers that ask about overlaps alone (``point_depths``).
     """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    sd = point_signed_distances(pts, pieces) - radius
+    if overlaps_only:
+        if radius != 0.0:
+            raise ValueError("overlaps_only is for points (radius 0)")
+        sd = point_depths(pts, pieces)
+    else:
+        sd = point_signed_distances(pts, pieces) - radius
     n_pieces = len(pieces.count)
     if first is None:
         first = np.zeros(1, dtype=np.intp)

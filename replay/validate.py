@@ -54,7 +54,7 @@ from movplan.events import (
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
-from movplan.geometry import union_point_distances
+from movplan.geometry import point_depths, refine_unions, union_point_distances
 from movplan.params import PlanParams
 from movplan.scene import Scene, parse_scene
 from movplan.world import World
@@ -104,18 +104,21 @@ def _close(a: float, b: float) -> bool:
 
 
 def _length(path: Sequence[Sequence[float]]) -> float:
-    p = np.asarray(path, dtype=np.float64)
-    return float(np.hypot(*np.diff(p, axis=0).T).sum()) if len(p) > 1 else 0.0
+    return math.fsum(map(math.dist, path[:-1], path[1:]))
 
 
 def _densify(path: Sequence[Sequence[float]], step: float) -> np.ndarray:
-    pts = np.asarray(path, dtype=np.float64)
-    out = [pts[:1]]
-    for a, b in itertools.pairwise(pts):
-        n = max(1, math.ceil(float(np.hypot(*(b - a))) / step))
-        t = np.arange(1, n + 1)[:, None] / n
-        out.append(a + (b - a) * t)
-    return np.concatenate(out)
+    """The path's points with each segment cut into pieces no longer than ``step``."""
+    pts = np.asarray(path, dtype=np.float64).reshape(-1, 2)
+    if len(pts) < 2:
+        return pts
+    seg = np.diff(pts, axis=0)
+    n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / step)).astype(np.intp)
+    which = np.repeat(np.arange(len(seg)), n)
+    # the i-th of a segment's n samples lies i/n of the way along it
+    ends = np.cumsum(n)
+    t = (np.arange(ends[-1]) - (ends - n)[which] + 1) / n[which]
+    return np.concatenate([pts[:1], pts[which] + seg[which] * t[:, None]])
 
 
 class GeometryCheck:
@@ -176,22 +179,33 @@ class GeometryCheck:
         if pen.max() > self.tol:
             self.ck.add(seq, f"{oid!r} penetrates the border by {pen.max():.4f}")
         r = np.asarray(robot, dtype=np.float64)
-        rel = r[None, :] - samples  # the robot seen from the object's frame
-        # exact where a union could be deeper than its deepest part
-        d_r = union_point_distances(
-            rel, w.radius, base, refine_above=-self.tol, decide_at=-self.tol
-        )[:, 0]
-        if d_r.min() < -self.tol:
-            self.ck.add(seq, f"{oid!r} penetrates the robot by {-d_r.min():.4f}")
+        # the robot can only be penetrated where its box meets the one the object swept
+        if (r - w.radius <= hi).all() and (r + w.radius >= lo).all():
+            rel = r[None, :] - samples  # the robot seen from the object's frame
+            # exact where a union could be deeper than its deepest part
+            d_r = union_point_distances(
+                rel, w.radius, base, refine_above=-self.tol, decide_at=-self.tol
+            )[:, 0]
+            if d_r.min() < -self.tol:
+                self.ck.add(seq, f"{oid!r} penetrates the robot by {-d_r.min():.4f}")
         others = [int(o) for o in w.near(lo, hi, 0.0) if o != k]
         if not others:
             return
-        # the object's offsets at which it meets each other one, all in one call: its depth
-        # there is exact wherever the answer could exceed the tolerance
+        # the object's offsets at which it meets each other one, all in one call
         pieces, first = w.contact_sets(k, tuple(others))
-        depth = -union_point_distances(
-            samples, 0.0, pieces, first, refine_above=-self.tol, decide_at=-self.tol
-        )
+        sd = point_depths(samples, pieces)
+        d = np.minimum.reduceat(sd, first, axis=1)
+        # a union is at least as deep as its deepest piece, so only overlaps shallower than
+        # the tolerance need its exact depth; and d(B + t, O) is 1-Lipschitz in t, so not
+        # even those within the tolerance's length of path from where the object was clear
+        along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(samples, axis=0).T))])
+        clear_at = np.maximum.accumulate(np.where(d >= 0, along[:, None], -np.inf), axis=0)
+        multi = np.diff(np.append(first, len(pieces.count))) > 1
+        open_ = (d < 0) & (d > -self.tol) & multi[None, :]
+        rows, cols = np.nonzero(open_ & (along[:, None] - clear_at > self.tol))
+        if len(rows):
+            refine_unions(samples, 0.0, pieces, first, sd, d, rows, cols, -self.tol)
+        depth = -d
         deep = np.nonzero((depth > self.tol).any(axis=0))[0]
         if len(deep):
             col = int(deep[0])
@@ -274,9 +288,41 @@ def _structure(log: Log, ck: _Checker) -> None:
         if v is None:
             v = jsonschema.Draft202012Validator(json.loads(log.schemas[m.schema]))
             validators[m.schema] = v
-        err = next(iter(v.iter_errors(json.loads(m.data))), None)
+        doc = json.loads(m.data)
+        if isinstance(m.event, RunResult) and log.schemas[m.schema] == schema_bytes("RunResult"):
+            doc = _thin_paths(doc)
+        err = next(iter(v.iter_errors(doc)), None)
         if err is not None:
             ck.add(m.sequence, f"does not match schema {m.schema}: {err.message}")
+
+
+def _is_point(p: Any) -> bool:
+    """The RunResult schema's ``point``: an array of two numbers (JSON booleans are not)."""
+    return (
+        type(p) is list
+        and len(p) == 2
+        and type(p[0]) in (int, float)
+        and type(p[1]) in (int, float)
+    )
+
+
+def _thin_paths(doc: Any) -> Any:
+    """The /result document for jsonschema with each motion's path cut to its first point
+    once the points after it are seen to be points; as it was where one is not, for
+    jsonschema to report. Those points are all one sub-schema (``point``, which a test holds
+    this to), and walking them one by one is most of a small log's validation."""
+    plan = doc.get("plan") if isinstance(doc, dict) else None
+    if not isinstance(plan, list):
+        return doc
+    thin = []
+    for motion in plan:
+        path = motion.get("path") if isinstance(motion, dict) else None
+        if isinstance(path, list) and len(path) > 1:
+            if not all(_is_point(p) for p in path[1:]):
+                return doc
+            motion = {**motion, "path": path[:1]}
+        thin.append(motion)
+    return {**doc, "plan": thin}
 
 
 def _replay_checks(log: Log, scene: Scene, params: PlanParams, ck: _Checker) -> None:

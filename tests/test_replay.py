@@ -271,3 +271,35 @@ def test_replay_draws_the_same_as_the_live_sink(logs: dict[str, Path], tmp_path:
         again.draw(e)
     assert calls_live == calls_replay
     assert "/world/graph/subgoals" in calls_live
+
+
+@pytest.mark.parametrize("bad", [[1.0], [1.0, True], [1.0, "2"], None])
+def test_fault_a_point_deep_in_the_result_plan(
+    logs: dict[str, Path], tmp_path: Path, bad: object
+) -> None:
+    """The validator hands jsonschema the plan's paths cut short once the points after the
+    first are seen to be points: a bad one anywhere is still reported, by jsonschema."""
+    msgs = raw_messages(logs["fig4"])
+    plan_ = msgs[-1]["data"]["plan"]
+    k = max(range(len(plan_)), key=lambda i: len(plan_[i]["path"]))
+    plan_[k]["path"][-2] = bad
+    try:
+        found = violations_of(msgs, tmp_path)
+    except ReaderError as err:  # the strict decoder may refuse it first: also a clear report
+        assert "path" in str(err) or "plan" in str(err), err
+        return
+    assert any("does not match schema movplan.RunResult" in v for v in found), found
+
+
+def test_the_result_paths_cut_short_are_all_points() -> None:
+    """What ``_thin_paths`` relies on: every item after a path's first is the ``point``
+    sub-schema, and nothing else in the plan is."""
+    import json
+
+    from movplan.codec import schema_bytes
+
+    schema = json.loads(schema_bytes("RunResult"))
+    point = {"items": {"type": "number"}, "maxItems": 2, "minItems": 2, "type": "array"}
+    motion = schema["properties"]["plan"]["items"]
+    for branch in (motion["then"], motion["else"]):
+        assert branch["properties"]["path"]["items"] == point
