@@ -107,7 +107,7 @@ def _length(path: Sequence[Sequence[float]]) -> float:
     return math.fsum(map(math.dist, path[:-1], path[1:]))
 
 
-def _densify(path: Sequence[Sequence[float]], step: float) -> np.ndarray:
+def _densify(path: Sequence[Sequence[float]] | np.ndarray, step: float) -> np.ndarray:
     """The path's points with each segment cut into pieces no longer than ``step``."""
     pts = np.asarray(path, dtype=np.float64).reshape(-1, 2)
     if len(pts) < 2:
@@ -165,22 +165,23 @@ class GeometryCheck:
         if not w.movable[k]:
             self.ck.add(seq, f"immovable object {oid!r} moved")
         w.offsets = np.array([offsets[i] for i in w.ids], dtype=np.float64).reshape(-1, 2)
-        samples = _densify(path, self.object_step)
+        # the box the object sweeps: the samples lie on the path's segments, so its points
+        # bound them, and the deepest reach past the border is the box's
+        points = np.asarray(path, dtype=np.float64).reshape(-1, 2)
+        lo = points.min(axis=0) + w.base_bounds[k, :2]
+        hi = points.max(axis=0) + w.base_bounds[k, 2:]
+        pen = w.border_penetration(lo, hi)
+        if pen > self.tol:
+            self.ck.add(seq, f"{oid!r} penetrates the border by {pen:.4f}")
         base = w.pads[k]
-        x0, y0, x1, y1 = w.base_bounds[k]
-        lo = samples.min(axis=0) + [x0, y0]
-        hi = samples.max(axis=0) + [x1, y1]
-        pen = np.maximum(
-            np.maximum(w.ws_min - (samples + [x0, y0]), (samples + [x1, y1]) - w.ws_max).max(
-                axis=1
-            ),
-            0.0,
-        )
-        if pen.max() > self.tol:
-            self.ck.add(seq, f"{oid!r} penetrates the border by {pen.max():.4f}")
         r = np.asarray(robot, dtype=np.float64)
+        others = [int(o) for o in w.near(lo, hi, 0.0) if o != k]
         # the robot can only be penetrated where its box meets the one the object swept
-        if (r - w.radius <= hi).all() and (r + w.radius >= lo).all():
+        robot_near = bool((r - w.radius <= hi).all() and (r + w.radius >= lo).all())
+        if not others and not robot_near:
+            return
+        samples = _densify(points, self.object_step)
+        if robot_near:
             rel = r[None, :] - samples  # the robot seen from the object's frame
             # exact where a union could be deeper than its deepest part
             d_r = union_point_distances(
@@ -188,7 +189,6 @@ class GeometryCheck:
             )[:, 0]
             if d_r.min() < -self.tol:
                 self.ck.add(seq, f"{oid!r} penetrates the robot by {-d_r.min():.4f}")
-        others = [int(o) for o in w.near(lo, hi, 0.0) if o != k]
         if not others:
             return
         # the object's offsets at which it meets each other one, all in one call
