@@ -654,6 +654,17 @@ class PieceLists:
         return d, (sv * nx + ev * ux) / d, (sv * ny + ev * uy) / d
 
 
+def _inside_exits(points: Array, pieces: Padded, idx: NDArray[np.intp]) -> Array:
+    """Per row, where ``points[i]`` (inside or on convex ``pieces[idx[i]]``) leaves it:
+    across its nearest edge, the one it is least deep behind."""
+    normal = pieces.normal[idx]
+    s = np.einsum("mkd,md->mk", normal, points) - pieces.offset[idx]
+    rows = np.arange(len(points))
+    j = np.argmax(s, axis=1)
+    out: Array = points - s[rows, j][:, None] * normal[rows, j]
+    return out
+
+
 def _escape_points(points: Array, polys: Padded, radius: float) -> Array:
     """Per row, where ``points[i]`` leaves convex ``polys[i]`` rounded by ``radius`` along
     its nearest way out."""
@@ -760,8 +771,13 @@ def refine_unions(
     j = np.arange(sd.shape[1])[None, :]
     own = (j >= lo[:, None]) & (j < hi[:, None])
     deepest = np.argmin(np.where(own, sd[rows], np.inf), axis=1)
-    esc = _escape_points(pts[rows], take(pieces, deepest), radius)
-    after = point_signed_distances(esc, pieces) - radius
+    if radius == 0.0:
+        # a point inside: its way out is across the deepest piece's nearest edge, and only
+        # whether that lands inside another piece is asked
+        after = point_depths(_inside_exits(pts[rows], pieces, deepest), pieces)
+    else:
+        esc = _escape_points(pts[rows], take(pieces, deepest), radius)
+        after = point_signed_distances(esc, pieces) - radius
     after = np.where(own & (j != deepest[:, None]), after, np.inf).min(axis=1)
     scale = 1.0 + np.abs(pts[rows]).max(axis=1)
     for i in np.nonzero(after < -_EPS * scale)[0]:
@@ -780,10 +796,12 @@ def _free_exit(
     """The shortest way out of one piece that lands outside all the others: an upper bound
     on the point's depth in their union (inf when every piece's way out is covered)."""
     inside = own[sd[own] < 0]
-    exits = _escape_points(
-        np.repeat(point[None, :], len(inside), axis=0), take(pieces, inside), radius
-    )
-    after = point_signed_distances(exits, take(pieces, own)) - radius
+    from_here = np.repeat(point[None, :], len(inside), axis=0)
+    if radius == 0.0:
+        after = point_depths(_inside_exits(from_here, pieces, inside), take(pieces, own))
+    else:
+        exits = _escape_points(from_here, take(pieces, inside), radius)
+        after = point_signed_distances(exits, take(pieces, own)) - radius
     after[np.arange(len(inside)), np.searchsorted(own, inside)] = np.inf
     scale = 1.0 + float(np.abs(point).max())
     free = after.min(axis=1) >= -_EPS * scale
