@@ -419,7 +419,12 @@ def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[f
             perp = np.stack([-dv[:, 1], dv[:, 0]], axis=1) / np.where(ok, dist, 1.0)[:, None]
             cands += [(mid + h[:, None] * perp)[ok], (mid - h[:, None] * perp)[ok]]
     rel = np.concatenate(cands)
-    sd = point_signed_distances(rel + point, pieces) - r
+    # only whether a candidate is strictly inside some piece is asked
+    sd = (
+        point_depths(rel + point, pieces)
+        if r == 0
+        else point_signed_distances(rel + point, pieces) - r
+    )
     scale = 1.0 + float(np.abs(rel + point).max())
     rel = rel[sd.min(axis=1) >= -_EPS * scale]
     norms = np.hypot(rel[:, 0], rel[:, 1])
