@@ -108,17 +108,15 @@ def _length(path: Sequence[Sequence[float]]) -> float:
 
 
 def _densify(path: Sequence[Sequence[float]] | np.ndarray, step: float) -> np.ndarray:
-    """The path's points with each segment cut into pieces no longer than ``step``."""
-    pts = np.asarray(path, dtype=np.float64).reshape(-1, 2)
-    if len(pts) < 2:
-        return pts
-    seg = np.diff(pts, axis=0)
-    n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / step)).astype(np.intp)
-    which = np.repeat(np.arange(len(seg)), n)
-    # the i-th of a segment's n samples lies i/n of the way along it
-    ends = np.cumsum(n)
-    t = (np.arange(ends[-1]) - (ends - n)[which] + 1) / n[which]
-    return np.concatenate([pts[:1], pts[which] + seg[which] * t[:, None]])
+    """The path's points with each segment cut into pieces no longer than ``step``: the
+    i-th of a segment's n samples lies i/n of the way along it."""
+    pts = [(float(x), float(y)) for x, y in path]
+    out = pts[:1]
+    for (ax, ay), (bx, by) in itertools.pairwise(pts):
+        dx, dy = bx - ax, by - ay
+        n = max(1, math.ceil(math.hypot(dx, dy) / step))
+        out.extend((ax + dx * (i / n), ay + dy * (i / n)) for i in range(1, n + 1))
+    return np.array(out, dtype=np.float64).reshape(-1, 2)
 
 
 class GeometryCheck:
