@@ -7,6 +7,7 @@ import copy
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -303,3 +304,52 @@ def test_the_result_paths_cut_short_are_all_points() -> None:
     motion = schema["properties"]["plan"]["items"]
     for branch in (motion["then"], motion["else"]):
         assert branch["properties"]["path"]["items"] == point
+
+
+def _corner_check() -> Any:
+    """A validator's geometry check on a box beside the inner corner of an L (two parts),
+    with the paper's contact tolerance 0.01."""
+    from movplan import parse_scene, resolve_params
+    from replay.validate import GeometryCheck, _Checker
+
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "corner",
+        "workspace": {"min": [-3.0, -3.0], "max": [3.0, 3.0]},
+        "robot": {"radius": 0.2, "start": [-2.5, -2.5], "goal": [-2.5, 2.5]},
+        "objects": [
+            {
+                "id": "ell",
+                "movable": False,
+                "parts": [
+                    [[0, 0], [2, 0], [2, 0.3], [0, 0.3]],
+                    [[0, 0.3], [0.3, 0.3], [0.3, 2], [0, 2]],
+                ],
+            },
+            # its lower left corner exactly in the L's inner corner: touching both arms
+            {
+                "id": "box",
+                "weight": 1.0,
+                "parts": [[[0.3, 0.3], [0.7, 0.3], [0.7, 0.7], [0.3, 0.7]]],
+            },
+        ],
+    }
+    scene = parse_scene(doc)
+    ck = _Checker()
+    return GeometryCheck(scene, resolve_params(scene.planner), ck), ck
+
+
+@pytest.mark.parametrize(("a", "deep"), [(0.008, True), (0.006, False), (0.004, False)])
+def test_union_depth_is_checked_where_no_part_is_too_deep(a: float, deep: bool) -> None:
+    """The box slides from clear of the L into its inner corner, a into each arm: each part
+    is penetrated by a, below the tolerance, the L itself by a*sqrt(2). The exact union
+    depth is asked only beyond the tolerance's length of path from where the box was clear;
+    a penetration past the tolerance must still be found, and none reported below it."""
+    geo, ck = _corner_check()
+    start, end = (0.05, 0.05), (-a, -a)
+    geo.object_motion(7, {"ell": (0.0, 0.0), "box": start}, (-2.5, -2.5), "box", [start, end])
+    found = [v.message for v in ck.violations]
+    if deep:
+        assert any("'box' penetrates 'ell' by 0.0113" in m for m in found), found
+    else:
+        assert found == []
