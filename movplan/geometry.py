@@ -432,6 +432,50 @@ def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[f
     return -float(norms[k]), rel[k]
 
 
+def _point_union_depths(points: Array, pieces: Padded) -> Array:
+    """``_union_depth_padded`` (radius 0) of many points inside one union at once: minus
+    each point's distance to the union's boundary. The crossings of the pieces' edges and
+    their vertices do not depend on the point, so they are found, and kept where they lie
+    on the boundary, once; only the feet of each point on each edge are per point."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    real = np.arange(pieces.start.shape[1])[None, :] < pieces.count[:, None]
+    owner = np.nonzero(real)[0]
+    a = pieces.start[real]
+    e = (pieces.unit * pieces.length[..., None])[real]
+    fixed = [a]
+    i, j = np.nonzero(owner[:, None] < owner[None, :])
+    if len(i):
+        p, d1, q, d2 = a[i], e[i], a[j], e[j]
+        den = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        ok = np.abs(den) > 1e-15
+        qp = q - p
+        safe = np.where(ok, den, 1.0)
+        s1 = (qp[:, 0] * d2[:, 1] - qp[:, 1] * d2[:, 0]) / safe
+        s2 = (qp[:, 0] * d1[:, 1] - qp[:, 1] * d1[:, 0]) / safe
+        ok &= (s1 >= -1e-12) & (s1 <= 1 + 1e-12) & (s2 >= -1e-12) & (s2 <= 1 + 1e-12)
+        fixed.append((p + s1[:, None] * d1)[ok])
+    corners = np.concatenate(fixed)
+    l2 = np.einsum("kd,kd->k", e, e)
+    t = np.einsum("nkd,kd->nk", pts[:, None, :] - a[None, :, :], e) / np.where(l2 > 0, l2, 1.0)
+    feet = a[None, :, :] + np.clip(t, 0.0, 1.0)[..., None] * e[None, :, :]  # (N, E, 2)
+    everything = np.concatenate([corners, feet.reshape(-1, 2)])
+    scale = 1.0 + float(np.abs(everything).max())
+    # only whether a candidate is strictly inside some piece is asked
+    on_boundary = point_depths(everything, pieces).min(axis=1) >= -_EPS * scale
+    n_fixed = len(corners)
+    corners = corners[on_boundary[:n_fixed]]
+    foot_ok = on_boundary[n_fixed:].reshape(len(pts), -1)
+    gap = np.hypot(feet[..., 0] - pts[:, None, 0], feet[..., 1] - pts[:, None, 1])
+    best = np.where(foot_ok, gap, np.inf).min(axis=1)
+    if len(corners):
+        to_corners = np.hypot(
+            corners[None, :, 0] - pts[:, None, 0], corners[None, :, 1] - pts[:, None, 1]
+        )
+        best = np.minimum(best, to_corners.min(axis=1))
+    out: Array = -best
+    return out
+
+
 # ------------------------------------------------------------------------ public interface
 
 
@@ -785,14 +829,23 @@ def refine_unions(
         after = point_signed_distances(esc, pieces) - radius
     after = np.where(own & (j != deepest[:, None]), after, np.inf).min(axis=1)
     scale = 1.0 + np.abs(pts[rows]).max(axis=1)
-    for i in np.nonzero(after < -_EPS * scale)[0]:
+    # the entries left to enumerate, by union: a union's crossings serve all its points
+    todo: dict[int, list[int]] = {}
+    for i in np.nonzero(after < -_EPS * scale)[0].tolist():
         r, c = int(rows[i]), int(cols[i])
         own_idx = np.arange(lo[i], hi[i])
         if decide_at is not None and _free_exit(pts[r], radius, pieces, own_idx, sd[r]) <= (
             -decide_at
         ):
             continue
-        out[r, c] = _union_depth_padded(pts[r], take(pieces, own_idx), radius)[0]
+        todo.setdefault(c, []).append(r)
+    for c, which in todo.items():
+        union = take(pieces, np.arange(first[c], first[c] + sizes[c]))
+        if radius == 0.0:
+            out[which, c] = _point_union_depths(pts[which], union)
+        else:
+            for r in which:
+                out[r, c] = _union_depth_padded(pts[r], union, radius)[0]
 
 
 def _free_exit(

@@ -240,3 +240,30 @@ def test_piece_lists_minkowski_is_the_padded_merge(a: list, w: np.ndarray) -> No
     assert [len(p) for p in fast] == [len(p) for p in ref]
     for piece, expected in zip(fast, ref, strict=True):
         assert np.allclose(np.array(piece), np.array(expected), rtol=0, atol=1e-12)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(convex_polygons(center=0.5, size=1.0), min_size=2, max_size=4), st.integers(0, 2**31)
+)
+def test_union_depths_of_many_points_are_each_points_own(parts: list, seed: int) -> None:
+    """The batched enumeration (crossings found once per union) gives every point inside the
+    depth the one-point enumeration gives it, and both agree with shapely."""
+    from movplan.geometry import (
+        _point_union_depths,
+        _union_depth_padded,
+        pad,
+        point_signed_distances,
+    )
+
+    pd = pad(parts)
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(-1.5, 2.5, size=(40, 2))
+    pts = pts[point_signed_distances(pts, pd).min(axis=1) < -1e-9]
+    if not len(pts):
+        return
+    batch = _point_union_depths(pts, pd)
+    boundary = geom(parts).boundary
+    for p, got in zip(pts, batch, strict=True):
+        assert math.isclose(got, _union_depth_padded(p, pd, 0.0)[0], abs_tol=1e-12)
+        assert math.isclose(-got, shapely.distance(shapely.Point(p), boundary), abs_tol=1e-9)
