@@ -363,6 +363,23 @@ def _union_depth_enumerate(pieces: Sequence[Array], r: float) -> tuple[float, Ar
     return _union_depth_padded(np.zeros(2), pad(list(pieces)), r)
 
 
+def _edge_crossings(a: Array, e: Array, owner: NDArray[np.intp]) -> Array:
+    """Where the edges (from ``a``, along ``e``) of different pieces (``owner``) cross."""
+    i, j = np.nonzero(owner[:, None] < owner[None, :])
+    if not len(i):
+        return np.zeros((0, 2))
+    p, d1, q, d2 = a[i], e[i], a[j], e[j]
+    den = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    ok = np.abs(den) > 1e-15
+    qp = q - p
+    safe = np.where(ok, den, 1.0)
+    s1 = (qp[:, 0] * d2[:, 1] - qp[:, 1] * d2[:, 0]) / safe
+    s2 = (qp[:, 0] * d1[:, 1] - qp[:, 1] * d1[:, 0]) / safe
+    ok &= (s1 >= -1e-12) & (s1 <= 1 + 1e-12) & (s2 >= -1e-12) & (s2 <= 1 + 1e-12)
+    out: Array = (p + s1[:, None] * d1)[ok]
+    return out
+
+
 def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[float, Array]:
     """``_union_depth_enumerate`` straight from padded pieces, all candidates at once: minus
     the distance from ``point`` (inside the union of the pieces rounded by ``r``) to the
@@ -376,18 +393,7 @@ def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[f
     e = (pieces.unit * pieces.length[..., None])[real]
     l2 = np.einsum("kd,kd->k", e, e)
     t = np.clip(np.einsum("kd,kd->k", -a, e) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
-    cands = [a, a + e, a + t[:, None] * e]
-    i, j = np.nonzero(owner[:, None] < owner[None, :])
-    if len(i):
-        p, d1, q, d2 = a[i], e[i], a[j], e[j]
-        den = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        ok = np.abs(den) > 1e-15
-        qp = q - p
-        safe = np.where(ok, den, 1.0)
-        s1 = (qp[:, 0] * d2[:, 1] - qp[:, 1] * d2[:, 0]) / safe
-        s2 = (qp[:, 0] * d1[:, 1] - qp[:, 1] * d1[:, 0]) / safe
-        ok &= (s1 >= -1e-12) & (s1 <= 1 + 1e-12) & (s2 >= -1e-12) & (s2 <= 1 + 1e-12)
-        cands.append((p + s1[:, None] * d1)[ok])
+    cands = [a, a + e, a + t[:, None] * e, _edge_crossings(a, e, owner)]
     if r > 0:
         norm = np.hypot(v[:, 0], v[:, 1])
         radial = v / np.where(norm > 0, norm, 1.0)[:, None]
@@ -442,19 +448,7 @@ def _point_union_depths(points: Array, pieces: Padded) -> Array:
     owner = np.nonzero(real)[0]
     a = pieces.start[real]
     e = (pieces.unit * pieces.length[..., None])[real]
-    fixed = [a]
-    i, j = np.nonzero(owner[:, None] < owner[None, :])
-    if len(i):
-        p, d1, q, d2 = a[i], e[i], a[j], e[j]
-        den = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        ok = np.abs(den) > 1e-15
-        qp = q - p
-        safe = np.where(ok, den, 1.0)
-        s1 = (qp[:, 0] * d2[:, 1] - qp[:, 1] * d2[:, 0]) / safe
-        s2 = (qp[:, 0] * d1[:, 1] - qp[:, 1] * d1[:, 0]) / safe
-        ok &= (s1 >= -1e-12) & (s1 <= 1 + 1e-12) & (s2 >= -1e-12) & (s2 <= 1 + 1e-12)
-        fixed.append((p + s1[:, None] * d1)[ok])
-    corners = np.concatenate(fixed)
+    corners = np.concatenate([a, _edge_crossings(a, e, owner)])
     l2 = np.einsum("kd,kd->k", e, e)
     t = np.einsum("nkd,kd->nk", pts[:, None, :] - a[None, :, :], e) / np.where(l2 > 0, l2, 1.0)
     feet = a[None, :, :] + np.clip(t, 0.0, 1.0)[..., None] * e[None, :, :]  # (N, E, 2)

@@ -408,6 +408,24 @@ def _apart_world(objects: list, movable: list[bool], spread: float = 20.0) -> An
     return world
 
 
+#: two to four random unions of one or two parts
+_UNIONS = st.lists(
+    st.lists(convex_polygons(center=1.0, size=1.0), min_size=1, max_size=2),
+    min_size=2,
+    max_size=4,
+)
+
+
+def _random_meeting(objects: list, data: st.DataObject) -> tuple[Any, np.ndarray]:
+    """The objects brought together at random (the first movable, the others drawn), and a
+    robot somewhere about them."""
+    world = _apart_world(objects, [True] + [data.draw(st.booleans()) for _ in objects[1:]])
+    jitter = st.floats(-1.0, 1.0).map(lambda v: round(v, 4))
+    for i in range(len(objects)):
+        world.offsets[i] += [data.draw(jitter), data.draw(jitter)]
+    return world, np.array([data.draw(jitter) * 2.5, data.draw(jitter) * 2.5])
+
+
 def _steps_from_here(data: st.DataObject, here: np.ndarray, tol: float) -> np.ndarray:
     steps = []
     for _ in range(3):
@@ -418,14 +436,7 @@ def _steps_from_here(data: st.DataObject, here: np.ndarray, tol: float) -> np.nd
 
 
 @settings(max_examples=200, deadline=None)
-@given(
-    st.lists(
-        st.lists(convex_polygons(center=1.0, size=1.0), min_size=1, max_size=2),
-        min_size=2,
-        max_size=4,
-    ),
-    st.data(),
-)
+@given(_UNIONS, st.data())
 def test_step_checks_agree_with_the_generalized_distance(
     objects: list, data: st.DataObject
 ) -> None:
@@ -434,11 +445,7 @@ def test_step_checks_agree_with_the_generalized_distance(
     from movplan.local_planner import _step_checks
 
     tol = 0.3  # large, so that contacts within it are common
-    world = _apart_world(objects, [True] + [data.draw(st.booleans()) for _ in objects[1:]])
-    jitter = st.floats(-1.0, 1.0).map(lambda v: round(v, 4))
-    for i in range(len(objects)):
-        world.offsets[i] += [data.draw(jitter), data.draw(jitter)]
-    robot = np.array([data.draw(jitter) * 2.5, data.draw(jitter) * 2.5])
+    world, robot = _random_meeting(objects, data)
     chain: tuple[int, ...] = tuple(data.draw(st.sampled_from([(), (1,), (2, 1)][: len(objects)])))
     news = _steps_from_here(data, world.offsets[0], tol)
     heres = np.repeat(world.offsets[0][None, :], len(news), axis=0)
@@ -476,14 +483,7 @@ def test_step_checks_in_the_inner_corner_of_an_l(
 
 
 @settings(max_examples=100, deadline=None)
-@given(
-    st.lists(
-        st.lists(convex_polygons(center=1.0, size=1.0), min_size=1, max_size=2),
-        min_size=2,
-        max_size=4,
-    ),
-    st.data(),
-)
+@given(_UNIONS, st.data())
 def test_a_run_asked_once_per_position_is_its_steps_asked_one_by_one(
     objects: list, data: st.DataObject
 ) -> None:
@@ -492,11 +492,7 @@ def test_a_run_asked_once_per_position_is_its_steps_asked_one_by_one(
     from movplan.local_planner import _step_checks, _steps
 
     tol = 0.3
-    world = _apart_world(objects, [True] + [data.draw(st.booleans()) for _ in objects[1:]])
-    jitter = st.floats(-1.0, 1.0).map(lambda v: round(v, 4))
-    for i in range(len(objects)):
-        world.offsets[i] += [data.draw(jitter), data.draw(jitter)]
-    robot = np.array([data.draw(jitter) * 2.5, data.draw(jitter) * 2.5])
+    world, robot = _random_meeting(objects, data)
     angle = data.draw(st.floats(0.0, 2 * math.pi))
     step = data.draw(st.floats(0.01, tol)) * np.array([math.cos(angle), math.sin(angle)])
     n = data.draw(st.integers(1, 8))
