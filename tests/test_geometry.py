@@ -267,3 +267,16 @@ def test_union_depths_of_many_points_are_each_points_own(parts: list, seed: int)
     for p, got in zip(pts, batch, strict=True):
         assert math.isclose(got, _union_depth_padded(p, pd, 0.0)[0], abs_tol=1e-12)
         assert math.isclose(-got, shapely.distance(shapely.Point(p), boundary), abs_tol=1e-9)
+
+
+@settings(max_examples=50, deadline=None)
+@given(unions, st.floats(0.0, 1.0), st.integers(0, 2**31))
+def test_separations_in_blocks_are_the_separations(parts: list, r: float, seed: int) -> None:
+    """Many centres are answered in blocks of rows (memory); the blocks change nothing."""
+    from movplan.geometry import pad, union_point_separations
+
+    pd = pad(parts)
+    pts = np.random.default_rng(seed).uniform(-1, 4, size=(37, 2))
+    d, u = union_point_separations(pts, r, pd)
+    d_blocks, u_blocks = union_point_separations(pts, r, pd, chunk=pd.offset.size * 5)
+    assert np.array_equal(d, d_blocks) and np.array_equal(u, u_blocks)
