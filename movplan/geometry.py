@@ -386,6 +386,9 @@ def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[f
     union's boundary, and the vector there. The candidates are the feet of the point on
     every offset edge and arc, and the crossings of offset edges and arcs of different
     pieces; the nearest one outside every piece is the answer."""
+    if r == 0:
+        depth, to = _point_union_depths(point[None, :], pieces)
+        return float(depth[0]), to[0]
     real = np.arange(pieces.start.shape[1])[None, :] < pieces.count[:, None]
     owner = np.nonzero(real)[0]
     v = pieces.start[real] - point  # the vertices: centres of the arcs
@@ -425,12 +428,7 @@ def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[f
             perp = np.stack([-dv[:, 1], dv[:, 0]], axis=1) / np.where(ok, dist, 1.0)[:, None]
             cands += [(mid + h[:, None] * perp)[ok], (mid - h[:, None] * perp)[ok]]
     rel = np.concatenate(cands)
-    # only whether a candidate is strictly inside some piece is asked
-    sd = (
-        point_depths(rel + point, pieces)
-        if r == 0
-        else point_signed_distances(rel + point, pieces) - r
-    )
+    sd = point_signed_distances(rel + point, pieces) - r
     scale = 1.0 + float(np.abs(rel + point).max())
     rel = rel[sd.min(axis=1) >= -_EPS * scale]
     norms = np.hypot(rel[:, 0], rel[:, 1])
@@ -438,11 +436,25 @@ def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[f
     return -float(norms[k]), rel[k]
 
 
-def _point_union_depths(points: Array, pieces: Padded) -> Array:
+#: directions a corner candidate is nudged in to see whether the union's outside is next
+#: to it (turned off the axes, which pieces' edges often follow)
+_NUDGES = np.array(
+    [[math.cos(0.3 + k * math.pi / 4), math.sin(0.3 + k * math.pi / 4)] for k in range(8)]
+)
+
+
+def _point_union_depths(points: Array, pieces: Padded) -> tuple[Array, Array]:
     """``_union_depth_padded`` (radius 0) of many points inside one union at once: minus
-    each point's distance to the union's boundary. The crossings of the pieces' edges and
-    their vertices do not depend on the point, so they are found, and kept where they lie
-    on the boundary, once; only the feet of each point on each edge are per point."""
+    each point's distance to the union's boundary, and the vector to the nearest point of
+    it. The candidates are the feet of each point on every edge, the vertices, and the
+    crossings of edges of different pieces; the crossings and vertices do not depend on the
+    point, so they are found, and judged, once.
+
+    A candidate is on the boundary when it is in no piece's interior and the outside is next
+    to it: a foot a little way out along its edge's normal, a corner a little way out in
+    some direction, lies in no piece. The second test is what tells an edge two pieces
+    share (inside the union, yet in neither interior) from the union's own boundary.
+    """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     real = np.arange(pieces.start.shape[1])[None, :] < pieces.count[:, None]
     owner = np.nonzero(real)[0]
@@ -452,22 +464,34 @@ def _point_union_depths(points: Array, pieces: Padded) -> Array:
     l2 = np.einsum("kd,kd->k", e, e)
     t = np.einsum("nkd,kd->nk", pts[:, None, :] - a[None, :, :], e) / np.where(l2 > 0, l2, 1.0)
     feet = a[None, :, :] + np.clip(t, 0.0, 1.0)[..., None] * e[None, :, :]  # (N, E, 2)
-    everything = np.concatenate([corners, feet.reshape(-1, 2)])
-    scale = 1.0 + float(np.abs(everything).max())
-    # only whether a candidate is strictly inside some piece is asked
-    on_boundary = point_depths(everything, pieces).min(axis=1) >= -_EPS * scale
-    n_fixed = len(corners)
-    corners = corners[on_boundary[:n_fixed]]
-    foot_ok = on_boundary[n_fixed:].reshape(len(pts), -1)
-    gap = np.hypot(feet[..., 0] - pts[:, None, 0], feet[..., 1] - pts[:, None, 1])
-    best = np.where(foot_ok, gap, np.inf).min(axis=1)
-    if len(corners):
-        to_corners = np.hypot(
-            corners[None, :, 0] - pts[:, None, 0], corners[None, :, 1] - pts[:, None, 1]
-        )
-        best = np.minimum(best, to_corners.min(axis=1))
-    out: Array = -best
-    return out
+    flat = feet.reshape(-1, 2)
+    scale = 1.0 + max(float(np.abs(corners).max()), float(np.abs(flat).max()))
+    step = 1e-7 * scale
+    # only whether a point is inside some piece, and how deep, is asked
+    n_c, n_f = len(corners), len(flat)
+    nudged_corners = (corners[:, None, :] + step * _NUDGES[None, :, :]).reshape(-1, 2)
+    nudged_feet = (feet + step * pieces.normal[real][None, :, :]).reshape(-1, 2)
+    depth = point_depths(np.concatenate([corners, flat, nudged_corners, nudged_feet]), pieces).min(
+        axis=1
+    )
+    clear_of_interiors = depth[: n_c + n_f] >= -_EPS * scale
+    outside_next = depth[n_c + n_f :] >= -step / 2
+    corner_ok = clear_of_interiors[:n_c] & outside_next[: 8 * n_c].reshape(n_c, 8).any(axis=1)
+    foot_ok = (clear_of_interiors[n_c:] & outside_next[8 * n_c :]).reshape(len(pts), -1)
+    cands = np.concatenate(
+        [
+            np.broadcast_to(corners[corner_ok][None, :, :], (len(pts), int(corner_ok.sum()), 2)),
+            feet,
+        ],
+        axis=1,
+    )
+    ok = np.concatenate([np.ones((len(pts), int(corner_ok.sum())), dtype=bool), foot_ok], axis=1)
+    to = cands - pts[:, None, :]
+    gap = np.where(ok, np.hypot(to[..., 0], to[..., 1]), np.inf)
+    k = np.argmin(gap, axis=1)
+    rows = np.arange(len(pts))
+    out: Array = -gap[rows, k]
+    return out, to[rows, k]
 
 
 # ------------------------------------------------------------------------ public interface
@@ -836,7 +860,7 @@ def refine_unions(
     for c, which in todo.items():
         union = take(pieces, np.arange(first[c], first[c] + sizes[c]))
         if radius == 0.0:
-            out[which, c] = _point_union_depths(pts[which], union)
+            out[which, c] = _point_union_depths(pts[which], union)[0]
         else:
             for r in which:
                 out[r, c] = _union_depth_padded(pts[r], union, radius)[0]

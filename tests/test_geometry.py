@@ -262,7 +262,7 @@ def test_union_depths_of_many_points_are_each_points_own(parts: list, seed: int)
     pts = pts[point_signed_distances(pts, pd).min(axis=1) < -1e-9]
     if not len(pts):
         return
-    batch = _point_union_depths(pts, pd)
+    batch = _point_union_depths(pts, pd)[0]
     boundary = geom(parts).boundary
     for p, got in zip(pts, batch, strict=True):
         assert math.isclose(got, _union_depth_padded(p, pd, 0.0)[0], abs_tol=1e-12)
@@ -280,3 +280,19 @@ def test_separations_in_blocks_are_the_separations(parts: list, r: float, seed: 
     d, u = union_point_separations(pts, r, pd)
     d_blocks, u_blocks = union_point_separations(pts, r, pd, chunk=pd.offset.size * 5)
     assert np.array_equal(d, d_blocks) and np.array_equal(u, u_blocks)
+
+
+def test_an_edge_two_pieces_share_is_not_the_unions_boundary() -> None:
+    """Two triangles sharing an edge: a point just above it is as deep in their union as
+    shapely says, not its distance to the shared edge (found by the property test above)."""
+    from movplan.geometry import _point_union_depths, _union_depth_padded, pad
+
+    parts = [
+        np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]),
+        np.array([[0.0, -1.0], [1.0, 0.0], [0.0, 0.0]]),
+    ]
+    pd = pad(parts)
+    p = np.array([0.49958325, 0.2009145])
+    want = shapely.distance(shapely.Point(p), geom(parts).boundary)
+    assert math.isclose(-_point_union_depths(p[None, :], pd)[0][0], want, abs_tol=1e-9)
+    assert math.isclose(-_union_depth_padded(p, pd, 0.0)[0], want, abs_tol=1e-9)
