@@ -556,10 +556,12 @@ def union_point_separations(
     if len(pieces.count) > 1:
         inside = np.nonzero(d <= 0)[0]
         if len(inside):
-            after = point_signed_distances(q[inside] + radius * u[inside], pieces) - radius
-            after[np.arange(len(inside)), k[inside]] = np.inf
             scale = 1.0 + np.abs(pts[inside]).max(axis=1)
-            for i in inside[after.min(axis=1) < -_EPS * scale]:
+            covered = _covered_exits(
+                q[inside] + radius * u[inside], u[inside], pieces, radius, scale
+            )
+            covered[np.arange(len(inside)), k[inside]] = False
+            for i in inside[covered.any(axis=1)]:
                 d[i], t = _union_depth_padded(pts[i], pieces, radius)
                 norm = float(np.hypot(t[0], t[1]))
                 if norm > 0:
@@ -708,8 +710,14 @@ class PieceLists:
             # inside: the nearest edge of the deepest piece is the way out
             nx, ny = self.edges[k][j][:2]
             ex, ey = qx - d * nx, qy - d * ny
+            # as _covered_exits: the exit, or the outside just past it, in another piece
+            step = 1e-7 * scale
+            px, py = ex + step * nx, ey + step * ny
             for i, edges in enumerate(self.edges):
-                if i != k and self._across(edges, ex, ey)[0] < -_EPS * scale:
+                if i != k and (
+                    self._across(edges, ex, ey)[0] < -_EPS * scale
+                    or self._across(edges, px, py)[0] < -step / 2
+                ):
                     return None
             return d + 0.0, nx, ny
         found = [self._piece(edges, qx, qy) for edges in self.edges]
@@ -721,22 +729,32 @@ class PieceLists:
         return d, (sv * nx + ev * ux) / d, (sv * ny + ev * uy) / d
 
 
-def _inside_exits(points: Array, pieces: Padded, idx: NDArray[np.intp]) -> Array:
+def _inside_exits(points: Array, pieces: Padded, idx: NDArray[np.intp]) -> tuple[Array, Array]:
     """Per row, where ``points[i]`` (inside or on convex ``pieces[idx[i]]``) leaves it:
-    across its nearest edge, the one it is least deep behind."""
+    across its nearest edge, the one it is least deep behind; and that edge's normal."""
     normal = pieces.normal[idx]
     s = np.einsum("mkd,md->mk", normal, points) - pieces.offset[idx]
     rows = np.arange(len(points))
     j = np.argmax(s, axis=1)
-    out: Array = points - s[rows, j][:, None] * normal[rows, j]
-    return out
+    u = normal[rows, j]
+    out: Array = points - s[rows, j][:, None] * u
+    return out, u
 
 
-def _escape_points(points: Array, polys: Padded, radius: float) -> Array:
-    """Per row, where ``points[i]`` leaves convex ``polys[i]`` rounded by ``radius`` along
-    its nearest way out."""
-    q, u = _nearest_exits(points, polys)
-    out: Array = q + radius * u
+def _covered_exits(
+    exits: Array, dirs: Array, pieces: Padded, radius: float, scale: Array
+) -> NDArray[np.bool_]:
+    """(M, P): whether piece j covers exit i, or the outside just past it (a little way on
+    along ``dirs[i]``). The second is what finds an exit onto an edge the piece shares with
+    the one being left: on its boundary, not in its interior, yet not out of the union."""
+    m = len(exits)
+    step = (1e-7 * scale)[:, None]
+    probe = np.concatenate([exits, exits + step * dirs])
+    if radius == 0.0:
+        d = point_depths(probe, pieces)  # only whether, and how deep, is asked
+    else:
+        d = point_signed_distances(probe, pieces) - radius
+    out: NDArray[np.bool_] = (d[:m] < -_EPS * scale[:, None]) | (d[m:] < -step / 2)
     return out
 
 
@@ -839,17 +857,16 @@ def refine_unions(
     own = (j >= lo[:, None]) & (j < hi[:, None])
     deepest = np.argmin(np.where(own, sd[rows], np.inf), axis=1)
     if radius == 0.0:
-        # a point inside: its way out is across the deepest piece's nearest edge, and only
-        # whether that lands inside another piece is asked
-        after = point_depths(_inside_exits(pts[rows], pieces, deepest), pieces)
+        # a point inside: its way out is across the deepest piece's nearest edge
+        esc, u = _inside_exits(pts[rows], pieces, deepest)
     else:
-        esc = _escape_points(pts[rows], take(pieces, deepest), radius)
-        after = point_signed_distances(esc, pieces) - radius
-    after = np.where(own & (j != deepest[:, None]), after, np.inf).min(axis=1)
+        q, u = _nearest_exits(pts[rows], take(pieces, deepest))
+        esc = q + radius * u
     scale = 1.0 + np.abs(pts[rows]).max(axis=1)
+    covered = _covered_exits(esc, u, pieces, radius, scale) & own & (j != deepest[:, None])
     # the entries left to enumerate, by union: a union's crossings serve all its points
     todo: dict[int, list[int]] = {}
-    for i in np.nonzero(after < -_EPS * scale)[0].tolist():
+    for i in np.nonzero(covered.any(axis=1))[0].tolist():
         r, c = int(rows[i]), int(cols[i])
         own_idx = np.arange(lo[i], hi[i])
         if decide_at is not None and _free_exit(pts[r], radius, pieces, own_idx, sd[r]) <= (
@@ -874,13 +891,14 @@ def _free_exit(
     inside = own[sd[own] < 0]
     from_here = np.repeat(point[None, :], len(inside), axis=0)
     if radius == 0.0:
-        after = point_depths(_inside_exits(from_here, pieces, inside), take(pieces, own))
+        exits, u = _inside_exits(from_here, pieces, inside)
     else:
-        exits = _escape_points(from_here, take(pieces, inside), radius)
-        after = point_signed_distances(exits, take(pieces, own)) - radius
-    after[np.arange(len(inside)), np.searchsorted(own, inside)] = np.inf
-    scale = 1.0 + float(np.abs(point).max())
-    free = after.min(axis=1) >= -_EPS * scale
+        q, u = _nearest_exits(from_here, take(pieces, inside))
+        exits = q + radius * u
+    scale = np.full(len(inside), 1.0 + float(np.abs(point).max()))
+    covered = _covered_exits(exits, u, take(pieces, own), radius, scale)
+    covered[np.arange(len(inside)), np.searchsorted(own, inside)] = False
+    free = ~covered.any(axis=1)
     return float((-sd[inside])[free].min()) if free.any() else np.inf
 
 

@@ -296,3 +296,30 @@ def test_an_edge_two_pieces_share_is_not_the_unions_boundary() -> None:
     want = shapely.distance(shapely.Point(p), geom(parts).boundary)
     assert math.isclose(-_point_union_depths(p[None, :], pd)[0][0], want, abs_tol=1e-9)
     assert math.isclose(-_union_depth_padded(p, pd, 0.0)[0], want, abs_tol=1e-9)
+
+
+def test_a_way_out_onto_a_shared_edge_is_not_out_of_the_union() -> None:
+    """Two triangles sharing an edge: the deepest piece's way out lands on the shared edge,
+    in neither interior, yet still inside the union. Every path that asks whether that way
+    out is free (batched distances, separations, the plain-float lists) must enumerate
+    (found by the property tests with a fixed seed)."""
+    from movplan.geometry import (
+        PieceLists,
+        pad,
+        union_point_distances,
+        union_point_separations,
+    )
+
+    parts = [
+        np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]),
+        np.array([[0.0, 0.0], [1.0, -1.0], [1.0, 0.0]]),
+    ]
+    pd = pad(parts)
+    boundary = geom(parts).boundary
+    for p in ([0.5, 0.1], [0.6, -0.05], [0.3, 0.02]):
+        want = -shapely.distance(shapely.Point(p), boundary)
+        assert math.isclose(union_point_distances(np.array([p]), 0.0, pd)[0, 0], want, abs_tol=1e-9)
+        assert math.isclose(
+            union_point_separations(np.array([p]), 0.0, pd)[0][0], want, abs_tol=1e-9
+        )
+        assert PieceLists(pd).separation(p[0], p[1], 1.0 + max(map(abs, p))) is None
