@@ -436,11 +436,57 @@ def _union_depth_padded(point: Array, pieces: Padded, r: float = 0.0) -> tuple[f
     return -float(norms[k]), rel[k]
 
 
-#: directions a corner candidate is nudged in to see whether the union's outside is next
-#: to it (turned off the axes, which pieces' edges often follow)
-_NUDGES = np.array(
-    [[math.cos(0.3 + k * math.pi / 4), math.sin(0.3 + k * math.pi / 4)] for k in range(8)]
-)
+#: a point nudged a little way (1e-7 of the scale) along an edge's normal is inside a piece
+#: when deeper than this fraction of the nudge
+_NUDGE_INSIDE = 1e-3
+
+
+def _corners_on_boundary(corners: Array, pieces: Padded, scale: float) -> NDArray[np.bool_]:
+    """Whether each corner (a vertex, or a crossing of two edges) is on the boundary of the
+    union: in no piece's interior, and some direction from it leaves every piece it is on.
+
+    Each piece a corner is on allows the directions of a half-plane (on an edge) or of a
+    wedge (at a vertex); the corner is on the boundary unless those cover every direction.
+    A corner on one piece only, or where two edges that do not face each other cross, is;
+    for the rest (a vertex on another piece's edge, three pieces meeting) the directions
+    just off each edge it is on are tried: a gap between the cones opens beside one of them.
+    """
+    k_max = pieces.start.shape[1]
+    real = np.arange(k_max)[None, :] < pieces.count[:, None]
+    across = np.einsum("pkd,cd->cpk", pieces.normal, corners) - pieces.offset[None, :, :]
+    across = np.where(real[None, :, :], across, -np.inf)
+    tol = _EPS * scale
+    deepest = across.max(axis=2)
+    on = np.abs(deepest) <= tol  # (C, P): on that piece's boundary
+    active = (on[..., None] & (across >= -tol)).reshape(len(corners), -1)  # the edges it is on
+    n_on = on.sum(axis=1)
+    clear = ~(deepest < -tol).any(axis=1)
+    out: NDArray[np.bool_] = clear & (n_on <= 1)
+    normal = pieces.normal.reshape(-1, 2)
+    unit = pieces.unit.reshape(-1, 2)
+    two = clear & (n_on == 2) & (active.sum(axis=1) == 2)
+    if two.any():
+        pair = np.argsort(~active[two], axis=1, kind="stable")[:, :2]
+        facing = np.einsum("cd,cd->c", normal[pair[:, 0]], normal[pair[:, 1]]) <= -1 + 1e-12
+        out[np.nonzero(two)[0]] = ~facing
+    for c in np.nonzero(clear & ~out & ~two)[0].tolist():
+        edges = np.nonzero(active[c])[0]
+        rays = np.concatenate([unit[edges], -unit[edges]])
+        # each ray turned a little either way (sin, cos of 1e-6 rad)
+        dirs = np.concatenate(
+            [
+                np.stack([rays[:, 0] - si * rays[:, 1], si * rays[:, 0] + rays[:, 1]], axis=1)
+                for si in (1e-6, -1e-6)
+            ]
+        )
+        leaves = (dirs @ normal[edges].T) > 1e-12  # direction d leaves across edge a
+        owner = edges // k_max
+        # outside: for every piece the corner is on, d leaves across one of its edges
+        outside = np.ones(len(dirs), dtype=bool)
+        for q in np.unique(owner):
+            outside &= leaves[:, owner == q].any(axis=1)
+        out[c] = bool(outside.any())
+    return out
 
 
 def _point_union_depths(points: Array, pieces: Padded) -> tuple[Array, Array]:
@@ -451,9 +497,10 @@ def _point_union_depths(points: Array, pieces: Padded) -> tuple[Array, Array]:
     point, so they are found, and judged, once.
 
     A candidate is on the boundary when it is in no piece's interior and the outside is next
-    to it: a foot a little way out along its edge's normal, a corner a little way out in
-    some direction, lies in no piece. The second test is what tells an edge two pieces
-    share (inside the union, yet in neither interior) from the union's own boundary.
+    to it: a foot a little way out along its edge's normal lies in no piece, and some
+    direction from a corner leaves every piece it is on (``_corners_on_boundary``). The
+    second test is what tells an edge two pieces share (inside the union, yet in neither
+    interior) from the union's own boundary.
     """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     real = np.arange(pieces.start.shape[1])[None, :] < pieces.count[:, None]
@@ -468,16 +515,13 @@ def _point_union_depths(points: Array, pieces: Padded) -> tuple[Array, Array]:
     scale = 1.0 + max(float(np.abs(corners).max()), float(np.abs(flat).max()))
     step = 1e-7 * scale
     # only whether a point is inside some piece, and how deep, is asked
-    n_c, n_f = len(corners), len(flat)
-    nudged_corners = (corners[:, None, :] + step * _NUDGES[None, :, :]).reshape(-1, 2)
+    n_f = len(flat)
     nudged_feet = (feet + step * pieces.normal[real][None, :, :]).reshape(-1, 2)
-    depth = point_depths(np.concatenate([corners, flat, nudged_corners, nudged_feet]), pieces).min(
-        axis=1
-    )
-    clear_of_interiors = depth[: n_c + n_f] >= -_EPS * scale
-    outside_next = depth[n_c + n_f :] >= -step / 2
-    corner_ok = clear_of_interiors[:n_c] & outside_next[: 8 * n_c].reshape(n_c, 8).any(axis=1)
-    foot_ok = (clear_of_interiors[n_c:] & outside_next[8 * n_c :]).reshape(len(pts), -1)
+    depth = point_depths(np.concatenate([flat, nudged_feet]), pieces).min(axis=1)
+    foot_ok = (depth[:n_f] >= -_EPS * scale) & (depth[n_f:] >= -_NUDGE_INSIDE * step)
+    # a foot at an end of its edge is a vertex: judged with the corners, not by the normal
+    foot_ok = foot_ok.reshape(len(pts), -1) & (t > 0.0) & (t < 1.0)
+    corner_ok = _corners_on_boundary(corners, pieces, scale)
     cands = np.concatenate(
         [
             np.broadcast_to(corners[corner_ok][None, :, :], (len(pts), int(corner_ok.sum()), 2)),
@@ -716,7 +760,7 @@ class PieceLists:
             for i, edges in enumerate(self.edges):
                 if i != k and (
                     self._across(edges, ex, ey)[0] < -_EPS * scale
-                    or self._across(edges, px, py)[0] < -step / 2
+                    or self._across(edges, px, py)[0] < -_NUDGE_INSIDE * step
                 ):
                     return None
             return d + 0.0, nx, ny
@@ -754,7 +798,7 @@ def _covered_exits(
         d = point_depths(probe, pieces)  # only whether, and how deep, is asked
     else:
         d = point_signed_distances(probe, pieces) - radius
-    out: NDArray[np.bool_] = (d[:m] < -_EPS * scale[:, None]) | (d[m:] < -step / 2)
+    out: NDArray[np.bool_] = (d[:m] < -_EPS * scale[:, None]) | (d[m:] < -_NUDGE_INSIDE * step)
     return out
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -323,3 +324,47 @@ def test_a_way_out_onto_a_shared_edge_is_not_out_of_the_union() -> None:
             union_point_separations(np.array([p]), 0.0, pd)[0][0], want, abs_tol=1e-9
         )
         assert PieceLists(pd).separation(p[0], p[1], 1.0 + max(map(abs, p))) is None
+
+
+@pytest.mark.parametrize(
+    ("parts", "point"),
+    [
+        # a vertex of one piece on the edges of two others: inside the union
+        (
+            [
+                [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+                [[0.0, 0.0], [0.5, 0.0], [0.0, 1.0]],
+                [[0.25, -1.0], [1.75, 0.0], [0.25, 0.0]],
+            ],
+            [0.6805853, -0.24860267],
+        ),
+        # a crossing whose outside is a narrow wedge (17 degrees): on the boundary
+        (
+            [
+                [[-0.1875, -0.5], [0.4375, 0.5], [-0.1875, 0.5]],
+                [[-1.4375, 0.0], [-0.21875, 0.0], [-0.0625, 0.5]],
+            ],
+            [-0.30115244, 0.19074888],
+        ),
+        # four squares meeting at a vertex, inside all of their union
+        (
+            [
+                [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+                [[-1.0, 0.0], [0.0, 0.0], [0.0, 1.0], [-1.0, 1.0]],
+                [[-1.0, -1.0], [0.0, -1.0], [0.0, 0.0], [-1.0, 0.0]],
+                [[0.0, -1.0], [1.0, -1.0], [1.0, 0.0], [0.0, 0.0]],
+            ],
+            [0.05, 0.1],
+        ),
+    ],
+)
+def test_corners_of_a_union_where_pieces_meet(parts: list, point: list) -> None:
+    """Which corners are the union's boundary, where pieces meet in ways random shapes do
+    not: the depth is shapely's (found by the property tests under fixed seeds)."""
+    from movplan.geometry import _union_depth_padded, pad
+
+    polys = [np.array(p) for p in parts]
+    want = shapely.distance(shapely.Point(point), geom(polys).boundary)
+    assert math.isclose(
+        -_union_depth_padded(np.array(point), pad(polys), 0.0)[0], want, abs_tol=1e-9
+    )
