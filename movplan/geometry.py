@@ -469,23 +469,44 @@ def _corners_on_boundary(corners: Array, pieces: Padded, scale: float) -> NDArra
         pair = np.argsort(~active[two], axis=1, kind="stable")[:, :2]
         facing = np.einsum("cd,cd->c", normal[pair[:, 0]], normal[pair[:, 1]]) <= -1 + 1e-12
         out[np.nonzero(two)[0]] = ~facing
-    for c in np.nonzero(clear & ~out & ~two)[0].tolist():
-        edges = np.nonzero(active[c])[0]
-        rays = np.concatenate([unit[edges], -unit[edges]])
-        # each ray turned a little either way (sin, cos of 1e-6 rad)
-        dirs = np.concatenate(
-            [
-                np.stack([rays[:, 0] - si * rays[:, 1], si * rays[:, 0] + rays[:, 1]], axis=1)
-                for si in (1e-6, -1e-6)
-            ]
-        )
-        leaves = (dirs @ normal[edges].T) > 1e-12  # direction d leaves across edge a
-        owner = edges // k_max
-        # outside: for every piece the corner is on, d leaves across one of its edges
-        outside = np.ones(len(dirs), dtype=bool)
-        for q in np.unique(owner):
-            outside &= leaves[:, owner == q].any(axis=1)
-        out[c] = bool(outside.any())
+    rest = np.nonzero(clear & ~out & ~two)[0]
+    if len(rest):
+        out[rest] = _cones_leave_a_gap(active[rest], on[rest], normal, unit, k_max)
+    return out
+
+
+def _cones_leave_a_gap(
+    active: NDArray[np.bool_],
+    on: NDArray[np.bool_],
+    normal: Array,
+    unit: Array,
+    k_max: int,
+) -> NDArray[np.bool_]:
+    """For corners (rows) on several pieces: whether some direction leaves every piece the
+    corner is on. ``active`` (M, P*K) are the edges each corner is on, ``on`` (M, P) the
+    pieces. The directions tried are each active edge's, both ways, turned 1e-6 rad either
+    way: where the pieces' cones leave a gap, it opens beside one of those rays."""
+    m = len(active)
+    n_active = active.sum(axis=1)
+    width = int(n_active.max())
+    # each corner's active edges, padded with its first (which changes no answer)
+    order = np.argsort(~active, axis=1, kind="stable")[:, :width]
+    edges = np.where(np.arange(width)[None, :] < n_active[:, None], order, order[:, :1])
+    rays = np.concatenate([unit[edges], -unit[edges]], axis=1)  # (M, 2A, 2)
+    dirs = np.concatenate(
+        [
+            np.stack([rays[..., 0] - si * rays[..., 1], si * rays[..., 0] + rays[..., 1]], -1)
+            for si in (1e-6, -1e-6)
+        ],
+        axis=1,
+    )  # (M, 4A, 2)
+    leaves = np.einsum("mdx,max->mda", dirs, normal[edges]) > 1e-12  # across edge a
+    owner = np.zeros((m, width, on.shape[1]))
+    owner[np.arange(m)[:, None], np.arange(width)[None, :], edges // k_max] = 1.0
+    # a direction leaves a piece when it leaves across one of that piece's active edges
+    leaves_piece = np.einsum("mda,map->mdp", leaves.astype(np.float64), owner) > 0
+    outside = (leaves_piece | ~on[:, None, :]).all(axis=2)
+    out: NDArray[np.bool_] = outside.any(axis=1)
     return out
 
 
@@ -521,21 +542,27 @@ def _point_union_depths(points: Array, pieces: Padded) -> tuple[Array, Array]:
     foot_ok = (depth[:n_f] >= -_EPS * scale) & (depth[n_f:] >= -_NUDGE_INSIDE * step)
     # a foot at an end of its edge is a vertex: judged with the corners, not by the normal
     foot_ok = foot_ok.reshape(len(pts), -1) & (t > 0.0) & (t < 1.0)
-    corner_ok = _corners_on_boundary(corners, pieces, scale)
-    cands = np.concatenate(
-        [
-            np.broadcast_to(corners[corner_ok][None, :, :], (len(pts), int(corner_ok.sum()), 2)),
-            feet,
-        ],
-        axis=1,
-    )
-    ok = np.concatenate([np.ones((len(pts), int(corner_ok.sum())), dtype=bool), foot_ok], axis=1)
-    to = cands - pts[:, None, :]
-    gap = np.where(ok, np.hypot(to[..., 0], to[..., 1]), np.inf)
-    k = np.argmin(gap, axis=1)
+    foot_to = feet - pts[:, None, :]
+    foot_gap = np.where(foot_ok, np.hypot(foot_to[..., 0], foot_to[..., 1]), np.inf)
+    best = np.argmin(foot_gap, axis=1)
     rows = np.arange(len(pts))
-    out: Array = -gap[rows, k]
-    return out, to[rows, k]
+    out: Array = -foot_gap[rows, best]
+    to = foot_to[rows, best]
+    # only corners nearer some point than its nearest foot can be its answer: only they
+    # are judged
+    corner_to = corners[None, :, :] - pts[:, None, :]
+    corner_gap = np.hypot(corner_to[..., 0], corner_to[..., 1])
+    nearer = corner_gap < -out[:, None]
+    maybe = np.nonzero(nearer.any(axis=0))[0]
+    if len(maybe):
+        judged = np.zeros(len(corners), dtype=bool)
+        judged[maybe] = _corners_on_boundary(corners[maybe], pieces, scale)
+        corner_gap = np.where(judged[None, :], corner_gap, np.inf)
+        c = np.argmin(corner_gap, axis=1)
+        closer = corner_gap[rows, c] < -out
+        out[closer] = -corner_gap[rows, c][closer]
+        to[closer] = corner_to[rows, c][closer]
+    return out, to
 
 
 # ------------------------------------------------------------------------ public interface
@@ -754,13 +781,16 @@ class PieceLists:
             # inside: the nearest edge of the deepest piece is the way out
             nx, ny = self.edges[k][j][:2]
             ex, ey = qx - d * nx, qy - d * ny
-            # as _covered_exits: the exit, or the outside just past it, in another piece
+            # as _covered_exits: the exit, or the outside just past it, in another piece;
+            # the second asked only where the exit is within the nudge of that piece
             step = 1e-7 * scale
             px, py = ex + step * nx, ey + step * ny
             for i, edges in enumerate(self.edges):
-                if i != k and (
-                    self._across(edges, ex, ey)[0] < -_EPS * scale
-                    or self._across(edges, px, py)[0] < -_NUDGE_INSIDE * step
+                if i == k:
+                    continue
+                at = self._across(edges, ex, ey)[0]
+                if at < -_EPS * scale or (
+                    at <= step and self._across(edges, px, py)[0] < -_NUDGE_INSIDE * step
                 ):
                     return None
             return d + 0.0, nx, ny
