@@ -113,14 +113,7 @@ def pad(polys: Sequence[Array], k_max: int | None = None) -> Padded:
     real = j[None, :] < counts[:, None]
     start_i = first[:, None] + np.where(real, j[None, :], 0)
     end_i = first[:, None] + np.where(real, (j[None, :] + 1) % counts[:, None], 1)
-    start = flat[start_i]
-    edge = flat[end_i] - start
-    length = np.hypot(edge[..., 0], edge[..., 1])
-    unit = edge / np.where(length > 0, length, 1.0)[..., None]
-    normal = np.stack([unit[..., 1], -unit[..., 0]], axis=-1)
-    offset = np.einsum("pkd,pkd->pk", normal, start)
-    along = np.einsum("pkd,pkd->pk", unit, start)
-    return Padded(start, unit, length, normal, offset, along, counts)
+    return _from_edges(flat[start_i], flat[end_i], counts)
 
 
 def pad_vertices(verts: Array, counts: NDArray[np.int64]) -> Padded:
@@ -131,6 +124,11 @@ def pad_vertices(verts: Array, counts: NDArray[np.int64]) -> Padded:
     rows = np.arange(p_count)[:, None]
     start = verts[rows, np.where(real, j[None, :], 0)]
     end = verts[rows, np.where(real, (j[None, :] + 1) % counts[:, None], 1)]
+    return _from_edges(start, end, counts)
+
+
+def _from_edges(start: Array, end: Array, counts: NDArray[np.int64]) -> Padded:
+    """The padded polygons whose edges run from ``start`` to ``end`` (P, K, 2)."""
     edge = end - start
     length = np.hypot(edge[..., 0], edge[..., 1])
     unit = edge / np.where(length > 0, length, 1.0)[..., None]
@@ -239,7 +237,8 @@ def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 18) -
     Negative inside (minus the distance to the boundary), exact everywhere. Each point is
     put in every edge's frame by two small matrix products: ``s`` across the edge (its
     maximum is the inside distance) and ``t`` along it, so the distance to the segment is
-    ``hypot(t - clip(t, 0, L), s)``.
+    ``hypot(t - clip(t, 0, L), s)``. Small inputs go to ``_edge_frames``, which keeps the
+    frames for the callers that read the nearest way out off them.
     """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     n = len(pts)
@@ -249,6 +248,7 @@ def point_signed_distances(points: Array, polys: Padded, chunk: int = 1 << 18) -
     out = np.empty((n, p_count))
     if not n or not p_count:
         return out
+    # in blocks of rows, to bound memory; in place, since only the distances are kept
     frame_t = polys.unit.reshape(-1, 2).T.copy()
     frame_s = polys.normal.reshape(-1, 2).T.copy()
     bias_t = polys.along.reshape(-1)
@@ -833,32 +833,12 @@ def _covered_exits(
 
 
 def _nearest_exits(points: Array, polys: Padded) -> tuple[Array, Array]:
-    """Per row, the point of convex ``polys[i]``'s boundary nearest ``points[i]`` and the
-    outward direction there: the nearest edge's normal when the point is inside or on the
-    boundary, else the way from that boundary point toward the point."""
+    """``_exits`` of each point against its own convex polygon, ``polys[i]`` for
+    ``points[i]``."""
     s = np.einsum("mkd,md->mk", polys.normal, points) - polys.offset
-    rows = np.arange(len(points))
-    j_in = np.argmax(s, axis=1)
-    s_in = s[rows, j_in]
-    u = polys.normal[rows, j_in]
-    q = points - s_in[:, None] * u
-    out = np.nonzero(s_in > 0.0)[0]
-    if not len(out):
-        return q, u
-    # outside: the nearest point of the nearest edge, and the way from there to the point
-    pts, start, unit = points[out], polys.start[out], polys.unit[out]
-    rel = pts[:, None, :] - start
-    t = np.clip(np.einsum("mkd,mkd->mk", rel, unit), 0.0, polys.length[out])
-    gap = rel - t[..., None] * unit
-    dist = np.hypot(gap[..., 0], gap[..., 1])
-    sub = np.arange(len(out))
-    j_out = np.argmin(dist, axis=1)
-    d_out = dist[sub, j_out]
-    q[out] = pts - gap[sub, j_out]
-    tiny = 1e-12 * (1.0 + np.abs(pts).max(axis=1))
-    safe = np.where(d_out > tiny, d_out, 1.0)[:, None]
-    u[out] = np.where((d_out > tiny)[:, None], gap[sub, j_out] / safe, polys.normal[out, j_out])
-    return q, u
+    e = np.einsum("mkd,md->mk", polys.unit, points) - polys.along
+    e -= np.clip(e, 0.0, polys.length)
+    return _exits(points, polys.normal, polys.unit, s, e)
 
 
 def union_point_distances(

@@ -196,13 +196,14 @@ class GeometryCheck:
         # a union is at least as deep as its deepest piece, so only overlaps shallower than
         # the tolerance need its exact depth; and d(B + t, O) is 1-Lipschitz in t, so not
         # even those within the tolerance's length of path from where the object was clear
-        along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(samples, axis=0).T))])
-        clear_at = np.maximum.accumulate(np.where(d >= 0, along[:, None], -np.inf), axis=0)
         multi = np.diff(np.append(first, len(pieces.count))) > 1
         open_ = (d < 0) & (d > -self.tol) & multi[None, :]
-        rows, cols = np.nonzero(open_ & (along[:, None] - clear_at > self.tol))
-        if len(rows):
-            refine_unions(samples, 0.0, pieces, first, sd, d, rows, cols, -self.tol)
+        if open_.any():
+            along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(samples, axis=0).T))])
+            clear_at = np.maximum.accumulate(np.where(d >= 0, along[:, None], -np.inf), axis=0)
+            rows, cols = np.nonzero(open_ & (along[:, None] - clear_at > self.tol))
+            if len(rows):
+                refine_unions(samples, 0.0, pieces, first, sd, d, rows, cols, -self.tol)
         depth = -d
         deep = np.nonzero((depth > self.tol).any(axis=0))[0]
         if len(deep):
