@@ -251,10 +251,10 @@ def test_union_depths_of_many_points_are_each_points_own(parts: list, seed: int)
     """The batched enumeration (crossings found once per union) gives every point inside the
     depth the one-point enumeration gives it, and both agree with shapely."""
     from movplan.geometry import (
-        _point_union_depths,
-        _union_depth_padded,
         pad,
         point_signed_distances,
+        point_union_depths,
+        union_depth,
     )
 
     pd = pad(parts)
@@ -263,10 +263,10 @@ def test_union_depths_of_many_points_are_each_points_own(parts: list, seed: int)
     pts = pts[point_signed_distances(pts, pd).min(axis=1) < -1e-9]
     if not len(pts):
         return
-    batch = _point_union_depths(pts, pd)[0]
+    batch = point_union_depths(pts, pd)[0]
     boundary = geom(parts).boundary
     for p, got in zip(pts, batch, strict=True):
-        assert math.isclose(got, _union_depth_padded(p, pd, 0.0)[0], abs_tol=1e-12)
+        assert math.isclose(got, union_depth(p, pd, 0.0)[0], abs_tol=1e-12)
         assert math.isclose(-got, shapely.distance(shapely.Point(p), boundary), abs_tol=1e-9)
 
 
@@ -286,7 +286,7 @@ def test_separations_in_blocks_are_the_separations(parts: list, r: float, seed: 
 def test_an_edge_two_pieces_share_is_not_the_unions_boundary() -> None:
     """Two triangles sharing an edge: a point just above it is as deep in their union as
     shapely says, not its distance to the shared edge (found by the property test above)."""
-    from movplan.geometry import _point_union_depths, _union_depth_padded, pad
+    from movplan.geometry import pad, point_union_depths, union_depth
 
     parts = [
         np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]),
@@ -295,8 +295,8 @@ def test_an_edge_two_pieces_share_is_not_the_unions_boundary() -> None:
     pd = pad(parts)
     p = np.array([0.49958325, 0.2009145])
     want = shapely.distance(shapely.Point(p), geom(parts).boundary)
-    assert math.isclose(-_point_union_depths(p[None, :], pd)[0][0], want, abs_tol=1e-9)
-    assert math.isclose(-_union_depth_padded(p, pd, 0.0)[0], want, abs_tol=1e-9)
+    assert math.isclose(-point_union_depths(p[None, :], pd)[0][0], want, abs_tol=1e-9)
+    assert math.isclose(-union_depth(p, pd, 0.0)[0], want, abs_tol=1e-9)
 
 
 def test_a_way_out_onto_a_shared_edge_is_not_out_of_the_union() -> None:
@@ -361,10 +361,8 @@ def test_a_way_out_onto_a_shared_edge_is_not_out_of_the_union() -> None:
 def test_corners_of_a_union_where_pieces_meet(parts: list, point: list) -> None:
     """Which corners are the union's boundary, where pieces meet in ways random shapes do
     not: the depth is shapely's (found by the property tests under fixed seeds)."""
-    from movplan.geometry import _union_depth_padded, pad
+    from movplan.geometry import pad, union_depth
 
     polys = [np.array(p) for p in parts]
     want = shapely.distance(shapely.Point(point), geom(polys).boundary)
-    assert math.isclose(
-        -_union_depth_padded(np.array(point), pad(polys), 0.0)[0], want, abs_tol=1e-9
-    )
+    assert math.isclose(-union_depth(np.array(point), pad(polys), 0.0)[0], want, abs_tol=1e-9)

@@ -1,0 +1,170 @@
+"""One-point questions on plain floats: numpy's per-call cost dominates on a few small pieces."""
+
+from __future__ import annotations
+
+import math
+from typing import TypeAlias
+
+from .padded import Padded
+from .tolerances import EPS, NUDGE_INSIDE
+
+
+def _ring_angles(v: list[tuple[float, float]]) -> tuple[int, list[float]]:
+    """``_lowest_first`` of one ring on plain floats."""
+    y0 = min(p[1] for p in v)
+    first = min((i for i, p in enumerate(v) if p[1] == y0), key=lambda i: v[i][0])
+    n = len(v)
+    angs = []
+    for m in range(n):
+        (xa, ya), (xb, yb) = v[(first + m) % n], v[(first + m + 1) % n]
+        a = math.atan2(yb - ya, xb - xa) % (2 * math.pi)
+        angs.append(0.0 if a >= 2 * math.pi else a)
+    return first, angs
+
+
+def _merge_rings(
+    vb: list[tuple[float, float]], va: list[tuple[float, float]]
+) -> list[tuple[float, float]]:
+    """``minkowski_pieces`` of one pair of rings on plain floats: the same merge by angle
+    (B's edges first among equal angles), the same sums of one vertex of each."""
+    fb, ang_b = _ring_angles(vb)
+    fa, ang_a = _ring_angles(va)
+    cb, ca = len(vb), len(va)
+    order = sorted(range(cb + ca), key=lambda t: ang_b[t] if t < cb else ang_a[t - cb])
+    verts = []
+    tb = ta = 0
+    for t in order:
+        xb, yb = vb[(fb + tb) % cb]
+        xa, ya = va[(fa + ta) % ca]
+        verts.append((xb + xa, yb + ya))
+        if t < cb:
+            tb += 1
+        else:
+            ta += 1
+    return verts
+
+
+#: one edge of a piece on plain floats: normal (x, y), offset, unit (x, y), along, length
+_Edge: TypeAlias = tuple[float, float, float, float, float, float, float]
+
+
+def _ring_edges(v: list[tuple[float, float]]) -> list[_Edge]:
+    """A ring's edges as ``PieceLists`` keeps them: normal, offset, unit, along, length."""
+    edges = []
+    n = len(v)
+    for j in range(n):
+        (x0, y0), (x1, y1) = v[j], v[(j + 1) % n]
+        ex, ey = x1 - x0, y1 - y0
+        length = math.hypot(ex, ey)
+        ux, uy = (ex / length, ey / length) if length > 0 else (ex, ey)
+        nx, ny = uy, -ux
+        edges.append((nx, ny, nx * x0 + ny * y0, ux, uy, ux * x0 + uy * y0, length))
+    return edges
+
+
+class PieceLists:
+    """A padded set's real edges as plain floats, for one-point questions: with a few
+    pieces of a few edges, numpy's cost per call would be most of the time. The answers are
+    those of ``point_signed_distances`` and ``union_point_separations`` (radius 0), to
+    rounding; a point queried is taken relative to the pieces' frame (minus ``shift``)."""
+
+    __slots__ = ("edges",)
+    edges: list[list[_Edge]]
+
+    def __init__(self, pd: Padded) -> None:
+        cols = zip(
+            pd.normal[..., 0].tolist(),
+            pd.normal[..., 1].tolist(),
+            pd.offset.tolist(),
+            pd.unit[..., 0].tolist(),
+            pd.unit[..., 1].tolist(),
+            pd.along.tolist(),
+            pd.length.tolist(),
+            pd.count.tolist(),
+            strict=True,
+        )
+        self.edges = [list(zip(*c[:7], strict=True))[: c[7]] for c in cols]
+
+    @classmethod
+    def minkowski(cls, pa: Padded, pb: Padded) -> PieceLists:
+        """``PieceLists(minkowski_pieces(pa, pb))`` computed on plain floats, for the few
+        small pieces one sweep rectangle W makes with one object."""
+        out = cls.__new__(cls)
+        out.edges = []
+        va_all, vb_all = pa.start.tolist(), pb.start.tolist()
+        for ia, ca in enumerate(pa.count.tolist()):
+            va = [(-x, -y) for x, y in va_all[ia][:ca]]
+            for ib, cb in enumerate(pb.count.tolist()):
+                vb = [(x, y) for x, y in vb_all[ib][:cb]]
+                out.edges.append(_ring_edges(_merge_rings(vb, va)))
+        return out
+
+    def signed_distances(self, qx: float, qy: float) -> list[float]:
+        return [self._piece(edges, qx, qy)[0] for edges in self.edges]
+
+    def depth(self, qx: float, qy: float) -> float:
+        """The least piece distance where it is <= 0 (minus the deepest penetration, 0 for
+        a touch); a positive number, not a distance, when the point is clear of them all:
+        for the questions that only ask for the sign."""
+        return min(
+            max([nx * qx + ny * qy - off for nx, ny, off, _, _, _, _ in edges])
+            for edges in self.edges
+        )
+
+    @staticmethod
+    def _across(edges: list[_Edge], qx: float, qy: float) -> tuple[float, int]:
+        """The largest distance across an edge (the signed distance when <= 0), and which
+        (the first such)."""
+        vals = [nx * qx + ny * qy - off for nx, ny, off, _, _, _, _ in edges]
+        best = max(vals)
+        return best, vals.index(best)
+
+    @classmethod
+    def _piece(cls, edges: list[_Edge], qx: float, qy: float) -> tuple[float, int, float, float]:
+        """Signed distance to one piece, and its nearest edge with the point's frame there
+        (across, and along past the segment's end)."""
+        best, j_in = cls._across(edges, qx, qy)
+        if best <= 0.0:
+            return best, j_in, best, 0.0
+        gap, j_out, s_out, e_out = math.inf, 0, 0.0, 0.0
+        for j, (nx, ny, off, ux, uy, al, ln) in enumerate(edges):
+            sv = nx * qx + ny * qy - off
+            t = ux * qx + uy * qy - al
+            ev = t - (0.0 if t < 0.0 else ln if t > ln else t)
+            g = math.hypot(ev, sv)
+            if g < gap:
+                gap, j_out, s_out, e_out = g, j, sv, ev
+        return gap, j_out, s_out, e_out
+
+    def separation(self, qx: float, qy: float, scale: float) -> tuple[float, float, float] | None:
+        """d of the point to the union and the direction that increases it fastest, or
+        None where only the union's enumeration can tell (the deepest piece's way out lands
+        inside another piece). ``scale`` is 1 + the largest absolute coordinate of the
+        point where it stands, which rounding is measured against."""
+        across = [self._across(edges, qx, qy) for edges in self.edges]
+        k = min(range(len(across)), key=lambda i: across[i][0])
+        d, j = across[k]
+        if d <= 0.0:
+            # inside: the nearest edge of the deepest piece is the way out
+            nx, ny = self.edges[k][j][:2]
+            ex, ey = qx - d * nx, qy - d * ny
+            # as covered_exits: the exit, or the outside just past it, in another piece;
+            # the second asked only where the exit is within the nudge of that piece
+            step = 1e-7 * scale
+            px, py = ex + step * nx, ey + step * ny
+            for i, edges in enumerate(self.edges):
+                if i == k:
+                    continue
+                at = self._across(edges, ex, ey)[0]
+                if at < -EPS * scale or (
+                    at <= step and self._across(edges, px, py)[0] < -NUDGE_INSIDE * step
+                ):
+                    return None
+            return d + 0.0, nx, ny
+        found = [self._piece(edges, qx, qy) for edges in self.edges]
+        k = min(range(len(found)), key=lambda i: found[i][0])
+        d, j, sv, ev = found[k]
+        nx, ny, _, ux, uy, _, _ = self.edges[k][j]
+        if d <= 1e-12 * scale:
+            return d, nx, ny
+        return d, (sv * nx + ev * ux) / d, (sv * ny + ev * uy) / d
