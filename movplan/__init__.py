@@ -6,12 +6,12 @@ The core is pure: numpy and shapely in, a :class:`PlanResult` and typed events o
 from .errors import MovplanError, ParamsError, SceneError
 from .events import MemorySink, NullSink, Sink
 from .geometry import Disk, Separation, generalized_distance
-from .global_planner import Cost, PlanResult, plan
 from .local_planner import Motion
 from .params import PlanParams, resolve_params
+from .planner import plan
+from .run import Cost, PlanResult, Status
 from .scene import Scene, SceneObject, load_scene, parse_scene
-
-__version__ = "0.1.0"
+from .version import __version__
 
 __all__ = [
     "Cost",
@@ -28,6 +28,7 @@ __all__ = [
     "SceneObject",
     "Separation",
     "Sink",
+    "Status",
     "__version__",
     "generalized_distance",
     "load_scene",

@@ -24,8 +24,8 @@ from .geometry import (
     pad,
     point_signed_distances,
 )
-from .global_planner import plan
 from .params import resolve_params
+from .planner import plan
 from .scene import Scene, load_scene, parse_scene
 from .warehouse import make_warehouse
 
@@ -214,7 +214,7 @@ def bench_runs(repeats: int, quick: bool) -> None:
     """slide and shove_aside checking runs of steps per call against one step per call,
     interleaved run by run: medians, the ratio, and whether the events agree."""
     from .events import MemorySink
-    from .local_planner import one_step_per_call
+    from .local_planner import ONE_STEP_PER_CALL
     from .testing import first_difference
 
     print("\nstraight runs: steps checked in batches vs one step per call (median)")
@@ -224,16 +224,14 @@ def bench_runs(repeats: int, quick: bool) -> None:
         times: dict[str, list[float]] = {"batched": [], "single": []}
         sinks = {"batched": MemorySink(), "single": MemorySink()}
         plan(sc, sink=sinks["batched"])
-        with one_step_per_call():
-            plan(sc, sink=sinks["single"])
+        plan(sc, sink=sinks["single"], runs=ONE_STEP_PER_CALL)
         for _ in range(repeats):
             t0 = time.perf_counter()
             plan(sc)
             times["batched"].append(time.perf_counter() - t0)
-            with one_step_per_call():
-                t0 = time.perf_counter()
-                plan(sc)
-                times["single"].append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            plan(sc, runs=ONE_STEP_PER_CALL)
+            times["single"].append(time.perf_counter() - t0)
         same = first_difference(
             sinks["batched"].events, sinks["single"].events, rel_tol=1e-9, abs_tol=1e-12
         )

@@ -20,9 +20,9 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from .geometry import Array, disk_union_distance, union_union_distance
-from .global_planner import PlanResult
 from .local_planner import Motion
 from .params import PlanParams
+from .run import PlanResult
 from .scene import Scene
 from .world import World
 

@@ -10,8 +10,9 @@ from typing import Annotated
 import typer
 
 from .errors import MovplanError, ParamsError, SceneError
-from .global_planner import PlanResult, motion_to_json, plan
 from .params import resolve_params
+from .planner import plan
+from .run import PlanResult, motion_to_json
 from .scene import iter_scene_files, load_scene
 
 app = typer.Typer(

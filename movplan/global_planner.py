@@ -8,65 +8,29 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from dataclasses import dataclass, field
-from typing import Any
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .dijkstra import DijkstraStats, SubgoalGraph
 from .events import (
-    LOG_FORMAT,
     CandidateSequence,
     DijkstraRun,
     EdgeDeleted,
     EdgesAdded,
     GridBuilt,
-    LocalMoveAttempt,
-    LocalMoveStarted,
-    NullSink,
-    Point,
-    RunManifest,
-    RunResult,
-    SceneLoaded,
     Sink,
     SubgoalPromoted,
     SubgoalSampled,
 )
 from .geometry import Array
-from .local_planner import Context, LocalResult, Motion, local_move
-from .params import PlanParams, resolve_params
+from .local_planner import Context, Motion, Runs
+from .params import PlanParams
+from .run import GOAL, START, PlanResult, Status, call_local, emit_run_start, finish_run
 from .scene import Scene
 from .world import World
-
-START, GOAL = 0, 1
-STATUSES = ("success", "no_path", "budget_exhausted", "interrupted")
-
-
-@dataclass(frozen=True, slots=True)
-class Cost:
-    robot_length: float
-    work: float
-
-    @property
-    def total(self) -> float:
-        return self.robot_length + self.work
-
-    def to_dict(self) -> dict[str, float]:
-        return {"robot_length": self.robot_length, "work": self.work, "total": self.total}
-
-
-@dataclass(frozen=True, slots=True)
-class PlanResult:
-    status: str
-    motions: tuple[Motion, ...]
-    final_offsets: dict[str, tuple[float, float]]
-    cost: Cost
-    counters: dict[str, int]
-    #: node ids of the chain of subgoals the executed plan follows, s first
-    subgoals: tuple[int, ...]
-    #: wall-clock time: the one field that is not reproducible
-    planning_time_s: float = field(compare=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -171,29 +135,20 @@ def _pt(v: Array) -> tuple[float, float]:
     return (float(v[0]), float(v[1]))
 
 
-def plan(
+def plan_grid(
     scene: Scene,
-    params: PlanParams | None = None,
-    sink: Sink | None = None,
+    prm: PlanParams,
+    out: Sink,
     *,
-    cancel: object = None,
+    cancel: Callable[[], bool] | None = None,
+    runs: Runs = Runs(),
 ) -> PlanResult:
-    """Plan a path for the robot from start to goal among the scene's movable obstacles.
-
-    ``params`` defaults to the scene's ``planner`` block over the built-in defaults. Events go
-    to ``sink``. ``cancel``, if given, is polled (``cancel()``) between local moves: true ends
-    the run with status ``interrupted``.
-    """
-    prm = params if params is not None else resolve_params(scene.planner)
-    if prm.global_planner == "voronoi":
-        from .voronoi_planner import plan_voronoi
-
-        return plan_voronoi(scene, prm, sink, cancel=cancel if callable(cancel) else None)
+    """G over a grid of cells: one subgoal per cell by node cost, Dijkstra, repair (called
+    through ``movplan.planner.plan``, which resolves the parameters and the sink)."""
     t0 = time.perf_counter()
-    out: Sink = sink if sink is not None else NullSink()
     rng = np.random.default_rng(prm.seed)
     world0 = World(scene)
-    ctx = Context(prm, out, scene.robot.push_capacity)
+    ctx = Context(prm, out, scene.robot.push_capacity, runs=runs)
 
     emit_run_start(out, ctx, scene, prm)
     layout = sample_subgoals(scene, world0, prm, rng)
@@ -233,8 +188,8 @@ def plan(
         "deepest_recursion": 0,
         "candidates": 0,
     }
-    status = ""
-    while not status:
+    status: Status | None = None
+    while status is None:
         rho = graph.trace(GOAL, reached)
         if rho is None:
             status = "no_path"
@@ -242,7 +197,7 @@ def plan(
         counters["candidates"] += 1
         out.emit(CandidateSequence(ctx.tick(), tuple(rho), graph.dist[GOAL]))
         for u, v in itertools.pairwise(rho):
-            if callable(cancel) and cancel():
+            if cancel is not None and cancel():
                 status = "interrupted"
                 break
             if counters["local_calls"] >= prm.max_local_calls:
@@ -284,103 +239,3 @@ def plan(
             motions.extend(ms)
         final = states[GOAL]
     return finish_run(out, ctx, world0, status, motions, final, counters, chain, t0)
-
-
-def emit_run_start(out: Sink, ctx: Context, scene: Scene, prm: PlanParams) -> None:
-    """The two messages every run opens with, whichever global planner runs it."""
-    out.emit(
-        RunManifest(
-            ctx.tick(),
-            LOG_FORMAT,
-            _version(),
-            scene.name,
-            scene.digest(),
-            prm.to_dict(),
-            prm.seed,
-            _libraries(),
-        )
-    )
-    out.emit(SceneLoaded(ctx.tick(), scene.document))
-
-
-def call_local(
-    world: World, edge: tuple[int, int], start: Point, goal: Point, ctx: Context
-) -> LocalResult:
-    """One call of L on ``edge``, framed by its start and attempt events."""
-    ctx.sink.emit(LocalMoveStarted(ctx.tick(), edge, start, goal))
-    res = local_move(world, np.array(start), np.array(goal), ctx)
-    ctx.sink.emit(
-        LocalMoveAttempt(
-            ctx.tick(),
-            edge,
-            res.outcome,
-            res.slide_steps,
-            res.shove_rounds,
-            res.robot_length,
-            res.work,
-        )
-    )
-    return res
-
-
-def finish_run(
-    out: Sink,
-    ctx: Context,
-    world0: World,
-    status: str,
-    motions: list[Motion],
-    final: Array,
-    counters: dict[str, int],
-    chain: list[int],
-    t0: float,
-) -> PlanResult:
-    """The run's result, its costs recomputed from the motions, and the closing message."""
-    counters["shove_aside_calls"] = ctx.shove_calls
-    counters["deepest_recursion"] = ctx.max_depth
-    cost = Cost(
-        sum(m.length for m in motions if m.kind == "robot"),
-        sum(m.weight * m.length for m in motions if m.kind == "object"),
-    )
-    offsets = {oid: _pt(final[i]) for i, oid in enumerate(world0.ids)}
-    result = PlanResult(
-        status, tuple(motions), offsets, cost, counters, tuple(chain), time.perf_counter() - t0
-    )
-    out.emit(
-        RunResult(
-            ctx.tick(),
-            result.status,
-            tuple(motion_to_json(m) for m in result.motions),
-            result.final_offsets,
-            cost.to_dict(),
-            dict(counters),
-            result.subgoals,
-            result.planning_time_s,
-        )
-    )
-    return result
-
-
-def motion_to_json(m: Motion) -> dict[str, Any]:
-    """A motion in the log's ``/result`` contract."""
-    path = [list(p) for p in m.path]
-    if m.kind == "robot":
-        return {"kind": "robot", "path": path}
-    return {"kind": "object", "id": m.id, "path": path}
-
-
-def _version() -> str:
-    from . import __version__
-
-    return __version__
-
-
-def _libraries() -> dict[str, str]:
-    import platform
-
-    import shapely
-
-    return {
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "shapely": shapely.__version__,
-    }

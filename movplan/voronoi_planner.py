@@ -32,7 +32,6 @@ import shapely
 from scipy.spatial import Voronoi
 
 from .events import (
-    NullSink,
     Sink,
     SubgoalPromoted,
     SubgoalSampled,
@@ -41,13 +40,11 @@ from .events import (
     VoronoiPath,
 )
 from .geometry import Array
-from .global_planner import PlanResult, call_local, emit_run_start, finish_run
-from .local_planner import Context, Motion
-from .params import PlanParams, resolve_params
+from .local_planner import Context, Motion, Runs
+from .params import PlanParams
+from .run import GOAL, START, PlanResult, Status, call_local, emit_run_start, finish_run
 from .scene import Scene
 from .world import World
-
-START, GOAL = 0, 1
 
 
 @dataclass
@@ -280,17 +277,17 @@ def _waypoints(d: Diagram, path: list[int], spacing: float) -> list[tuple[float,
 
 def plan_voronoi(
     scene: Scene,
-    params: PlanParams | None = None,
-    sink: Sink | None = None,
+    prm: PlanParams,
+    out: Sink,
     *,
     cancel: Callable[[], bool] | None = None,
+    runs: Runs = Runs(),
 ) -> PlanResult:
-    """Plan with the Voronoi global planner; same result, events and log as the grid's."""
+    """G over the generalized Voronoi diagram (Section 3.3); the same result, events and log
+    as the grid's (called through ``movplan.planner.plan``)."""
     t0 = time.perf_counter()
-    prm = params if params is not None else resolve_params(scene.planner)
-    out: Sink = sink if sink is not None else NullSink()
     world0 = World(scene)
-    ctx = Context(prm, out, scene.robot.push_capacity)
+    ctx = Context(prm, out, scene.robot.push_capacity, runs=runs)
     emit_run_start(out, ctx, scene, prm)
     start = np.array(scene.robot.start, dtype=np.float64)
     goal = np.array(scene.robot.goal, dtype=np.float64)
@@ -315,12 +312,12 @@ def plan_voronoi(
         "edges": 0,
     }
     next_node = 2
-    status = ""
+    status: Status | None = None
     chain: list[int] = []
     motions: list[Motion] = []
     final = world0.offsets.copy()
     for level in range(len(weights) + 1):
-        if status:
+        if status is not None:
             break
         if level > 0:
             gone = [
@@ -384,12 +381,12 @@ def plan_voronoi(
                 world.offsets = res.offsets.copy()
                 pieces.extend(res.motions)
                 out.emit(SubgoalPromoted(ctx.tick(), v, pv, u))
-            if status:
+            if status is not None:
                 break
             if ok:
                 status = "success"
                 chain, motions, final = ids, pieces, world.offsets
                 break
-    if not status:
+    if status is None:
         status = "no_path"
     return finish_run(out, ctx, world0, status, motions, final, counters, chain, t0)

@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 
 from movplan.bench import paper_scenes
-from movplan.global_planner import plan
+from movplan.planner import plan
 from movplan.scene import load_scene, parse_scene
 from movplan.warehouse import make_warehouse
 

@@ -26,9 +26,9 @@ from types import TracebackType
 import mcap
 from mcap.writer import CompressionType, Writer
 
-import movplan
 from movplan.codec import encode, schema_bytes
 from movplan.events import LOG_FORMAT, Event
+from movplan.version import __version__
 
 from .errors import WriterError
 
@@ -76,7 +76,7 @@ class McapSink:
             enable_data_crcs=True,
         )
         self._writer.start(
-            profile="movplan", library=f"movplan {movplan.__version__}; mcap {_mcap_version()}"
+            profile="movplan", library=f"movplan {__version__}; mcap {_mcap_version()}"
         )
         self._writer.add_metadata("movplan", {"log_format": LOG_FORMAT})
         self._channels: dict[str, int] = {}

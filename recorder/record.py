@@ -11,8 +11,9 @@ from types import FrameType
 from typing import Any, Protocol
 
 from movplan.events import Event, LocalMoveStarted, RunResult, Sink
-from movplan.global_planner import PlanResult, plan
 from movplan.params import PlanParams
+from movplan.planner import plan
+from movplan.run import PlanResult
 from movplan.scene import Scene
 
 from .errors import WriterError

@@ -18,8 +18,8 @@ from typing import Any
 
 from movplan.bounds import lower_bound_length
 from movplan.errors import MovplanError
-from movplan.global_planner import PlanResult
 from movplan.params import resolve_params
+from movplan.run import PlanResult
 from movplan.scene import Scene, load_scene
 from replay.diff import write_summary
 
@@ -72,7 +72,7 @@ def log_name(scene: str, seed: int) -> str:
 
 def _record(scene: Scene, seed: int, log: Path, force: bool) -> PlanResult:
     """Plan ``scene`` with ``seed`` into the MCAP file ``log``."""
-    from movplan.global_planner import plan
+    from movplan.planner import plan
 
     with McapSink(log, force=force) as sink:
         return plan(scene, resolve_params(scene.planner, seed=seed), sink)

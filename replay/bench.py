@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 from movplan.bench import paper_scenes
-from movplan.global_planner import plan
+from movplan.planner import plan
 from movplan.scene import Scene, load_scene, parse_scene
 from movplan.warehouse import make_warehouse
 from recorder.mcap_sink import McapSink

@@ -660,7 +660,7 @@ def _check_result(
 
 def _rerun(log: Log, scene: Scene, params: PlanParams, ck: _Checker) -> None:
     from movplan.events import MemorySink
-    from movplan.global_planner import plan
+    from movplan.planner import plan
     from movplan.testing import first_difference
 
     sink = MemorySink()

@@ -20,7 +20,7 @@ from movplan.events import (
     ShoveAsideCall,
     SubgoalSampled,
 )
-from movplan.global_planner import PlanResult
+from movplan.run import PlanResult
 from movplan.testing import assert_runs_equal, first_difference
 
 from .conftest import PAPER, SCENES, convex_polygons
@@ -250,10 +250,10 @@ def _contact_world(other_parts: list[list[list[float]]], movable: bool = True) -
 
 def _steps(w: Any, news: np.ndarray, robot: np.ndarray) -> tuple[list[str], list[list[int]]]:
     """Steps of object 0 from where it stands, tolerance 0.01."""
-    from movplan.local_planner import _step_checks
+    from movplan.local_planner import step_checks
 
     heres = np.repeat(w.offsets[0][None, :], len(news), axis=0)
-    return _step_checks(w, 0, heres, news, (), robot, 0.01)
+    return step_checks(w, 0, heres, news, (), robot, 0.01)
 
 
 def test_a_step_of_the_tolerance_from_touching_asks_the_other_to_move() -> None:
@@ -301,13 +301,12 @@ def test_step_checks_judge_each_heading_on_its_own() -> None:
 def test_batched_runs_take_the_steps_single_steps_take(name: str) -> None:
     """slide and shove_aside check runs of steps in one call; checking each step on its own
     must give the same run (numbers to rounding: a run reuses its first step's gradient)."""
-    from movplan.local_planner import one_step_per_call
+    from movplan.local_planner import ONE_STEP_PER_CALL
 
     scene = load_scene(SCENES / f"{name}.json")
     batched, single = MemorySink(), MemorySink()
     plan(scene, sink=batched)
-    with one_step_per_call():
-        plan(scene, sink=single)
+    plan(scene, sink=single, runs=ONE_STEP_PER_CALL)
     assert_runs_equal(batched.events, single.events, rel_tol=1e-9, abs_tol=1e-12)
     assert sum(isinstance(e, ObjectMoved) for e in batched.events) > 0
 
@@ -320,7 +319,7 @@ def test_batched_runs_agree_on_random_scenes(doc: dict[str, Any], grow: float) -
     """The same agreement on random scenes, their objects grown so that paths are blocked
     and L has to push (scenes whose grown objects overlap are left out)."""
     from movplan.errors import SceneError
-    from movplan.local_planner import one_step_per_call
+    from movplan.local_planner import ONE_STEP_PER_CALL
 
     for obj in doc["objects"]:
         for part in obj["parts"]:
@@ -332,8 +331,7 @@ def test_batched_runs_agree_on_random_scenes(doc: dict[str, Any], grow: float) -
         assume(False)
     batched, single = MemorySink(), MemorySink()
     plan(scene, sink=batched)
-    with one_step_per_call():
-        plan(scene, sink=single)
+    plan(scene, sink=single, runs=ONE_STEP_PER_CALL)
     event("objects moved" if any(isinstance(e, ObjectMoved) for e in batched.events) else "none")
     assert_runs_equal(batched.events, single.events, rel_tol=1e-9, abs_tol=1e-12)
 
@@ -347,9 +345,9 @@ def _reference_steps(
     the tolerance or unable to give way; otherwise the movable objects penetrated give way.
     Steps within rounding of a threshold are left out (``assume``)."""
     from movplan.geometry import Disk, generalized_distance
-    from movplan.local_planner import _ROUNDING
+    from movplan.local_planner import ROUNDING
 
-    bar = tol + _ROUNDING
+    bar = tol + ROUNDING
     out = []
     for new in news:
         parts_new = world.parts(0, new)
@@ -442,14 +440,14 @@ def test_step_checks_agree_with_the_generalized_distance(
 ) -> None:
     """The batched step check against ``_reference_steps`` on random unions brought
     together at random."""
-    from movplan.local_planner import _step_checks
+    from movplan.local_planner import step_checks
 
     tol = 0.3  # large, so that contacts within it are common
     world, robot = _random_meeting(objects, data)
     chain: tuple[int, ...] = tuple(data.draw(st.sampled_from([(), (1,), (2, 1)][: len(objects)])))
     news = _steps_from_here(data, world.offsets[0], tol)
     heres = np.repeat(world.offsets[0][None, :], len(news), axis=0)
-    whys, hits = _step_checks(world, 0, heres, news, chain, robot, tol)
+    whys, hits = step_checks(world, 0, heres, news, chain, robot, tol)
     assert list(zip(whys, hits, strict=True)) == _reference_steps(world, news, chain, robot, tol)
 
 
@@ -462,7 +460,7 @@ def test_step_checks_in_the_inner_corner_of_an_l(
 ) -> None:
     """Where a union is deeper than its parts: a box stepping about in the inner corner of an
     L, from inside it or not, against ``_reference_steps``."""
-    from movplan.local_planner import _step_checks
+    from movplan.local_planner import step_checks
 
     tol = 0.1
     # the L's arms meet at the origin and reach right and up; its inner corner is (t, t)
@@ -478,7 +476,7 @@ def test_step_checks_in_the_inner_corner_of_an_l(
     robot = np.array([3.0, 3.0])
     news = _steps_from_here(data, world.offsets[0], tol)
     heres = np.repeat(world.offsets[0][None, :], len(news), axis=0)
-    whys, hits = _step_checks(world, 0, heres, news, (), robot, tol)
+    whys, hits = step_checks(world, 0, heres, news, (), robot, tol)
     assert list(zip(whys, hits, strict=True)) == _reference_steps(world, news, (), robot, tol)
 
 
@@ -489,7 +487,7 @@ def test_a_run_asked_once_per_position_is_its_steps_asked_one_by_one(
 ) -> None:
     """shove_aside checks a straight run with each position's distances computed once
     (``_steps``): the same answers as each step checked in a call of its own."""
-    from movplan.local_planner import _step_checks, _steps
+    from movplan.local_planner import check_steps, step_checks
 
     tol = 0.3
     world, robot = _random_meeting(objects, data)
@@ -497,7 +495,7 @@ def test_a_run_asked_once_per_position_is_its_steps_asked_one_by_one(
     step = data.draw(st.floats(0.01, tol)) * np.array([math.cos(angle), math.sin(angle)])
     n = data.draw(st.integers(1, 8))
     pts = np.cumsum(np.vstack([world.offsets[0][None, :], np.repeat(step[None, :], n, 0)]), 0)
-    whys, hits = _steps(world, 0, pts, np.arange(n), np.arange(1, n + 1), (), robot, tol)
+    whys, hits = check_steps(world, 0, pts, np.arange(n), np.arange(1, n + 1), (), robot, tol)
     for i in range(n):
-        one = _step_checks(world, 0, pts[i : i + 1], pts[i + 1 : i + 2], (), robot, tol)
+        one = step_checks(world, 0, pts[i : i + 1], pts[i + 1 : i + 2], (), robot, tol)
         assert (whys[i], hits[i]) == (one[0][0], one[1][0])

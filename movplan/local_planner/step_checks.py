@@ -1,0 +1,146 @@
+"""Step checks: may object b step from one offset to another, and what must give way."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..geometry import (
+    Array,
+    point_depths,
+    point_signed_distances,
+    refine_unions,
+    translate,
+    union_point_distances,
+)
+from ..world import World
+from .context import ROUNDING
+
+
+class StepChecks(NamedTuple):
+    """The answer for each step checked, in order."""
+
+    #: why the step may not be taken: "" when it may, else ``blocked_by_border``,
+    #: ``blocked_by_robot`` or ``blocked_by:<id>``
+    whys: list[str]
+    #: the movable objects the step would penetrate within the tolerance (they must give way)
+    hits: list[list[int]]
+
+
+def step_checks(
+    world: World,
+    b: int,
+    heres: Array,
+    news: Array,
+    chain: tuple[int, ...],
+    robot: Array,
+    tol: float,
+) -> StepChecks:
+    """For each step of object ``b`` from offset ``heres[i]`` to ``news[i]``: why it may not
+    be taken ("" if it may), and the movable objects ``b`` would then penetrate (within the
+    tolerance), which must give way. All steps are checked at once, each against the
+    objects its box reaches; the other objects stand where they are.
+
+    A step is one ``shove_step`` (at most the tolerance), so from a shape ``b`` is clear of
+    or only touching at ``heres[i]`` it gets at most that deep: only contacts ``b`` is
+    already inside need the exact depth of a union.
+    """
+    n = len(news)
+    return check_steps(
+        world, b, np.vstack([heres, news]), np.arange(n), np.arange(n, 2 * n), chain, robot, tol
+    )
+
+
+def check_steps(
+    world: World,
+    b: int,
+    pts: Array,
+    frm: NDArray[np.intp],
+    to: NDArray[np.intp],
+    chain: tuple[int, ...],
+    robot: Array,
+    tol: float,
+) -> StepChecks:
+    """``step_checks`` of the steps from ``pts[frm[i]]`` to ``pts[to[i]]``: positions that
+    several steps share are asked about once."""
+    # a step of exactly the tolerance from a touching contact lands at depth tol up to
+    # rounding, so the bar gets a rounding allowance
+    tol = tol + ROUNDING
+    news = pts[to]
+    h_count = len(news)
+    whys = [""] * h_count
+    hits: list[list[int]] = [[] for _ in range(h_count)]
+    # every object the box of all the steps reaches: a penetration (d < 0) needs the boxes
+    # to meet, so the distances themselves tell which of them each step reaches
+    base = world.base_bounds[b]
+    lo = base[:2] + news.min(axis=0)
+    hi = base[2:] + news.max(axis=0)
+    blocked_border: list[bool] | None = None
+    if not (lo >= world.ws_min).all() or not (hi <= world.ws_max).all():
+        past = np.maximum(world.ws_min - (base[:2] + news), base[2:] + news - world.ws_max)
+        blocked_border = (past.max(axis=1) > tol).tolist()
+    bounds = world.bounds()
+    reach = (
+        (bounds[:, 0] <= hi[0])
+        & (bounds[:, 2] >= lo[0])
+        & (bounds[:, 1] <= hi[1])
+        & (bounds[:, 3] >= lo[1])
+    )
+    reach[b] = False
+    if chain:
+        reach[chain[-1]] = False
+    near = np.nonzero(reach)[0]
+    # the robot (when its box meets theirs) and the objects in reach, at each step's start
+    # and end
+    rx, ry = robot.tolist()
+    r = world.radius
+    with_robot = rx - r <= hi[0] and rx + r >= lo[0] and ry - r <= hi[1] and ry + r >= lo[1]
+    robot_d = np.full(h_count, np.inf)
+    if with_robot:
+        sd_r = point_signed_distances(pts, translate(world.robot_set(b), robot)).min(axis=1) - r
+        robot_d = sd_r[to]
+        was_in = np.nonzero(sd_r[frm] < 0)[0]
+        if len(was_in) and world.multi_part[b]:
+            robot_d[was_in] = union_point_distances(
+                robot - news[was_in], r, world.pads[b], refine_above=-tol, decide_at=-tol
+            )[:, 0]
+    if len(near):
+        pieces, first = world.contact_sets(b, tuple(near.tolist()))
+        # objects are asked only whether and how deep b is inside: the depth kernel
+        sd = point_depths(pts, pieces)
+        lowest = np.minimum.reduceat(sd, first, axis=1)
+        start, d = lowest[frm], lowest[to]
+        # a union in an object's column when either has parts
+        multi = world.multi_part[b] | world.multi_part[near]
+        # the exact depth of a union only where b started inside it and its deepest piece
+        # leaves the answer open: from outside, one step cannot go deeper than tol
+        rows, cols = np.nonzero((start < 0) & multi[None, :] & (d < 0) & (d > -tol))
+        if len(rows):
+            refine_unions(news, 0.0, pieces, first, sd[to], d, rows, cols, -tol)
+    else:
+        d = np.zeros((h_count, 0))
+    contact = d < 0
+    gives = world.movable[near]
+    for c in chain:
+        gives = gives & (near != c)
+    # a contact deeper than tol, or with what cannot give way, blocks the step
+    hard = contact & ((d < -tol) | ~gives[None, :])
+    blocked_robot = (robot_d < -tol).tolist()
+    # the decisions on plain values, a few per step
+    objs = near.tolist()
+    first_hard = [-1] * h_count
+    if objs:
+        first_hard = np.where(hard.any(axis=1), np.argmax(hard, axis=1), -1).tolist()
+    touching = contact.tolist()
+    for h in range(h_count):
+        if blocked_border is not None and blocked_border[h]:
+            whys[h] = "blocked_by_border"
+        elif blocked_robot[h]:
+            whys[h] = "blocked_by_robot"
+        elif first_hard[h] >= 0:
+            whys[h] = f"blocked_by:{world.ids[objs[first_hard[h]]]}"
+        elif any(touching[h]):
+            hits[h] = [o for o, t in zip(objs, touching[h], strict=True) if t]
+    return StepChecks(whys, hits)

@@ -1,0 +1,52 @@
+"""``plan``: the one entry point, dispatching by the global planner's name."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Protocol
+
+from .events import NullSink, Sink
+from .global_planner import plan_grid
+from .local_planner import Runs
+from .params import PlanParams, resolve_params
+from .run import PlanResult
+from .scene import Scene
+from .voronoi_planner import plan_voronoi
+
+
+class GlobalPlanner(Protocol):
+    def __call__(
+        self,
+        scene: Scene,
+        prm: PlanParams,
+        out: Sink,
+        *,
+        cancel: Callable[[], bool] | None = ...,
+        runs: Runs = ...,
+    ) -> PlanResult: ...
+
+
+#: every global planner by the name ``PlanParams.global_planner`` takes
+GLOBAL_PLANNERS: dict[str, GlobalPlanner] = {"grid": plan_grid, "voronoi": plan_voronoi}
+
+
+def plan(
+    scene: Scene,
+    params: PlanParams | None = None,
+    sink: Sink | None = None,
+    *,
+    cancel: object = None,
+    runs: Runs = Runs(),
+) -> PlanResult:
+    """Plan a path for the robot from start to goal among the scene's movable obstacles.
+
+    ``params`` defaults to the scene's ``planner`` block over the built-in defaults. Events go
+    to ``sink``. ``cancel``, if given, is polled (``cancel()``) between local moves: true ends
+    the run with status ``interrupted``. ``runs`` sets how many steps slide and shove_aside
+    check per call (``local_planner.ONE_STEP_PER_CALL`` is the plain reference loop); it
+    never changes the events.
+    """
+    prm = params if params is not None else resolve_params(scene.planner)
+    out: Sink = sink if sink is not None else NullSink()
+    stop = cancel if callable(cancel) else None
+    return GLOBAL_PLANNERS[prm.global_planner](scene, prm, out, cancel=stop, runs=runs)

@@ -1,0 +1,152 @@
+"""What every run shares, whichever global planner runs it: the result, its costs, the
+messages that open and close a run, and one framed call of L."""
+
+from __future__ import annotations
+
+import platform
+import time
+from dataclasses import dataclass, field
+from typing import Any, Literal, get_args
+
+import numpy as np
+
+from .events import (
+    LOG_FORMAT,
+    LocalMoveAttempt,
+    LocalMoveStarted,
+    Point,
+    RunManifest,
+    RunResult,
+    SceneLoaded,
+    Sink,
+)
+from .geometry import Array
+from .local_planner import Context, LocalResult, Motion, local_move
+from .params import PlanParams
+from .scene import Scene
+from .version import __version__
+from .world import World
+
+#: node ids of the start s and the goal t in every global planner's graph
+START, GOAL = 0, 1
+
+Status = Literal["success", "no_path", "budget_exhausted", "interrupted"]
+STATUSES: tuple[Status, ...] = get_args(Status)
+
+
+@dataclass(frozen=True, slots=True)
+class Cost:
+    robot_length: float
+    work: float
+
+    @property
+    def total(self) -> float:
+        return self.robot_length + self.work
+
+    def to_dict(self) -> dict[str, float]:
+        return {"robot_length": self.robot_length, "work": self.work, "total": self.total}
+
+
+@dataclass(frozen=True, slots=True)
+class PlanResult:
+    status: Status
+    motions: tuple[Motion, ...]
+    final_offsets: dict[str, tuple[float, float]]
+    cost: Cost
+    counters: dict[str, int]
+    #: node ids of the chain of subgoals the executed plan follows, s first
+    subgoals: tuple[int, ...]
+    #: wall-clock time: the one field that is not reproducible
+    planning_time_s: float = field(compare=False)
+
+
+def emit_run_start(out: Sink, ctx: Context, scene: Scene, prm: PlanParams) -> None:
+    """The two messages every run opens with, whichever global planner runs it."""
+    out.emit(
+        RunManifest(
+            ctx.tick(),
+            LOG_FORMAT,
+            __version__,
+            scene.name,
+            scene.digest(),
+            prm.to_dict(),
+            prm.seed,
+            _libraries(),
+        )
+    )
+    out.emit(SceneLoaded(ctx.tick(), scene.document))
+
+
+def call_local(
+    world: World, edge: tuple[int, int], start: Point, goal: Point, ctx: Context
+) -> LocalResult:
+    """One call of L on ``edge``, framed by its start and attempt events."""
+    ctx.sink.emit(LocalMoveStarted(ctx.tick(), edge, start, goal))
+    res = local_move(world, np.array(start), np.array(goal), ctx)
+    ctx.sink.emit(
+        LocalMoveAttempt(
+            ctx.tick(),
+            edge,
+            res.outcome,
+            res.slide_steps,
+            res.shove_rounds,
+            res.robot_length,
+            res.work,
+        )
+    )
+    return res
+
+
+def finish_run(
+    out: Sink,
+    ctx: Context,
+    world0: World,
+    status: Status,
+    motions: list[Motion],
+    final: Array,
+    counters: dict[str, int],
+    chain: list[int],
+    t0: float,
+) -> PlanResult:
+    """The run's result, its costs recomputed from the motions, and the closing message."""
+    counters["shove_aside_calls"] = ctx.shove_calls
+    counters["deepest_recursion"] = ctx.max_depth
+    cost = Cost(
+        sum(m.length for m in motions if m.kind == "robot"),
+        sum(m.weight * m.length for m in motions if m.kind == "object"),
+    )
+    offsets = {oid: (float(final[i][0]), float(final[i][1])) for i, oid in enumerate(world0.ids)}
+    result = PlanResult(
+        status, tuple(motions), offsets, cost, counters, tuple(chain), time.perf_counter() - t0
+    )
+    out.emit(
+        RunResult(
+            ctx.tick(),
+            result.status,
+            tuple(motion_to_json(m) for m in result.motions),
+            result.final_offsets,
+            cost.to_dict(),
+            dict(counters),
+            result.subgoals,
+            result.planning_time_s,
+        )
+    )
+    return result
+
+
+def motion_to_json(m: Motion) -> dict[str, Any]:
+    """A motion in the log's ``/result`` contract."""
+    path = [list(p) for p in m.path]
+    if m.kind == "robot":
+        return {"kind": "robot", "path": path}
+    return {"kind": "object", "id": m.id, "path": path}
+
+
+def _libraries() -> dict[str, str]:
+    import shapely
+
+    return {
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "shapely": shapely.__version__,
+    }
