@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 
 from .errors import MovplanError, ParamsError, SceneError
+from .files import write_atomic
 from .params import resolve_params
 from .planner import plan
 from .run import PlanResult, motion_to_json
@@ -415,9 +416,7 @@ def render_cmd(
     data = _read(log)
     try:
         svg = render_svg(data, columns=columns)
-        tmp = out.with_name(f".{out.name}.partial")
-        tmp.write_text(svg)
-        tmp.replace(out)
+        write_atomic(out, svg, force=force)
         if png:
             tool = rasterise(str(out), str(out.with_suffix(".png")))
             typer.echo(f"wrote {out.with_suffix('.png')} ({tool})")

@@ -19,7 +19,6 @@ The file is written under a temporary name beside the target and renamed only by
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from types import TracebackType
 
@@ -28,9 +27,10 @@ from mcap.writer import CompressionType, Writer
 
 from movplan.codec import encode, schema_bytes
 from movplan.events import LOG_FORMAT, Event
+from movplan.files import AtomicFile
 from movplan.version import __version__
 
-from .errors import WriterError
+from .errors import WriterError, writer_errors
 
 #: log_time units per logical step: one millisecond, so timelines read well in viewers
 NS_PER_STEP = 1_000_000
@@ -52,16 +52,9 @@ class McapSink:
         chunk_size: int = 1 << 14,
     ) -> None:
         self.path = Path(path)
-        self.force = force
-        if self.path.exists() and not force:
-            raise WriterError(f"{self.path}: exists; pass --force to overwrite it")
-        if self.path.is_dir():
-            raise WriterError(f"{self.path}: is a directory")
-        self.tmp = self.path.with_name(f".{self.path.name}.partial-{os.getpid()}")
-        try:
-            self._file = open(self.tmp, "wb")  # noqa: SIM115 -- closed in close()/abort()
-        except OSError as exc:
-            raise WriterError(f"{self.path}: cannot write: {exc.strerror}") from None
+        with writer_errors():
+            self._out = AtomicFile(self.path, force=force)
+            self._file = self._out.open("wb")
         kind = {
             "zstd": CompressionType.ZSTD,
             "lz4": CompressionType.LZ4,
@@ -98,37 +91,39 @@ class McapSink:
 
     def emit(self, event: Event) -> None:
         t = event.step * NS_PER_STEP
-        self._writer.add_message(
-            self._channel(event),
-            log_time=t,
-            data=encode(event),
-            publish_time=t,
-            sequence=self.sequence,
-        )
+        try:
+            self._writer.add_message(
+                self._channel(event),
+                log_time=t,
+                data=encode(event),
+                publish_time=t,
+                sequence=self.sequence,
+            )
+        except OSError as exc:
+            # a full disk mid-run: the file is dropped, never left looking complete
+            self.abort()
+            raise WriterError(f"{self.path}: cannot write: {exc.strerror or exc}") from None
         self.sequence += 1
 
     def close(self) -> Path:
         """Finish the file and move it to its name; return that name."""
         if self.closed:
             return self.path
-        self._writer.finish()  # type: ignore[no-untyped-call]
-        self._file.close()
         self.closed = True
-        if self.path.exists() and not self.force:
-            self.tmp.unlink()
-            raise WriterError(f"{self.path}: appeared while planning; not overwritten")
-        os.replace(self.tmp, self.path)
-        return self.path
+        try:
+            self._writer.finish()  # type: ignore[no-untyped-call]
+        except OSError as exc:
+            self._out.discard()
+            raise WriterError(f"{self.path}: cannot write: {exc.strerror or exc}") from None
+        with writer_errors():
+            return self._out.commit()
 
     def abort(self) -> None:
         """Discard the unfinished file."""
         if self.closed:
             return
         self.closed = True
-        try:
-            self._file.close()
-        finally:
-            self.tmp.unlink(missing_ok=True)
+        self._out.discard()
 
     def __enter__(self) -> McapSink:
         return self

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import functools
 import math
-import os
 import uuid
 from pathlib import Path
 from typing import Any
@@ -41,8 +40,9 @@ from movplan.events import (
     SubgoalPromoted,
     SubgoalSampled,
 )
+from movplan.files import AtomicFile
 
-from .errors import WriterError
+from .errors import WriterError, writer_errors
 
 Point = tuple[float, float]
 #: text-log lines and stats rows buffered before they go out as columns; small enough that
@@ -417,12 +417,11 @@ class RerunSink:
         self.force = force
         self.rec: rr.RecordingStream | None = None
         self.drawer: RerunDrawer | None = None
-        self.tmp: Path | None = None
+        self._out: AtomicFile | None = None
         self._memory: Any = None
         if self.kind == "file":
-            path = Path(str(self.where))
-            if path.exists() and not force:
-                raise WriterError(f"{path}: exists; pass --force to overwrite it")
+            with writer_errors():
+                self._out = AtomicFile(Path(str(self.where)), force=force)
 
     def _open(self, rid: str) -> None:
         # a file has no one watching live: let the batcher gather more before it wakes
@@ -437,9 +436,8 @@ class RerunSink:
         rr.set_log_time_enabled(False, recording=rec)
         bp = blueprint()
         if self.kind == "file":
-            path = Path(str(self.where))
-            self.tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
-            rec.save(self.tmp, default_blueprint=bp)
+            assert self._out is not None
+            rec.save(self._out.tmp, default_blueprint=bp)
         elif self.kind == "spawn":
             rec.spawn(default_blueprint=bp)
         elif self.kind == "connect":
@@ -467,13 +465,14 @@ class RerunSink:
             self.drawer.flush_series()
         # disconnecting flushes and writes the footer
         self.rec.disconnect()
-        if self.kind == "file" and self.tmp is not None:
-            os.replace(self.tmp, Path(str(self.where)))
         self.rec = None
+        if self._out is not None:
+            with writer_errors():
+                self._out.commit()
 
     def abort(self) -> None:
         if self.rec is not None:
             self.rec.disconnect()
             self.rec = None
-        if self.tmp is not None:
-            self.tmp.unlink(missing_ok=True)
+        if self._out is not None:
+            self._out.discard()

@@ -18,13 +18,14 @@ from typing import Any
 
 from movplan.bounds import lower_bound_length
 from movplan.errors import MovplanError
+from movplan.files import write_atomic
 from movplan.params import resolve_params
 from movplan.run import PlanResult
 from movplan.scene import Scene, load_scene
-from replay.diff import write_summary
 
 from .errors import RecorderError
 from .mcap_sink import McapSink
+from .summary import write_summary
 
 
 def parse_seeds(text: str) -> list[int]:
@@ -196,10 +197,7 @@ def _run_on_cluster(
                 except Exception as exc:  # a task that failed after its retries, or lost
                     finish(path, _failed(loaded[path].name, seed, f"{type(exc).__name__}: {exc}"))
                     continue
-                target = out_dir / row["log"]
-                tmp = out_dir / f".{row['log']}.partial"
-                tmp.write_bytes(data)
-                tmp.replace(target)
+                write_atomic(out_dir / row["log"], data, force=force)
                 finish(path, row)
         except KeyboardInterrupt:
             client.cancel([f for _, _, f in futures.values()])

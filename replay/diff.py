@@ -8,7 +8,6 @@ wall-clock field (``planning_time_s``) and the environment (``movplan_version``,
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import statistics
@@ -17,6 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from movplan.events import RunManifest, RunResult
+from recorder.errors import RecorderError
+from recorder.summary import load_summary
 
 from .errors import ReplayError
 from .reader import Log
@@ -225,22 +226,6 @@ class SuiteDiff:
         return not self.regressions
 
 
-def load_summary(folder: Path) -> dict[tuple[str, int], dict[str, Any]]:
-    path = folder / "summary.json"
-    try:
-        doc = json.loads(path.read_text())
-    except OSError as exc:
-        raise ReplayError(f"{path}: cannot read: {exc.strerror}") from None
-    except json.JSONDecodeError as exc:
-        raise ReplayError(f"{path}: not valid JSON at line {exc.lineno}: {exc.msg}") from None
-    if not isinstance(doc, dict) or doc.get("format") != "movplan.suite/1":
-        raise ReplayError(f"{path}: not a movplan suite summary (format movplan.suite/1)")
-    try:
-        return {(r["scene"], int(r["seed"])): r for r in doc["runs"]}
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ReplayError(f"{path}: runs[]: missing or bad field {exc}") from None
-
-
 def diff_suites(
     a: Path,
     b: Path,
@@ -249,7 +234,10 @@ def diff_suites(
     max_time_regression: float = 0.20,
     max_success_drop: float = 0.0,
 ) -> SuiteDiff:
-    ra, rb = load_summary(a), load_summary(b)
+    try:
+        ra, rb = load_summary(a), load_summary(b)
+    except RecorderError as exc:
+        raise ReplayError(str(exc)) from None
     keys = sorted(set(ra) | set(rb))
     rows = []
     cost_ratios, time_ratios, changed = [], [], []
@@ -331,36 +319,6 @@ def format_suite_diff(d: SuiteDiff) -> str:
 
 def _ratio(v: float | None, digits: int) -> str:
     return "-" if v is None else f"{v:.{digits}f}"
-
-
-def write_summary(folder: Path, rows: list[dict[str, Any]], complete: bool) -> None:
-    """``summary.json`` and ``summary.csv``, each written whole and then renamed."""
-    doc = {"format": "movplan.suite/1", "complete": complete, "runs": rows}
-    tmp = folder / ".summary.json.partial"
-    tmp.write_text(json.dumps(doc, indent=2) + "\n")
-    tmp.replace(folder / "summary.json")
-    cols = [
-        "scene",
-        "seed",
-        "status",
-        "cost_total",
-        "cost_robot_length",
-        "cost_work",
-        "lower_bound",
-        "cost_over_bound",
-        "time_s",
-        "log",
-    ]
-    counters = sorted({k for r in rows for k in r.get("counters", {})})
-    tmp = folder / ".summary.csv.partial"
-    with open(tmp, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(cols + counters)
-        for r in rows:
-            w.writerow(
-                [r.get(c, "") for c in cols] + [r.get("counters", {}).get(k, "") for k in counters]
-            )
-    tmp.replace(folder / "summary.csv")
 
 
 __all__ = ["DEFAULT_IGNORE", "RunManifest", "diff_runs", "diff_suites"]
