@@ -1,0 +1,132 @@
+"""``movplan plan``: plan a scene, print or record the run."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ..errors import ParamsError, SceneError
+from ..params import resolve_params
+from ..planner import plan
+from ..run import PlanResult, motion_to_json
+from ..scene import load_scene
+from .app import fail, rerun_targets
+
+
+def summary(result: PlanResult, scene_name: str) -> str:
+    c = result.counters
+    lines = [
+        f"scene      {scene_name}",
+        f"status     {result.status}",
+        f"cost       total {result.cost.total:.3f} = robot path {result.cost.robot_length:.3f}"
+        f" + work {result.cost.work:.3f}",
+        f"subgoals   {len(result.subgoals)} on the chain: {' '.join(map(str, result.subgoals))}",
+        "moved      "
+        + (
+            ", ".join(
+                f"{k} by ({dx:+.2f}, {dy:+.2f})"
+                for k, (dx, dy) in result.final_offsets.items()
+                if abs(dx) + abs(dy) > 1e-12
+            )
+            or "nothing"
+        ),
+        "counters   " + ", ".join(f"{k}={v}" for k, v in c.items()),
+        f"time       {result.planning_time_s * 1000:.1f} ms",
+    ]
+    return "\n".join(lines)
+
+
+def plan_cmd(
+    scene: Annotated[Path, typer.Argument(help="Scene file (movplan.scene/1 JSON).")],
+    seed: Annotated[int | None, typer.Option(help="Seed of the run's random generator.")] = None,
+    cell_size: Annotated[float | None, typer.Option(help="Side of the grid cells.")] = None,
+    samples_per_cell: Annotated[
+        int | None, typer.Option(help="Random samples per cell for its subgoal.")
+    ] = None,
+    max_local_calls: Annotated[
+        int | None, typer.Option(help="Budget: calls of the local planner.")
+    ] = None,
+    step: Annotated[float | None, typer.Option(help="slide's step length.")] = None,
+    contact_tolerance: Annotated[
+        float | None, typer.Option(help="Largest penetration allowed in contact.")
+    ] = None,
+    shove_step: Annotated[float | None, typer.Option(help="shove_aside's step length.")] = None,
+    shove_headings: Annotated[
+        int | None, typer.Option(help="shove_aside headings per step (1: the paper's gradient).")
+    ] = None,
+    global_planner: Annotated[
+        str | None,
+        typer.Option("--global", help="Global planner: grid (Section 3.1) or voronoi (3.3)."),
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Record the run to this MCAP file.")
+    ] = None,
+    rrd: Annotated[Path | None, typer.Option(help="Record a rerun .rrd file.")] = None,
+    spawn: Annotated[bool, typer.Option(help="Stream to a new local rerun viewer.")] = False,
+    connect: Annotated[
+        str | None, typer.Option(help="Stream to a running rerun viewer at this gRPC URL.")
+    ] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite existing log files.")] = False,
+    json_out: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")] = False,
+) -> None:
+    """Plan a path and print a summary. Exit 0 on success, 1 when no path was found, the
+    budget ran out or the run was interrupted, 2 on bad input."""
+    try:
+        sc = load_scene(scene)
+        params = resolve_params(
+            sc.planner,
+            seed=seed,
+            cell_size=cell_size,
+            samples_per_cell=samples_per_cell,
+            max_local_calls=max_local_calls,
+            step=step,
+            contact_tolerance=contact_tolerance,
+            shove_step=shove_step,
+            shove_headings=shove_headings,
+            global_planner=global_planner,
+        )
+    except SceneError as exc:
+        first = exc.problems[0] if exc.problems else ""
+        more = f" (and {len(exc.problems) - 1} more; see `movplan scene check`)"
+        fail(f"{exc.source}: {first}" + (more if len(exc.problems) > 1 else ""))
+        return
+    except ParamsError as exc:
+        fail(f"bad parameter {exc}")
+        return
+    targets = rerun_targets(rrd, spawn, connect)
+    if len(targets) > 1:
+        fail("choose one rerun target: --rrd, --spawn or --connect")
+    if out is None and not targets:
+        result = plan(sc, params)
+    else:
+        from recorder.record import record_plan
+
+        result = record_plan(
+            sc,
+            params,
+            out,
+            targets[0] if targets else None,
+            force=force,
+            progress=sys.stderr.isatty(),
+        )
+    if json_out:
+        typer.echo(json.dumps(result_to_json(result), indent=2))
+    else:
+        typer.echo(summary(result, sc.name))
+    raise typer.Exit(0 if result.status == "success" else 1)
+
+
+def result_to_json(result: PlanResult) -> dict[str, object]:
+    return {
+        "status": result.status,
+        "plan": [motion_to_json(m) for m in result.motions],
+        "final_offsets": {k: list(v) for k, v in result.final_offsets.items()},
+        "cost": result.cost.to_dict(),
+        "counters": result.counters,
+        "subgoals": list(result.subgoals),
+        "planning_time_s": result.planning_time_s,
+    }

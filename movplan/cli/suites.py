@@ -1,0 +1,166 @@
+"""Commands on many runs: ``suite``, ``diff``, ``compare``, ``bench``."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ..errors import SceneError
+from ..scene import iter_scene_files
+from .app import fail, read_log_or_fail
+
+
+def suite_cmd(
+    scenes: Annotated[list[Path], typer.Argument(help="Scene files or folders of them.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the logs and summary.")],
+    seeds: Annotated[str, typer.Option(help="Seeds: N, N..M (inclusive) or N,M,...")] = "0",
+    workers: Annotated[int, typer.Option(help="Worker processes on this machine.")] = 1,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(help="Run on a Dask cluster at this address (tcp://HOST:PORT) instead."),
+    ] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite existing logs.")] = False,
+    json_out: Annotated[bool, typer.Option("--json", help="Print the rows as JSON.")] = False,
+) -> None:
+    """Run every scene with every seed: one log per run, summary.csv and summary.json."""
+    from recorder.errors import RecorderError
+    from recorder.suite import format_suite, parse_seeds, progress_bar, run_suite
+
+    if workers < 1:
+        fail(f"--workers must be >= 1, got {workers}")
+    try:
+        seed_list = parse_seeds(seeds)
+        paths = list(iter_scene_files(scenes))
+        if not paths:
+            fail("no scene files given")
+        rows, complete = run_suite(
+            paths,
+            seed_list,
+            out,
+            workers=workers,
+            force=force,
+            progress=progress_bar if sys.stderr.isatty() else None,
+            scheduler=scheduler,
+        )
+    except SceneError as exc:
+        fail(f"{exc.source}: {exc.problems[0]}")
+        return
+    except RecorderError as exc:
+        fail(str(exc))
+        return
+    typer.echo(json.dumps(rows, indent=2) if json_out else format_suite(rows, complete))
+    raise typer.Exit(0 if complete else 130)
+
+
+def _percent(text: str, flag: str) -> float:
+    t = text.strip()
+    try:
+        return float(t[:-1]) / 100 if t.endswith("%") else float(t)
+    except ValueError:
+        fail(f"{flag} {text!r}: expected a fraction or a percentage like 2%")
+        raise
+
+
+def diff_cmd(
+    a: Annotated[Path, typer.Argument(help="A run log, or a suite folder.")],
+    b: Annotated[Path, typer.Argument(help="The run log or suite folder to compare with.")],
+    rtol: Annotated[float, typer.Option(help="Relative tolerance for numbers.")] = 1e-9,
+    atol: Annotated[float, typer.Option(help="Absolute tolerance for numbers.")] = 1e-12,
+    ignore: Annotated[
+        list[str] | None, typer.Option(help="Field names to ignore (repeatable).")
+    ] = None,
+    strict: Annotated[
+        bool, typer.Option(help="Compare wall clock and environment fields too.")
+    ] = False,
+    max_cost_regression: Annotated[
+        str, typer.Option(help="Suites: largest allowed median cost increase.")
+    ] = "2%",
+    max_time_regression: Annotated[
+        str, typer.Option(help="Suites: largest allowed median time increase.")
+    ] = "20%",
+    max_success_drop: Annotated[
+        str, typer.Option(help="Suites: largest allowed drop of the success rate.")
+    ] = "0%",
+    json_out: Annotated[bool, typer.Option("--json", help="Print the comparison as JSON.")] = False,
+) -> None:
+    """Compare two runs (logs) or two suites (folders). Exit 0 when equivalent (no
+    regression), 1 when different (a regression), 2 on bad input."""
+    from replay.diff import (
+        DEFAULT_IGNORE,
+        diff_runs,
+        diff_suites,
+        format_run_diff,
+        format_suite_diff,
+    )
+    from replay.errors import ReplayError
+
+    try:
+        if a.is_dir() and b.is_dir():
+            sd = diff_suites(
+                a,
+                b,
+                max_cost_regression=_percent(max_cost_regression, "--max-cost-regression"),
+                max_time_regression=_percent(max_time_regression, "--max-time-regression"),
+                max_success_drop=_percent(max_success_drop, "--max-success-drop"),
+            )
+            if json_out:
+                typer.echo(
+                    json.dumps(
+                        {"rows": sd.rows, "aggregate": sd.aggregate, "regressions": sd.regressions},
+                        indent=2,
+                    )
+                )
+            else:
+                typer.echo(format_suite_diff(sd))
+            raise typer.Exit(0 if sd.ok else 1)
+        if a.is_dir() or b.is_dir():
+            fail("compare two log files or two suite folders, not one of each")
+        skip = frozenset(ignore or ()) | (frozenset() if strict else DEFAULT_IGNORE)
+        rd = diff_runs(read_log_or_fail(a), read_log_or_fail(b), rtol=rtol, atol=atol, ignore=skip)
+    except ReplayError as exc:
+        fail(str(exc))
+        return
+    typer.echo(json.dumps(rd.to_json(), indent=2) if json_out else format_run_diff(rd))
+    raise typer.Exit(0 if rd.equivalent else 1)
+
+
+def compare_cmd(
+    scenes: Annotated[list[Path], typer.Argument(help="Scene files or folders of them.")],
+    seeds: Annotated[str, typer.Option(help="Seeds: N, N..M (inclusive) or N,M,...")] = "0",
+    repeats: Annotated[int, typer.Option(help="Timed runs per cell; medians are quoted.")] = 3,
+) -> None:
+    """The grid and Voronoi global planners side by side: a markdown table of status, cost,
+    time and calls of L per scene and seed, and their success rates."""
+    from recorder.errors import RecorderError
+    from recorder.suite import parse_seeds
+
+    from ..bench import compare_global_planners
+
+    try:
+        seed_list = parse_seeds(seeds)
+        paths = list(iter_scene_files(scenes))
+        typer.echo(compare_global_planners(paths, seed_list, max(1, repeats)))
+    except SceneError as exc:
+        fail(f"{exc.source}: {exc.problems[0]}")
+    except RecorderError as exc:
+        fail(str(exc))
+
+
+def bench_cmd(
+    repeats: Annotated[int, typer.Option(help="Runs per figure; medians are quoted.")] = 5,
+    quick: Annotated[bool, typer.Option(help="Smaller inputs, for a smoke run.")] = False,
+) -> None:
+    """Benchmarks: generalized distance throughput, planning times, Dijkstra repair."""
+    from recorder.bench import bench_sinks, bench_suite
+    from replay.bench import bench_replay
+
+    from ..bench import run_all
+
+    run_all(repeats=repeats, quick=quick)
+    bench_sinks(repeats, quick)
+    bench_replay(repeats, quick)
+    bench_suite(quick)
