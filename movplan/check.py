@@ -13,42 +13,26 @@ scene's initial state, re-checking each at a finer step than the planner took:
 
 from __future__ import annotations
 
-import itertools
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
-from .geometry import Array, disk_union_distance, union_union_distance
+from .geometry import Array
 from .local_planner import Motion
+from .motion_check import MotionChecker
 from .params import PlanParams
 from .run import PlanResult
 from .scene import Scene
-from .world import World
-
-#: slack for floating-point noise on top of the tolerance
-_SLACK = 1e-7
-
-
-def _samples(path: Sequence[tuple[float, float]], max_step: float) -> Iterable[Array]:
-    pts = np.asarray(path, dtype=np.float64)
-    yield pts[0]
-    for a, b in itertools.pairwise(pts):
-        n = max(1, math.ceil(float(np.hypot(*(b - a))) / max_step))
-        for k in range(1, n + 1):
-            yield a + (b - a) * (k / n)
 
 
 def check_motions(
-    scene: Scene,
-    motions: Sequence[Motion],
-    params: PlanParams,
-    *,
-    refine: int = 4,
+    scene: Scene, motions: Sequence[Motion], params: PlanParams
 ) -> tuple[list[str], Array, Array]:
     """Replay ``motions``; return the violations, the final offsets and the robot position."""
-    world = World(scene)
-    tol = params.contact_tolerance + _SLACK
+    checker = MotionChecker(scene, params)
+    ids = checker.world.ids
+    offsets = checker.world.offsets.copy()
     robot = np.array(scene.robot.start, dtype=np.float64)
     problems: list[str] = []
     for m_index, m in enumerate(motions):
@@ -57,56 +41,20 @@ def check_motions(
         if m.kind == "robot":
             if float(np.hypot(*(start - robot))) > 1e-9:
                 problems.append(f"{where}: starts at {tuple(start)}, robot is at {tuple(robot)}")
-            for p in _samples(m.path, params.step / refine):
-                if world.n:
-                    d = world.robot_distances(p[None, :])[0]
-                    k = int(np.argmin(d))
-                    if d[k] < -tol:
-                        problems.append(
-                            f"{where}: robot penetrates {world.ids[k]!r} by {-d[k]:.4f} at "
-                            f"({p[0]:.3f}, {p[1]:.3f})"
-                        )
-                        break
-                if world.robot_border_penetration(p[None, :])[0] > _SLACK:
-                    problems.append(f"{where}: robot leaves the workspace at {tuple(p)}")
-                    break
+            problems += [f"{where}: {p}" for p in checker.robot(offsets, m.path)]
             robot = np.asarray(m.path[-1], dtype=np.float64)
             continue
-        if m.kind != "object" or m.id not in world.ids:
+        if m.kind != "object" or m.id not in ids:
             problems.append(f"{where}: unknown motion")
             continue
-        i = world.ids.index(m.id)
-        if not world.movable[i]:
-            problems.append(f"{where}: immovable object {m.id!r} moved")
-        if float(np.hypot(*(start - world.offsets[i]))) > 1e-9:
+        i = ids.index(m.id)
+        if float(np.hypot(*(start - offsets[i]))) > 1e-9:
             problems.append(
-                f"{where}: starts at offset {tuple(start)}, object is at {tuple(world.offsets[i])}"
+                f"{where}: starts at offset {tuple(start)}, object is at {tuple(offsets[i])}"
             )
-        bad = False
-        for off in _samples(m.path, params.shove_step / refine):
-            pd = world.padded(i, off)
-            pts = pd.start.reshape(-1, 2)
-            lo, hi = pts.min(axis=0), pts.max(axis=0)
-            if world.border_penetration(lo, hi) > tol:
-                problems.append(f"{where}: penetrates the border at offset {tuple(off)}")
-                bad = True
-            d_r = disk_union_distance(robot, world.radius, pd).distance
-            if d_r < -tol:
-                problems.append(f"{where}: penetrates the robot by {-d_r:.4f}")
-                bad = True
-            for j in world.near(lo, hi, 0.0):
-                j = int(j)
-                if j == i:
-                    continue
-                d = union_union_distance(pd, world.padded(j)).distance
-                if d < -tol:
-                    problems.append(f"{where}: penetrates {world.ids[j]!r} by {-d:.4f}")
-                    bad = True
-                    break
-            if bad:
-                break
-        world.offsets[i] = np.asarray(m.path[-1], dtype=np.float64)
-    return problems, world.offsets, robot
+        problems += [f"{where}: {p}" for p in checker.object(offsets, robot, i, m.path)]
+        offsets[i] = np.asarray(m.path[-1], dtype=np.float64)
+    return problems, offsets, robot
 
 
 def check_plan(scene: Scene, result: PlanResult, params: PlanParams) -> list[str]:

@@ -310,7 +310,7 @@ def _corner_check() -> Any:
     """A validator's geometry check on a box beside the inner corner of an L (two parts),
     with the paper's contact tolerance 0.01."""
     from movplan import parse_scene, resolve_params
-    from replay.validate import GeometryCheck, _Checker
+    from replay.validate import Checker, GeometryCheck
 
     doc = {
         "format": "movplan.scene/1",
@@ -335,7 +335,7 @@ def _corner_check() -> Any:
         ],
     }
     scene = parse_scene(doc)
-    ck = _Checker()
+    ck = Checker()
     return GeometryCheck(scene, resolve_params(scene.planner), ck), ck
 
 

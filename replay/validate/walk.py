@@ -1,0 +1,136 @@
+"""The walk over the events that applies every rule family in order."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from movplan.events import (
+    CandidateSequence,
+    DijkstraRun,
+    EdgeDeleted,
+    LocalMoveAttempt,
+    LocalMoveStarted,
+    ObjectMoved,
+    RunResult,
+    ShoveAsideCall,
+    SlideProgress,
+    SubgoalPromoted,
+    VoronoiBuilt,
+    VoronoiObjectsDeleted,
+    VoronoiPath,
+)
+from movplan.motion_check import path_length
+from movplan.params import PlanParams
+from movplan.scene import Scene
+
+from ..reader import Log
+from ..state import Reconstruction
+from .calls import GeometryCheck, check_chain
+from .report import Checker, close, same
+from .result import check_result
+from .search import check_candidate, check_deleted, check_diagram, check_voronoi_path
+
+
+def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> None:
+    rec = Reconstruction()
+    geo = GeometryCheck(scene, params, ck)
+    weights = {o.id: o.weight for o in scene.objects}
+    counts = {
+        "local_calls": 0,
+        "deletions": 0,
+        "dijkstra_repairs": 0,
+        "shove_aside_calls": 0,
+        "candidates": 0,
+    }
+    candidate: list[int] = []
+    cursor = 0  # next edge of the candidate that L must be called on
+    pending: dict[int, list[ShoveAsideCall]] = {}
+    result: tuple[int, RunResult] | None = None
+    robot = tuple(scene.robot.start)
+    attempt_offsets: dict[str, Any] = {o.id: (0.0, 0.0) for o in scene.objects}
+    diagram: VoronoiBuilt | None = None
+    deleted_weights: list[float] = []
+    last_length: tuple[int, float] = (-1, 0.0)
+    for m in log.messages:
+        ev, seq = m.event, m.sequence
+        ck.current = seq
+        if isinstance(ev, CandidateSequence):
+            counts["candidates"] += 1
+            check_candidate(rec, ev, seq, ck)
+            candidate, cursor = list(ev.nodes), 0
+        elif isinstance(ev, VoronoiBuilt):
+            diagram = check_diagram(ev, seq, scene, deleted_weights, ck)
+        elif isinstance(ev, VoronoiObjectsDeleted):
+            check_deleted(ev, seq, scene, deleted_weights, ck)
+        elif isinstance(ev, VoronoiPath):
+            counts["candidates"] += 1
+            check_voronoi_path(ev, seq, diagram, rec, params, last_length, ck)
+            last_length = (ev.level, ev.length)
+            candidate, cursor = list(ev.nodes), 0
+        elif isinstance(ev, DijkstraRun) and ev.kind == "repair":
+            counts["dijkstra_repairs"] += 1
+        elif isinstance(ev, EdgeDeleted):
+            counts["deletions"] += 1
+        elif isinstance(ev, LocalMoveStarted):
+            counts["local_calls"] += 1
+            u, v = ev.edge
+            if cursor + 1 >= len(candidate) or (candidate[cursor], candidate[cursor + 1]) != (u, v):
+                ck.add(seq, f"L called on {ev.edge}, not on the next edge of the candidate")
+            else:
+                cursor += 1
+            if u not in rec.reached:
+                ck.add(seq, f"L starts from subgoal {u}, which was never reached")
+            if v in rec.reached:
+                ck.add(seq, f"L enters subgoal {v} again")
+            robot = ev.start
+            attempt_offsets = dict(rec.states.get(u, rec.initial)) or attempt_offsets
+            pending = {}
+        elif isinstance(ev, SlideProgress):
+            if rec.attempt is not None and not same(ev.path[0], robot):
+                ck.add(seq, f"slide starts at {ev.path[0]}, robot is at {robot}")
+            geo.robot_motion(seq, attempt_offsets, ev.path)
+            robot = ev.path[-1]
+        elif isinstance(ev, ObjectMoved):
+            if ev.object_id in attempt_offsets and not same(
+                ev.path[0], attempt_offsets[ev.object_id]
+            ):
+                ck.add(
+                    seq,
+                    f"{ev.object_id!r} motion starts at {ev.path[0]}, object is at "
+                    f"{attempt_offsets[ev.object_id]}",
+                )
+            if not close(ev.path_length, path_length(ev.path)):
+                ck.add(seq, "object path length differs from its path")
+            if ev.object_id in weights and ev.weight != weights[ev.object_id]:
+                ck.add(
+                    seq, f"{ev.object_id!r} weight {ev.weight}, scene says {weights[ev.object_id]}"
+                )
+            geo.object_motion(seq, attempt_offsets, robot, ev.object_id, ev.path)
+            attempt_offsets[ev.object_id] = ev.path[-1]
+        elif isinstance(ev, ShoveAsideCall):
+            counts["shove_aside_calls"] += 1
+            check_chain(ev, seq, pending, weights, scene.robot.push_capacity, ck)
+        elif isinstance(ev, LocalMoveAttempt):
+            att = rec.attempt
+            if att is not None:
+                robot_len = sum(
+                    path_length(mm["path"]) for _, mm in att.motions if mm["kind"] == "robot"
+                )
+                work = sum(
+                    weights.get(mm["id"], 0.0) * path_length(mm["path"])
+                    for _, mm in att.motions
+                    if mm["kind"] == "object"
+                )
+                if not close(robot_len, ev.robot_length) or not close(work, ev.work):
+                    ck.add(seq, "the call's costs are not the sums of its motions")
+                goal = rec.positions.get(ev.edge[1])
+                if ev.outcome == "reached" and goal is not None and not same(robot, goal):
+                    ck.add(seq, f"call claims to reach {ev.edge[1]} but ends at {robot}")
+        elif isinstance(ev, SubgoalPromoted) and rec.attempt is not None:
+            if rec.attempt.edge[1] != ev.node:
+                ck.add(seq, f"subgoal {ev.node} promoted without a call reaching it")
+        elif isinstance(ev, RunResult):
+            result = (seq, ev)
+        rec.apply(seq, ev)
+    if result is not None:
+        check_result(rec, result[0], result[1], scene, params, counts, geo, ck)
