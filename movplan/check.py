@@ -38,6 +38,9 @@ def check_motions(
     for m_index, m in enumerate(motions):
         where = f"motion {m_index} ({m.kind}{' ' + m.id if m.id else ''})"
         start = np.asarray(m.path[0], dtype=np.float64)
+        if len(m.path) < 2:
+            # the plan's rule: a motion moves (a slide that made no step is left out)
+            problems.append(f"{where}: a motion of one point")
         if m.kind == "robot":
             if float(np.hypot(*(start - robot))) > 1e-9:
                 problems.append(f"{where}: starts at {tuple(start)}, robot is at {tuple(robot)}")

@@ -13,12 +13,20 @@ import types
 import typing
 from functools import cache
 from importlib import resources
-from typing import Any, Union
+from typing import Any, Literal, Union
 
 import orjson
 
 from .errors import MovplanError
-from .events import BY_NAME, Event
+from .events import (
+    BLOCKED_BY,
+    BY_NAME,
+    SHOVE_OUTCOMES,
+    Event,
+    ObjectMotion,
+    PlanMotion,
+    RobotMotion,
+)
 
 
 class CodecError(MovplanError, ValueError):
@@ -84,6 +92,17 @@ def _build(hint: Any) -> Converter:
     args = typing.get_args(hint)
     if hint is Any:
         return lambda v, where, name: v
+    if origin is Literal:
+        allowed = frozenset(args)
+
+        def one_of(v: Any, where: str, name: str) -> Any:
+            if type(v) is not str or v not in allowed:
+                raise CodecError(name, where, f"expected one of {sorted(allowed)}, got {v!r}")
+            return v
+
+        return one_of
+    if hint == PlanMotion:
+        return _plan_motion
     if origin in (Union, types.UnionType):
         inner = _converter(next(a for a in args if a is not type(None)))
         nullable = type(None) in args
@@ -171,6 +190,23 @@ def _point(v: Any, where: str, name: str) -> tuple[float, float]:
         bad = 0 if tx is not float and tx is not int else 1
         raise CodecError(name, f"{where}[{bad}]", "expected a number")
     return (float(x), float(y))
+
+
+def _plan_motion(v: Any, where: str, name: str) -> PlanMotion:
+    if type(v) is not dict:
+        raise CodecError(name, where, f"expected an object, got {type(v).__name__}")
+    kind = v.get("kind")
+    keys = {"kind", "path"} if kind == "robot" else {"kind", "id", "path"}
+    if kind not in ("robot", "object") or v.keys() != keys:
+        raise CodecError(name, where, "expected a robot or an object motion")
+    path = _points(v["path"], f"{where}.path", name)
+    if not path:
+        raise CodecError(name, f"{where}.path", "expected at least one point")
+    if kind == "robot":
+        return RobotMotion(path)
+    if type(v["id"]) is not str:
+        raise CodecError(name, f"{where}.id", "expected a string")
+    return ObjectMotion(v["id"], path)
 
 
 def _int_pair(v: Any, where: str, name: str) -> tuple[int, int]:
@@ -300,10 +336,14 @@ def _schema_of(hint: Any) -> dict[str, Any]:
     args = typing.get_args(hint)
     if hint is Any:
         return {}
+    if hint == PlanMotion:
+        return _MOTION
     if origin in (Union, types.UnionType):
         return {"anyOf": [_schema_of(a) for a in args]}
     if hint is type(None):
         return {"type": "null"}
+    if origin is Literal:
+        return {"enum": list(args)}
     if origin is tuple:
         if len(args) == 2 and args[1] is Ellipsis:
             return {"type": "array", "items": _schema_of(args[0])}
@@ -359,13 +399,19 @@ def _schema_text(name: str) -> str:
         "point": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
     }
     if name == "RunResult":
-        props["plan"] = {"type": "array", "items": _MOTION}
-        props["status"] = {"enum": ["success", "no_path", "budget_exhausted", "interrupted"]}
         props["cost"] = {
             "type": "object",
             "required": ["robot_length", "work", "total"],
             "properties": {k: {"type": "number"} for k in ("robot_length", "work", "total")},
             "additionalProperties": False,
+        }
+    if name == "ShoveAsideCall":
+        # the outcomes, with blocked_by carrying the blocking object's id
+        props["outcome"] = {
+            "anyOf": [
+                {"enum": [o for o in SHOVE_OUTCOMES if o != "blocked_by"]},
+                {"type": "string", "pattern": f"^{BLOCKED_BY}"},
+            ]
         }
     if name == "SceneLoaded":
         text = resources.files("movplan").joinpath("schemas/scene-1.schema.json").read_text()

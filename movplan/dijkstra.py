@@ -13,10 +13,12 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from .events import DijkstraKind
+
 
 @dataclass(frozen=True, slots=True)
 class DijkstraStats:
-    kind: str  # "full" or "repair"
+    kind: DijkstraKind
     sources: tuple[int, ...]
     settled: int
     changed: tuple[int, ...]

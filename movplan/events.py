@@ -7,14 +7,73 @@ strings, lists) so one generic encoder serves every event type.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, ClassVar, Protocol
+import math
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Literal, Protocol, get_args
+
+from .log_format import LOG_FORMAT
 
 Point = tuple[float, float]
 
+#: how a run ends
+Status = Literal["success", "no_path", "budget_exhausted", "interrupted"]
+#: how a call of L ends: only ``reached`` keeps the state it reached
+LocalOutcome = Literal[
+    "reached", "shove_rounds_exhausted", "blocked_without_obstacle", "cannot_clear"
+]
+#: how a call of shove_aside ends for one object; ``blocked_by`` names the object in the way
+#: (on the wire ``blocked_by:<id>``, see ``ShoveAsideCall.blocked_by``)
+ShoveOutcome = Literal[
+    "separated",
+    "not_separated",
+    "immovable",
+    "over_capacity",
+    "too_deep",
+    "step_budget",
+    "blocked_by_border",
+    "blocked_by_robot",
+    "blocked_by",
+]
+#: the outcomes that refuse an object before it moves (nothing of it is in the chain)
+SHOVE_REFUSALS: frozenset[ShoveOutcome] = frozenset({"immovable", "over_capacity", "too_deep"})
+DijkstraKind = Literal["full", "repair"]
+STATUSES: tuple[Status, ...] = get_args(Status)
+LOCAL_OUTCOMES: tuple[LocalOutcome, ...] = get_args(LocalOutcome)
+SHOVE_OUTCOMES: tuple[ShoveOutcome, ...] = get_args(ShoveOutcome)
+BLOCKED_BY = "blocked_by:"
 
-#: version of the event vocabulary and of the log format built on it
-LOG_FORMAT = "movplan.log/1"
+
+def blocked_by(object_id: str) -> str:
+    """The shove outcome ``blocked_by`` as it travels: ``blocked_by:<id>``."""
+    return BLOCKED_BY + object_id
+
+
+@dataclass(frozen=True, slots=True)
+class RobotMotion:
+    """The robot along ``path`` (positions), in ``/result``'s plan."""
+
+    kind: Literal["robot"] = field(default="robot", init=False)
+    path: tuple[Point, ...]
+
+    @property
+    def length(self) -> float:
+        return math.fsum(map(math.dist, self.path[:-1], self.path[1:]))
+
+
+@dataclass(frozen=True, slots=True)
+class ObjectMotion:
+    """Object ``id`` along ``path`` (offsets from its scene position), in ``/result``'s plan."""
+
+    kind: Literal["object"] = field(default="object", init=False)
+    id: str
+    path: tuple[Point, ...]
+
+    @property
+    def length(self) -> float:
+        return math.fsum(map(math.dist, self.path[:-1], self.path[1:]))
+
+
+PlanMotion = RobotMotion | ObjectMotion
 
 
 @dataclass(frozen=True, slots=True)
@@ -76,7 +135,7 @@ class EdgesAdded(Event):
 @dataclass(frozen=True, slots=True)
 class DijkstraRun(Event):
     topic: ClassVar[str] = "/global/dijkstra"
-    kind: str
+    kind: DijkstraKind
     sources: tuple[int, ...]
     settled: int
     changed: tuple[int, ...]
@@ -106,7 +165,7 @@ class LocalMoveAttempt(Event):
 
     topic: ClassVar[str] = "/local/attempt"
     edge: tuple[int, int]
-    outcome: str
+    outcome: LocalOutcome
     slide_steps: int
     shove_rounds: int
     robot_length: float
@@ -129,10 +188,25 @@ class ShoveAsideCall(Event):
     #: the object shoved away from: ``None`` for the fictitious rectangle W
     from_object: str | None
     w: tuple[Point, ...]
+    #: a ``ShoveOutcome``, with ``blocked_by`` written ``blocked_by:<id>``
     outcome: str
     #: weight of the recursion chain with this object in it (what push_capacity bounds);
     #: calls are emitted when they end, so a call's inner calls come before it
     chain_weight: float
+
+    @property
+    def kind(self) -> ShoveOutcome:
+        """The outcome without the blocking object's id."""
+        if self.outcome.startswith(BLOCKED_BY):
+            return "blocked_by"
+        return self.outcome  # type: ignore[return-value]
+
+    @property
+    def blocked_by(self) -> str | None:
+        """The object that blocked the shove, when ``kind`` is ``blocked_by``."""
+        if self.outcome.startswith(BLOCKED_BY):
+            return self.outcome[len(BLOCKED_BY) :]
+        return None
 
 
 @dataclass(frozen=True, slots=True)
@@ -167,8 +241,8 @@ class RunResult(Event):
     "path": [[dx, dy], ...]}``."""
 
     topic: ClassVar[str] = "/result"
-    status: str
-    plan: tuple[dict[str, Any], ...]
+    status: Status
+    plan: tuple[PlanMotion, ...]
     final_offsets: dict[str, Point]
     cost: dict[str, float]
     counters: dict[str, int]
@@ -264,3 +338,47 @@ class MemorySink:
 
     def of(self, kind: type[Event]) -> list[Any]:
         return [e for e in self.events if isinstance(e, kind)]
+
+
+__all__ = [
+    "BLOCKED_BY",
+    "BY_NAME",
+    "BY_TOPIC",
+    "EVENT_TYPES",
+    "LOCAL_OUTCOMES",
+    "LOG_FORMAT",
+    "SHOVE_OUTCOMES",
+    "SHOVE_REFUSALS",
+    "STATUSES",
+    "CandidateSequence",
+    "DijkstraKind",
+    "DijkstraRun",
+    "EdgeDeleted",
+    "EdgesAdded",
+    "Event",
+    "GridBuilt",
+    "LocalMoveAttempt",
+    "LocalMoveStarted",
+    "LocalOutcome",
+    "MemorySink",
+    "NullSink",
+    "ObjectMotion",
+    "ObjectMoved",
+    "PlanMotion",
+    "Point",
+    "RobotMotion",
+    "RunManifest",
+    "RunResult",
+    "SceneLoaded",
+    "ShoveAsideCall",
+    "ShoveOutcome",
+    "Sink",
+    "SlideProgress",
+    "Status",
+    "SubgoalPromoted",
+    "SubgoalSampled",
+    "VoronoiBuilt",
+    "VoronoiObjectsDeleted",
+    "VoronoiPath",
+    "blocked_by",
+]

@@ -3,22 +3,29 @@ messages that open and close a run, and one framed call of L."""
 
 from __future__ import annotations
 
+import dataclasses
 import platform
 import time
+from collections.abc import ItemsView
 from dataclasses import dataclass, field
-from typing import Any, Literal, get_args
+from typing import Any
 
 import numpy as np
 
 from .events import (
     LOG_FORMAT,
+    STATUSES,
     LocalMoveAttempt,
     LocalMoveStarted,
+    ObjectMotion,
+    PlanMotion,
     Point,
+    RobotMotion,
     RunManifest,
     RunResult,
     SceneLoaded,
     Sink,
+    Status,
 )
 from .geometry import Array
 from .local_planner import Context, LocalResult, Motion, local_move
@@ -30,8 +37,57 @@ from .world import World
 #: node ids of the start s and the goal t in every global planner's graph
 START, GOAL = 0, 1
 
-Status = Literal["success", "no_path", "budget_exhausted", "interrupted"]
-STATUSES: tuple[Status, ...] = get_args(Status)
+
+@dataclass(frozen=True, slots=True)
+class Counters:
+    """What a run counted; each global planner has its own (``GridCounters``,
+    ``VoronoiCounters``). Read as a mapping too (``counters["local_calls"]``), in the order
+    the log writes them."""
+
+    def to_dict(self) -> dict[str, int]:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    def __getitem__(self, name: str) -> int:
+        if name not in self.to_dict():
+            raise KeyError(name)
+        return int(getattr(self, name))
+
+    def get(self, name: str, default: int | None = None) -> int | None:
+        return self.to_dict().get(name, default)
+
+    def items(self) -> ItemsView[str, int]:
+        return self.to_dict().items()
+
+
+@dataclass(frozen=True, slots=True)
+class GridCounters(Counters):
+    subgoals: int
+    edges: int
+    local_calls: int
+    deletions: int
+    dijkstra_repairs: int
+    shove_aside_calls: int
+    deepest_recursion: int
+    candidates: int
+
+
+@dataclass(frozen=True, slots=True)
+class VoronoiCounters(Counters):
+    diagrams: int
+    paths: int
+    local_calls: int
+    deletions: int
+    dijkstra_repairs: int
+    shove_aside_calls: int
+    deepest_recursion: int
+    candidates: int
+    objects_deleted: int
+    subgoals: int
+    edges: int
+
+
+#: each global planner's counters, by its name
+COUNTERS: dict[str, type[Counters]] = {"grid": GridCounters, "voronoi": VoronoiCounters}
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,7 +109,7 @@ class PlanResult:
     motions: tuple[Motion, ...]
     final_offsets: dict[str, tuple[float, float]]
     cost: Cost
-    counters: dict[str, int]
+    counters: Counters
     #: node ids of the chain of subgoals the executed plan follows, s first
     subgoals: tuple[int, ...]
     #: wall-clock time: the one field that is not reproducible
@@ -109,29 +165,36 @@ def finish_run(
     t0: float,
 ) -> PlanResult:
     """The run's result, its costs recomputed from the motions, and the closing message."""
-    counters["shove_aside_calls"] = ctx.shove_calls
-    counters["deepest_recursion"] = ctx.max_depth
+    counted = dict(counters, shove_aside_calls=ctx.shove_calls, deepest_recursion=ctx.max_depth)
+    typed = COUNTERS[ctx.params.global_planner](**counted)
     cost = Cost(
         sum(m.length for m in motions if m.kind == "robot"),
         sum(m.weight * m.length for m in motions if m.kind == "object"),
     )
     offsets = {oid: (float(final[i][0]), float(final[i][1])) for i, oid in enumerate(world0.ids)}
     result = PlanResult(
-        status, tuple(motions), offsets, cost, counters, tuple(chain), time.perf_counter() - t0
+        status, tuple(motions), offsets, cost, typed, tuple(chain), time.perf_counter() - t0
     )
     out.emit(
         RunResult(
             ctx.tick(),
             result.status,
-            tuple(motion_to_json(m) for m in result.motions),
+            tuple(plan_motion(m) for m in result.motions),
             result.final_offsets,
             cost.to_dict(),
-            dict(counters),
+            typed.to_dict(),
             result.subgoals,
             result.planning_time_s,
         )
     )
     return result
+
+
+def plan_motion(m: Motion) -> PlanMotion:
+    """A motion as ``/result``'s plan holds it."""
+    if m.kind == "robot":
+        return RobotMotion(m.path)
+    return ObjectMotion(m.id or "", m.path)
 
 
 def motion_to_json(m: Motion) -> dict[str, Any]:
@@ -150,3 +213,22 @@ def _libraries() -> dict[str, str]:
         "numpy": np.__version__,
         "shapely": shapely.__version__,
     }
+
+
+__all__ = [
+    "COUNTERS",
+    "GOAL",
+    "START",
+    "STATUSES",
+    "Cost",
+    "Counters",
+    "GridCounters",
+    "PlanResult",
+    "Status",
+    "VoronoiCounters",
+    "call_local",
+    "emit_run_start",
+    "finish_run",
+    "motion_to_json",
+    "plan_motion",
+]

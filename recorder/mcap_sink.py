@@ -26,14 +26,22 @@ import mcap
 from mcap.writer import CompressionType, Writer
 
 from movplan.codec import encode, schema_bytes
-from movplan.events import LOG_FORMAT, Event
+from movplan.events import Event
 from movplan.files import AtomicFile
+from movplan.log_format import (
+    LOG_FORMAT,
+    MESSAGE_ENCODING,
+    METADATA,
+    NS_PER_STEP,
+    PROFILE,
+    SCHEMA_ENCODING,
+    SCHEMA_PREFIX,
+)
 from movplan.version import __version__
 
 from .errors import WriterError, writer_errors
 
 #: log_time units per logical step: one millisecond, so timelines read well in viewers
-NS_PER_STEP = 1_000_000
 
 
 def _mcap_version() -> str:
@@ -69,9 +77,9 @@ class McapSink:
             enable_data_crcs=True,
         )
         self._writer.start(
-            profile="movplan", library=f"movplan {__version__}; mcap {_mcap_version()}"
+            profile=PROFILE, library=f"movplan {__version__}; mcap {_mcap_version()}"
         )
-        self._writer.add_metadata("movplan", {"log_format": LOG_FORMAT})
+        self._writer.add_metadata(METADATA, {"log_format": LOG_FORMAT})
         self._channels: dict[str, int] = {}
         self.sequence = 0
         self.closed = False
@@ -81,10 +89,10 @@ class McapSink:
         ch = self._channels.get(name)
         if ch is None:
             sid = self._writer.register_schema(
-                name=f"movplan.{name}", encoding="jsonschema", data=schema_bytes(name)
+                name=SCHEMA_PREFIX + name, encoding=SCHEMA_ENCODING, data=schema_bytes(name)
             )
             ch = self._writer.register_channel(
-                topic=event.topic, message_encoding="json", schema_id=sid
+                topic=event.topic, message_encoding=MESSAGE_ENCODING, schema_id=sid
             )
             self._channels[name] = ch
         return ch

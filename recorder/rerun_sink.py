@@ -385,7 +385,7 @@ class RerunDrawer:
             self.flush_series()
 
     def on_RunResult(self, ev: RunResult) -> None:
-        paths = [_view(m["path"]) for m in ev.plan if m["kind"] == "robot"]
+        paths = [_view(m.path) for m in ev.plan if m.kind == "robot"]
         if paths:
             self.log("/world/plan", rr.LineStrips2D(paths, colors=[[200, 0, 120, 255]], radii=0.04))
         for oid, (dx, dy) in ev.final_offsets.items():

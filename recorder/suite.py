@@ -89,7 +89,7 @@ def _row(scene: str, seed: int, result: PlanResult, log: str) -> dict[str, Any]:
         "cost_robot_length": result.cost.robot_length,
         "cost_work": result.cost.work,
         "time_s": result.planning_time_s,
-        "counters": result.counters,
+        "counters": result.counters.to_dict(),
         "log": log,
     }
 

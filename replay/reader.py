@@ -17,13 +17,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
+import lz4.frame
 import orjson
 import zstandard
 from mcap.data_stream import ReadDataStream
 from mcap.records import Channel, Schema
 
 from movplan.codec import CodecError, decode
-from movplan.events import BY_NAME, LOG_FORMAT, Event, RunManifest
+from movplan.events import BY_NAME, Event, RunManifest
+from movplan.log_format import LOG_FORMAT, PROFILE, SCHEMA_PREFIX
 
 from .errors import ReaderError
 
@@ -196,7 +198,7 @@ def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
             profile, at = _string(data, body, end, source, off)
             library, _ = _string(data, at, end, source, off)
             seen_header = True
-            if profile != "movplan":
+            if profile != PROFILE:
                 raise ReaderError(
                     source, f"MCAP from another tool (profile {profile!r})", off, foreign=True
                 )
@@ -277,6 +279,38 @@ _MESSAGE = struct.Struct("<HIQQ")
 _RECORD = struct.Struct("<BQ")
 
 
+def decompress_chunk(
+    compression: str, raw: bytes, uncompressed_size: int, source: str, at: int
+) -> bytes:
+    """A chunk's records: the one place chunks are decompressed, for every compression mcap
+    writes (zstd, lz4, none). The declared size is held to a limit before anything is
+    decompressed, and the result to the declared size, so a damaged or hostile chunk cannot
+    ask for gigabytes."""
+    if uncompressed_size > RECORD_SIZE_LIMIT:
+        raise ReaderError(source, "damaged MCAP: implausible chunk size", at)
+    try:
+        if compression == "zstd":
+            data = zstandard.decompress(raw, uncompressed_size)
+        elif compression == "lz4":
+            data = _lz4_frame(raw, uncompressed_size)
+        elif compression == "":
+            data = raw
+        else:
+            raise ReaderError(source, f"chunk compression {compression!r} unsupported", at)
+    except (zstandard.ZstdError, RuntimeError) as exc:
+        raise ReaderError(source, f"damaged MCAP: chunk does not decompress ({exc})", at) from None
+    if len(data) != uncompressed_size:
+        raise ReaderError(source, "damaged MCAP: chunk is not its declared size", at)
+    return data
+
+
+def _lz4_frame(raw: bytes, size: int) -> bytes:
+    """An LZ4 frame, decompressed no further than ``size`` bytes (plus one, to notice more)."""
+    d = lz4.frame.LZ4FrameDecompressor()
+    out = d.decompress(raw, max_length=size + 1)
+    return bytes(out)
+
+
 def _chunk(
     compression: str,
     raw: bytes,
@@ -288,17 +322,7 @@ def _chunk(
     at: int,
     log: Log,
 ) -> Iterator[LogMessage]:
-    try:
-        if compression == "zstd":
-            if uncompressed_size > RECORD_SIZE_LIMIT:
-                raise ReaderError(source, "damaged MCAP: implausible chunk size", at)
-            data = zstandard.decompress(raw, uncompressed_size)
-        elif compression == "":
-            data = raw
-        else:
-            raise ReaderError(source, f"chunk compression {compression!r} unsupported", at)
-    except zstandard.ZstdError as exc:
-        raise ReaderError(source, f"damaged MCAP: chunk does not decompress ({exc})", at) from None
+    data = decompress_chunk(compression, raw, uncompressed_size, source, at)
     if uncompressed_crc != 0 and zlib.crc32(data) != uncompressed_crc:
         raise ReaderError(source, "damaged MCAP: CRC mismatch (the bytes were altered)", at)
     pending: list[tuple[int, int, int, bytes]] = []
@@ -383,11 +407,11 @@ def _message(
     if channel is None:
         raise ReaderError(source, f"message on unknown channel {channel_id}", at)
     schema = schemas.get(channel.schema_id)
-    if schema is None or not schema.name.startswith("movplan."):
+    if schema is None or not schema.name.startswith(SCHEMA_PREFIX):
         raise ReaderError(
             source, f"topic {channel.topic!r} has no movplan schema", at, foreign=True
         )
-    name = schema.name.removeprefix("movplan.")
+    name = schema.name.removeprefix(SCHEMA_PREFIX)
     cls = BY_NAME.get(name)
     if cls is None:
         raise ReaderError(source, f"unknown event type {schema.name!r} (newer log?)", at)

@@ -109,8 +109,8 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
     path: list[Point] = []
     if result is not None:
         for m in result.plan:
-            if m["kind"] == "robot":
-                path.extend(tuple(p) for p in m["path"])
+            if m.kind == "robot":
+                path.extend(m.path)
         state = {k: tuple(v) for k, v in result.final_offsets.items()}
     start = scene["robot"]["start"]
     frames.append(

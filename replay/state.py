@@ -20,7 +20,10 @@ from movplan.events import (
     Event,
     LocalMoveAttempt,
     LocalMoveStarted,
+    ObjectMotion,
     ObjectMoved,
+    PlanMotion,
+    RobotMotion,
     SceneLoaded,
     SlideProgress,
     SubgoalPromoted,
@@ -38,7 +41,7 @@ class Attempt:
     robot: Point
     offsets: dict[str, Point]
     #: (seq, motion) with motion in the log's ``/result`` plan form
-    motions: list[tuple[int, dict[str, Any]]] = field(default_factory=list)
+    motions: list[tuple[int, PlanMotion]] = field(default_factory=list)
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,7 +72,7 @@ class Reconstruction:
         self.deleted: list[tuple[int, int]] = []
         self.reached: list[int] = [START]
         self.states: dict[int, dict[str, Point]] = {}
-        self.came_from: dict[int, tuple[int, list[tuple[int, dict[str, Any]]]]] = {}
+        self.came_from: dict[int, tuple[int, list[tuple[int, PlanMotion]]]] = {}
         self.candidate: tuple[int, ...] = ()
         self.attempt: Attempt | None = None
         self.robot: Point = (0.0, 0.0)
@@ -99,20 +102,14 @@ class Reconstruction:
             self.robot = ev.start
             self.offsets = dict(base)
         elif isinstance(ev, SlideProgress):
-            if self.attempt is not None:
-                self.attempt.motions.append(
-                    (seq, {"kind": "robot", "path": [list(p) for p in ev.path]})
-                )
+            # the plan's rule: a motion moves, so a slide that made no step is no motion
+            if self.attempt is not None and len(ev.path) > 1:
+                self.attempt.motions.append((seq, RobotMotion(ev.path)))
                 self.attempt.robot = ev.path[-1]
             self.robot = ev.path[-1]
         elif isinstance(ev, ObjectMoved):
             if self.attempt is not None:
-                self.attempt.motions.append(
-                    (
-                        seq,
-                        {"kind": "object", "id": ev.object_id, "path": [list(p) for p in ev.path]},
-                    )
-                )
+                self.attempt.motions.append((seq, ObjectMotion(ev.object_id, ev.path)))
                 self.attempt.offsets[ev.object_id] = ev.path[-1]
             self.offsets[ev.object_id] = ev.path[-1]
         elif isinstance(ev, LocalMoveAttempt):

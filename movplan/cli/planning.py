@@ -126,7 +126,7 @@ def result_to_json(result: PlanResult) -> dict[str, object]:
         "plan": [motion_to_json(m) for m in result.motions],
         "final_offsets": {k: list(v) for k, v in result.final_offsets.items()},
         "cost": result.cost.to_dict(),
-        "counters": result.counters,
+        "counters": result.counters.to_dict(),
         "subgoals": list(result.subgoals),
         "planning_time_s": result.planning_time_s,
     }

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
@@ -35,7 +36,7 @@ class Motion:
     """One piece of the executed plan: the robot along ``path`` (positions), or object ``id``
     along ``path`` (offsets from its scene position)."""
 
-    kind: str  # "robot" or "object"
+    kind: Literal["robot", "object"]
     path: tuple[tuple[float, float], ...]
     id: str | None = None
     weight: float = 0.0

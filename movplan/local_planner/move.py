@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..events import LocalOutcome
 from ..geometry import (
     Array,
     pad,
@@ -19,7 +20,7 @@ from .slide import slide
 @dataclass(frozen=True, slots=True)
 class LocalResult:
     reached: bool
-    outcome: str
+    outcome: LocalOutcome
     offsets: Array
     motions: tuple[Motion, ...]
     slide_steps: int
@@ -55,7 +56,7 @@ def local_move(world: World, start: Array, goal: Array, ctx: Context) -> LocalRe
 
     pos, reached, n = run_slide(pos)
     steps += n
-    outcome = "reached"
+    outcome: LocalOutcome = "reached"
     while not reached:
         if rounds >= prm.max_shove_rounds:
             outcome = "shove_rounds_exhausted"

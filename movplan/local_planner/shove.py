@@ -10,7 +10,7 @@ from functools import partial
 
 import numpy as np
 
-from ..events import ObjectMoved, ShoveAsideCall
+from ..events import ObjectMoved, ShoveAsideCall, blocked_by
 from ..geometry import (
     Array,
     Padded,
@@ -265,7 +265,7 @@ def shove_aside(
                     or _depth(world, b, world.contact_lists(b, c)) < 0
                 ]
                 if still:
-                    outcome = f"blocked_by:{world.ids[still[0]]}"
+                    outcome = blocked_by(world.ids[still[0]])
                     # step back out of the contact the others could not clear
                     world.offsets[b] = prev.copy()
                     piece.append(prev.copy())

@@ -6,8 +6,6 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-NS_PER_STEP = 1_000_000
-
 
 @dataclass(frozen=True, slots=True)
 class Violation:

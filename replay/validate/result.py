@@ -5,9 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from movplan.events import (
-    RunResult,
-)
+from movplan.events import RobotMotion, RunResult
 from movplan.motion_check import path_length
 from movplan.params import PlanParams
 from movplan.scene import Scene
@@ -45,14 +43,16 @@ def check_result(
     robot: Any = scene.robot.start
     robot_len = work = 0.0
     for i, mm in enumerate(res.plan):
-        path = mm["path"]
-        if mm["kind"] == "robot":
+        path = mm.path
+        if len(path) < 2:
+            ck.add(seq, f"plan motion {i} is a motion of one point (the plan holds only moves)")
+        if isinstance(mm, RobotMotion):
             if not same(path[0], robot):
                 ck.add(seq, f"plan motion {i} starts at {path[0]}, robot is at {tuple(robot)}")
             robot_len += path_length(path)
             robot = path[-1]
         else:
-            oid = mm["id"]
+            oid = mm.id
             if oid not in offsets:
                 ck.add(seq, f"plan motion {i} moves unknown object {oid!r}")
                 continue

@@ -14,9 +14,10 @@ from movplan.events import (
     RunResult,
     SceneLoaded,
 )
+from movplan.log_format import NS_PER_STEP, SCHEMA_PREFIX, known_schemas
 
 from ..reader import Log
-from .report import NS_PER_STEP, Checker
+from .report import Checker
 
 
 def check_structure(log: Log, ck: Checker) -> None:
@@ -37,8 +38,8 @@ def check_structure(log: Log, ck: Checker) -> None:
     # jsonschema adds nothing there. The contract topics' schemas say more (the plan's
     # motions, the statuses, the scene), so their messages go through jsonschema as well.
     for name, data in log.schemas.items():
-        short = name.removeprefix("movplan.")
-        if short in BY_NAME and data != schema_bytes(short):
+        short = name.removeprefix(SCHEMA_PREFIX)
+        if short in BY_NAME and data not in known_schemas(short):
             ck.add(0, f"the file's schema {name} is not this reader's")
     validators: dict[str, Any] = {}
     prev_step = -1

@@ -10,7 +10,9 @@ from movplan.events import (
     EdgeDeleted,
     LocalMoveAttempt,
     LocalMoveStarted,
+    ObjectMotion,
     ObjectMoved,
+    RobotMotion,
     RunResult,
     ShoveAsideCall,
     SlideProgress,
@@ -113,13 +115,11 @@ def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> Non
         elif isinstance(ev, LocalMoveAttempt):
             att = rec.attempt
             if att is not None:
-                robot_len = sum(
-                    path_length(mm["path"]) for _, mm in att.motions if mm["kind"] == "robot"
-                )
+                robot_len = sum(mm.length for _, mm in att.motions if isinstance(mm, RobotMotion))
                 work = sum(
-                    weights.get(mm["id"], 0.0) * path_length(mm["path"])
+                    weights.get(mm.id, 0.0) * mm.length
                     for _, mm in att.motions
-                    if mm["kind"] == "object"
+                    if isinstance(mm, ObjectMotion)
                 )
                 if not close(robot_len, ev.robot_length) or not close(work, ev.work):
                     ck.add(seq, "the call's costs are not the sums of its motions")

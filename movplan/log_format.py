@@ -1,0 +1,55 @@
+"""The log format ``movplan.log/1``: its constants and its frozen schemas, in one place.
+
+History (``CHANGELOG.md`` says more):
+
+- ``movplan.log/1`` r0 (0.1.0): the first release.
+- ``movplan.log/1`` r1: the schemas of ``DijkstraRun.kind``, ``LocalMoveAttempt.outcome`` and
+  ``ShoveAsideCall.outcome`` gain their closed sets (``enum``); the messages are unchanged,
+  and r0 logs stay valid (a reader accepts every revision's schemas).
+
+The schemas a log carries are generated from the event annotations (``movplan.codec``) and
+must equal the files checked in under ``movplan/schemas/log-1/``: a test holds the two equal,
+so a change of the events cannot change the format unnoticed. A new revision adds its files
+and keeps the old ones under ``revisions/``; a change that makes old logs unreadable is a new
+format, ``movplan.log/2``.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from importlib import resources
+
+#: version of the event vocabulary and of the log format built on it
+LOG_FORMAT = "movplan.log/1"
+#: MCAP header profile of every movplan log
+PROFILE = "movplan"
+#: name of the metadata record that carries ``log_format``
+METADATA = "movplan"
+#: each topic's schema is named ``movplan.<Event>``
+SCHEMA_PREFIX = "movplan."
+SCHEMA_ENCODING = "jsonschema"
+MESSAGE_ENCODING = "json"
+#: ``log_time`` is the event's logical step in milliseconds, never the wall clock
+NS_PER_STEP = 1_000_000
+
+
+def _folder() -> resources.abc.Traversable:
+    return resources.files("movplan").joinpath("schemas/log-1")
+
+
+@cache
+def frozen_schema(name: str) -> bytes:
+    """The checked-in schema of event type ``name`` (the current revision)."""
+    return _folder().joinpath(f"{name}.schema.json").read_bytes()
+
+
+@cache
+def known_schemas(name: str) -> frozenset[bytes]:
+    """Every schema of event type ``name`` a ``movplan.log/1`` log may carry: the current
+    one and those of earlier revisions."""
+    out = {frozen_schema(name)}
+    revisions = _folder().joinpath("revisions")
+    for entry in revisions.iterdir():
+        if entry.name.startswith(f"{name}.r") and entry.name.endswith(".schema.json"):
+            out.add(entry.read_bytes())
+    return frozenset(out)
