@@ -16,16 +16,19 @@ from typing import Any
 from xml.sax.saxutils import escape
 
 from movplan.events import (
+    EVENT_TYPES,
     CandidateSequence,
+    Event,
     LocalMoveAttempt,
     LocalMoveStarted,
-    ObjectMoved,
     RunResult,
     SceneLoaded,
     ShoveAsideCall,
     SlideProgress,
     SubgoalSampled,
 )
+from movplan.run_state import RunState
+from recorder.style import weight_hex
 
 from .errors import ReplayError
 from .reader import Log
@@ -44,75 +47,87 @@ class Frame:
     path: list[Point] | None = None
 
 
+#: the event types the filmstrip draws from; every other one only feeds the fold (a test holds
+#: the two to EVENT_TYPES)
+DRAWN: frozenset[type[Event]] = frozenset(
+    {
+        SceneLoaded,
+        SubgoalSampled,
+        CandidateSequence,
+        LocalMoveStarted,
+        SlideProgress,
+        ShoveAsideCall,
+        LocalMoveAttempt,
+        RunResult,
+    }
+)
+FOLDED_ONLY: frozenset[type[Event]] = frozenset(EVENT_TYPES) - DRAWN
+
+
 def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
-    """The scene document and the filmstrip's frames, rebuilt from the log's events."""
+    """The scene document and the filmstrip's frames, rebuilt from the log's events by the
+    shared fold (``movplan.run_state``)."""
     events = log.events
-    scene = next((e.document for e in events if isinstance(e, SceneLoaded)), None)
+    st = RunState()
+    chain: list[int] = []
+    on_chain: set[tuple[int, int]] = set()
     result = next((e for e in reversed(events) if isinstance(e, RunResult)), None)
-    if scene is None:
-        raise ReplayError(f"{log.source}: no /scene message: nothing to draw")
-    positions = {e.node: e.position for e in events if isinstance(e, SubgoalSampled)}
-    candidates = [e for e in events if isinstance(e, CandidateSequence)]
-    chain = list(result.subgoals) if result is not None and result.subgoals else []
-    if not chain and candidates:
+    if result is not None and result.subgoals:
+        chain = list(result.subgoals)
+    elif candidates := [e for e in events if isinstance(e, CandidateSequence)]:
         chain = list(candidates[-1].nodes)
     on_chain = set(itertools.pairwise(chain))
-    initial = {o["id"]: (0.0, 0.0) for o in scene["objects"]}
-    status = result.status if result is not None else "unfinished"
-    frames = [
-        Frame(
-            f"step {events[0].step}: s, t and the chosen subgoals ({len(chain)})",
-            dict(initial),
-            robot=tuple(scene["robot"]["start"]),
-            sequence=[positions[n] for n in chain if n in positions],
-        )
-    ]
-    state = dict(initial)
-    stored: dict[int, dict[str, Point]] = {0: dict(initial)}
-    working: dict[str, Point] = dict(initial)
-    mark: dict[str, Point] = dict(initial)
-    robot: Point = tuple(scene["robot"]["start"])
-    attempt: tuple[int, int] | None = None
+    shoves: list[Frame] = []
     pending: list[Frame] = []
-    for e in events:
-        if isinstance(e, LocalMoveStarted):
-            attempt = e.edge
-            working = dict(stored.get(e.edge[0], initial))
-            mark = dict(working)
-            robot = e.start
-            pending = []
-        elif isinstance(e, SlideProgress):
-            robot = e.path[-1]
-            mark = dict(working)
-        elif isinstance(e, ObjectMoved):
-            working[e.object_id] = e.path[-1]
-        elif isinstance(e, ShoveAsideCall) and e.depth == 0 and attempt is not None:
-            if working != mark and attempt in on_chain:
-                moved = sorted(k for k in working if working[k] != mark[k])
+    state: dict[str, Point] = {}
+    mark: dict[str, Point] = {}
+    for seq, e in enumerate(events):
+        st.apply(seq, e)
+        att = st.attempt
+        if isinstance(e, SceneLoaded):
+            state, mark = dict(st.initial), dict(st.initial)
+        elif isinstance(e, LocalMoveStarted) and att is not None:
+            mark, pending = dict(att.offsets), []
+        elif isinstance(e, SlideProgress) and att is not None:
+            mark = dict(att.offsets)
+        elif isinstance(e, ShoveAsideCall) and e.depth == 0 and att is not None:
+            if att.offsets != mark and att.edge in on_chain:
+                moved = sorted(k for k in att.offsets if att.offsets[k] != mark[k])
                 pending.append(
                     Frame(
                         f"step {e.step}: shove_aside {', '.join(moved)}",
-                        dict(working),
+                        dict(att.offsets),
                         before=dict(mark),
-                        robot=robot,
+                        robot=st.robot,
                         w=e.w,
                     )
                 )
-            mark = dict(working)
+            mark = dict(att.offsets)
         elif isinstance(e, LocalMoveAttempt):
-            if e.outcome == "reached" and attempt is not None:
-                stored[attempt[1]] = dict(working)
-                if attempt in on_chain:
-                    frames.extend(pending)
-                    state = dict(working)
+            if e.outcome == "reached" and att is not None and att.edge in on_chain:
+                shoves.extend(pending)
+                state = dict(att.offsets)
             pending = []
+    scene = st.document
+    if scene is None:
+        raise ReplayError(f"{log.source}: no /scene message: nothing to draw")
+    start = scene["robot"]["start"]
+    frames = [
+        Frame(
+            f"step {events[0].step}: s, t and the chosen subgoals ({len(chain)})",
+            dict(st.initial),
+            robot=(float(start[0]), float(start[1])),
+            sequence=[st.positions[n] for n in chain if n in st.positions],
+        ),
+        *shoves,
+    ]
     path: list[Point] = []
     if result is not None:
         for m in result.plan:
             if m.kind == "robot":
                 path.extend(m.path)
-        state = {k: tuple(v) for k, v in result.final_offsets.items()}
-    start = scene["robot"]["start"]
+        state = {k: (float(v[0]), float(v[1])) for k, v in result.final_offsets.items()}
+    status = result.status if result is not None else "unfinished"
     frames.append(
         Frame(
             f"step {events[-1].step}: {status}"
@@ -124,16 +139,6 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
         )
     )
     return scene, frames
-
-
-def _shade(weight: float, w_min: float, w_max: float) -> str:
-    """Grey by weight between the scene's lightest and heaviest, darker heavier; black is
-    kept for immovable objects, so the heaviest movable one stays clearly grey."""
-    if not math.isfinite(weight):
-        return "#000000"
-    x = 0.5 if w_max <= w_min else (weight - w_min) / (w_max - w_min)
-    level = int(205 - 115 * x)
-    return f"#{level:02x}{level:02x}{level:02x}"
 
 
 def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
@@ -172,7 +177,7 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
         w = o["weight"] if o.get("movable", True) else math.inf
         label = f"{o['id']} ({'immovable' if not math.isfinite(w) else f'w {w:g}'})"
         out.append(
-            f'<rect x="{x}" y="30" width="14" height="14" fill="{_shade(w, w_min, w_max)}" '
+            f'<rect x="{x}" y="30" width="14" height="14" fill="{weight_hex(w, w_min, w_max)}" '
             f'stroke="#000" stroke-width="0.5"/>'
         )
         out.append(f'<text x="{x + 18}" y="42" font-size="11">{escape(label)}</text>')
@@ -202,7 +207,7 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
                 dx, dy = f.offsets.get(o["id"], (0.0, 0.0))
                 pts = " ".join(xy((p[0] + dx, p[1] + dy), ox, oy) for p in part)
                 out.append(
-                    f'<polygon points="{pts}" fill="{_shade(w, w_min, w_max)}" '
+                    f'<polygon points="{pts}" fill="{weight_hex(w, w_min, w_max)}" '
                     'stroke="#000" stroke-width="0.8"/>'
                 )
         if f.w:

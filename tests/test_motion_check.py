@@ -64,21 +64,25 @@ def test_fast_path_reports_what_the_reference_reports(path: list[Any], tol: floa
 @settings(max_examples=40, deadline=None)
 @given(st.lists(point, min_size=2, max_size=3))
 def test_robot_penetration_agrees_with_shapely(path: list[Any]) -> None:
-    """The deepest sample's penetration of the L (a disk in a union: depth = radius minus
-    the distance of its centre to the union's outside, when the centre is outside)."""
+    """The penetration of the robot into the L and the box at the samples, against shapely:
+    a disk's depth in a union U is its centre's depth in U grown by the radius (the shortest
+    translation that frees it), not the radius less its distance to U."""
     scene, params = _scene()
     checker = MotionChecker(scene, params)
     robot_path = [(x + 0.35, y + 1.0) for x, y in path]
     found = checker.robot(np.zeros((2, 2)), robot_path)
-    ell = shapely.union_all([shapely.Polygon(p) for p in scene.object("ell").parts])
-    box = shapely.union_all([shapely.Polygon(p) for p in scene.object("box").parts])
+    grown = [
+        shapely.union_all([shapely.Polygon(p) for p in scene.object(oid).parts]).buffer(
+            0.2, quad_segs=256
+        )
+        for oid in ("ell", "box")
+    ]
     deepest = 0.0
     for x, y in densify(robot_path, checker.robot_step):
         c = shapely.Point(x, y)
-        for body in (ell, box):
-            inside = body.contains(c)
-            d = -body.exterior.distance(c) - 0.2 if inside else body.distance(c) - 0.2
-            deepest = max(deepest, -d)
+        for body in grown:
+            if body.contains(c):
+                deepest = max(deepest, body.boundary.distance(c))
     says = any("penetrates" in p for p in found)
     assert says == (deepest > checker.tol), (found, deepest)
     if says:

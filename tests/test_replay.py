@@ -234,9 +234,9 @@ def test_cli_info_and_replay(logs: dict[str, Path], tmp_path: Path) -> None:
 
 
 def test_the_view_is_y_up_like_the_paper() -> None:
-    from recorder.rerun_sink import _v
+    from recorder.rerun_drawer import to_view
 
-    low, high = _v((1.0, 0.0)), _v((1.0, 5.0))
+    low, high = to_view((1.0, 0.0)), to_view((1.0, 5.0))
     assert low[0] == high[0] == 1.0
     assert high[1] < low[1]  # rerun's 2D views grow y downward: higher in the world is up
 

@@ -48,7 +48,7 @@ def check_candidate(rec: Reconstruction, ev: CandidateSequence, seq: int, ck: Ch
 
 def check_diagram(
     ev: VoronoiBuilt, seq: int, scene: Scene, deleted: list[float], ck: Checker
-) -> VoronoiBuilt:
+) -> None:
     """The diagram is built around the immovable objects and the movable ones heavier than
     every weight deleted so far; its edges' lengths are at least their ends' distance."""
     lightest = max(deleted, default=-math.inf)
@@ -65,7 +65,6 @@ def check_diagram(
         if g + 1e-9 < math.dist(ev.nodes[u], ev.nodes[v]):
             ck.add(seq, f"diagram edge ({u}, {v}) is shorter than the distance of its ends")
             break
-    return ev
 
 
 def check_deleted(
@@ -83,7 +82,6 @@ def check_deleted(
     expect = {o.id for o in scene.objects if o.movable and o.weight == ev.weight}
     if set(ev.objects) != expect:
         ck.add(seq, f"deleted {sorted(ev.objects)}, the lightest set is {sorted(expect)}")
-    deleted.append(ev.weight)
 
 
 def check_voronoi_path(

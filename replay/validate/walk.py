@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 from movplan.events import (
     CandidateSequence,
     DijkstraRun,
     EdgeDeleted,
+    EdgesAdded,
+    Event,
+    GridBuilt,
     LocalMoveAttempt,
     LocalMoveStarted,
     ObjectMotion,
     ObjectMoved,
     RobotMotion,
+    RunManifest,
     RunResult,
+    SceneLoaded,
     ShoveAsideCall,
     SlideProgress,
     SubgoalPromoted,
+    SubgoalSampled,
     VoronoiBuilt,
     VoronoiObjectsDeleted,
     VoronoiPath,
@@ -32,49 +36,57 @@ from .report import Checker, close, same
 from .result import check_result
 from .search import check_candidate, check_deleted, check_diagram, check_voronoi_path
 
+#: where each event type is checked (a test holds the keys to EVENT_TYPES): the rest of what
+#: every event says is folded into the shared state and checked where the state is used
+RULES: dict[type[Event], str] = {
+    RunManifest: "structure (first message), the manifest's parameters and digest",
+    SceneLoaded: "structure (second message), the scene loads, its digest",
+    GridBuilt: "folded only: the grid it describes is the subgoals' cells",
+    SubgoalSampled: "folded: positions and node costs every candidate is checked against",
+    EdgesAdded: "folded: the graph every candidate is checked against",
+    DijkstraRun: "folded: repairs counted against the result's counters",
+    CandidateSequence: "search.check_candidate",
+    LocalMoveStarted: "on the next edge of the candidate, from a reached node",
+    LocalMoveAttempt: "the call's costs and its end",
+    SlideProgress: "continuity, calls.GeometryCheck.robot_motion",
+    ShoveAsideCall: "calls.check_chain",
+    ObjectMoved: "continuity, length, weight, calls.GeometryCheck.object_motion",
+    EdgeDeleted: "folded: the live graph, deletions counted",
+    SubgoalPromoted: "promoted only by a call that reached it",
+    VoronoiBuilt: "search.check_diagram",
+    VoronoiPath: "search.check_voronoi_path",
+    VoronoiObjectsDeleted: "search.check_deleted",
+    RunResult: "result.check_result",
+}
+
 
 def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> None:
     rec = Reconstruction()
     geo = GeometryCheck(scene, params, ck)
     weights = {o.id: o.weight for o in scene.objects}
-    counts = {
-        "local_calls": 0,
-        "deletions": 0,
-        "dijkstra_repairs": 0,
-        "shove_aside_calls": 0,
-        "candidates": 0,
-    }
     candidate: list[int] = []
     cursor = 0  # next edge of the candidate that L must be called on
     pending: dict[int, list[ShoveAsideCall]] = {}
     result: tuple[int, RunResult] | None = None
-    robot = tuple(scene.robot.start)
-    attempt_offsets: dict[str, Any] = {o.id: (0.0, 0.0) for o in scene.objects}
-    diagram: VoronoiBuilt | None = None
-    deleted_weights: list[float] = []
     last_length: tuple[int, float] = (-1, 0.0)
     for m in log.messages:
         ev, seq = m.event, m.sequence
         ck.current = seq
+        # the state before this event, from the shared fold
+        robot = rec.robot
+        attempt_offsets = rec.attempt.offsets if rec.attempt is not None else rec.offsets
         if isinstance(ev, CandidateSequence):
-            counts["candidates"] += 1
             check_candidate(rec, ev, seq, ck)
             candidate, cursor = list(ev.nodes), 0
         elif isinstance(ev, VoronoiBuilt):
-            diagram = check_diagram(ev, seq, scene, deleted_weights, ck)
+            check_diagram(ev, seq, scene, rec.deleted_weights, ck)
         elif isinstance(ev, VoronoiObjectsDeleted):
-            check_deleted(ev, seq, scene, deleted_weights, ck)
+            check_deleted(ev, seq, scene, rec.deleted_weights, ck)
         elif isinstance(ev, VoronoiPath):
-            counts["candidates"] += 1
-            check_voronoi_path(ev, seq, diagram, rec, params, last_length, ck)
+            check_voronoi_path(ev, seq, rec.diagram, rec, params, last_length, ck)
             last_length = (ev.level, ev.length)
             candidate, cursor = list(ev.nodes), 0
-        elif isinstance(ev, DijkstraRun) and ev.kind == "repair":
-            counts["dijkstra_repairs"] += 1
-        elif isinstance(ev, EdgeDeleted):
-            counts["deletions"] += 1
         elif isinstance(ev, LocalMoveStarted):
-            counts["local_calls"] += 1
             u, v = ev.edge
             if cursor + 1 >= len(candidate) or (candidate[cursor], candidate[cursor + 1]) != (u, v):
                 ck.add(seq, f"L called on {ev.edge}, not on the next edge of the candidate")
@@ -84,14 +96,11 @@ def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> Non
                 ck.add(seq, f"L starts from subgoal {u}, which was never reached")
             if v in rec.reached:
                 ck.add(seq, f"L enters subgoal {v} again")
-            robot = ev.start
-            attempt_offsets = dict(rec.states.get(u, rec.initial)) or attempt_offsets
             pending = {}
         elif isinstance(ev, SlideProgress):
             if rec.attempt is not None and not same(ev.path[0], robot):
                 ck.add(seq, f"slide starts at {ev.path[0]}, robot is at {robot}")
             geo.robot_motion(seq, attempt_offsets, ev.path)
-            robot = ev.path[-1]
         elif isinstance(ev, ObjectMoved):
             if ev.object_id in attempt_offsets and not same(
                 ev.path[0], attempt_offsets[ev.object_id]
@@ -108,9 +117,7 @@ def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> Non
                     seq, f"{ev.object_id!r} weight {ev.weight}, scene says {weights[ev.object_id]}"
                 )
             geo.object_motion(seq, attempt_offsets, robot, ev.object_id, ev.path)
-            attempt_offsets[ev.object_id] = ev.path[-1]
         elif isinstance(ev, ShoveAsideCall):
-            counts["shove_aside_calls"] += 1
             check_chain(ev, seq, pending, weights, scene.robot.push_capacity, ck)
         elif isinstance(ev, LocalMoveAttempt):
             att = rec.attempt
@@ -133,4 +140,4 @@ def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> Non
             result = (seq, ev)
         rec.apply(seq, ev)
     if result is not None:
-        check_result(rec, result[0], result[1], scene, params, counts, geo, ck)
+        check_result(rec, result[0], result[1], scene, params, rec.counts, geo, ck)
