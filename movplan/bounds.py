@@ -11,12 +11,12 @@ never longer than the true shortest path.
 
 from __future__ import annotations
 
-import heapq
 import math
 
 import numpy as np
 import shapely
 
+from .dijkstra import shortest_path
 from .scene import Scene
 
 
@@ -53,17 +53,5 @@ def lower_bound_length(scene: Scene) -> float:
     for a, b, g in zip(i[ok], j[ok], lengths[ok], strict=True):
         adj[int(a)].append((int(b), float(g)))
         adj[int(b)].append((int(a), float(g)))
-    dist = [math.inf] * n
-    dist[0] = 0.0
-    heap = [(0.0, 0)]
-    while heap:
-        d, x = heapq.heappop(heap)
-        if x == 1:
-            return d
-        if d > dist[x]:
-            continue
-        for y, g in adj[x]:
-            if d + g < dist[y]:
-                dist[y] = d + g
-                heapq.heappush(heap, (d + g, y))
-    return math.inf
+    found = shortest_path(adj.__getitem__, 0, 1)
+    return math.inf if found is None else found[0]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Container, Iterable
 from dataclasses import dataclass
 
 from .events import DijkstraKind
@@ -143,3 +143,37 @@ class SubgoalGraph:
             path.append(x)
         path.reverse()
         return path
+
+
+def shortest_path(
+    neighbours: Callable[[int], Iterable[tuple[int, float]]],
+    s: int,
+    t: int,
+    *,
+    banned_nodes: Container[int] = frozenset(),
+    banned_edges: Container[tuple[int, int]] = frozenset(),
+) -> tuple[float, list[int]] | None:
+    """The shortest path from ``s`` to ``t`` (edge costs only) and its length, ``None`` when
+    there is none: the one plain Dijkstra of the planner side, used by the Voronoi planner's
+    k shortest paths and by the cost's lower bound. ``neighbours(x)`` gives (y, cost) pairs."""
+    dist = {s: 0.0}
+    prev: dict[int, int] = {}
+    heap = [(0.0, s)]
+    while heap:
+        d, x = heapq.heappop(heap)
+        if x == t:
+            path = [t]
+            while path[-1] != s:
+                path.append(prev[path[-1]])
+            return d, path[::-1]
+        if d > dist.get(x, math.inf):
+            continue
+        for y, g in neighbours(x):
+            if y in banned_nodes or (x, y) in banned_edges:
+                continue
+            nd = d + g
+            if nd < dist.get(y, math.inf):
+                dist[y] = nd
+                prev[y] = x
+                heapq.heappush(heap, (nd, y))
+    return None

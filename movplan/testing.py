@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Sequence
 from typing import Any
 
+from . import compare
 from .events import Event
 
 
@@ -20,16 +20,9 @@ def without_wall_clock(event: Event) -> Event:
 
 
 def same_values(x: Any, y: Any, rel_tol: float = 0.0, abs_tol: float = 0.0) -> bool:
-    """Equal, looking into tuples, lists and dicts, floats within ``rel_tol``/``abs_tol``."""
-    if isinstance(x, float) and isinstance(y, float):
-        return x == y or math.isclose(x, y, rel_tol=rel_tol, abs_tol=abs_tol)
-    if isinstance(x, tuple | list) and isinstance(y, tuple | list):
-        if len(x) != len(y):
-            return False
-        return all(same_values(p, q, rel_tol, abs_tol) for p, q in zip(x, y, strict=True))
-    if isinstance(x, dict) and isinstance(y, dict):
-        return x.keys() == y.keys() and all(same_values(x[k], y[k], rel_tol, abs_tol) for k in x)
-    return bool(x == y)
+    """Equal, looking into dataclasses, tuples, lists and dicts, numbers within
+    ``rel_tol``/``abs_tol`` (``movplan.compare``)."""
+    return compare.first_difference(x, y, rtol=rel_tol, atol=abs_tol) is None
 
 
 def first_difference(

@@ -31,6 +31,7 @@ import numpy as np
 import shapely
 from scipy.spatial import Voronoi
 
+from .dijkstra import shortest_path
 from .events import (
     Sink,
     SubgoalPromoted,
@@ -202,27 +203,13 @@ def _dijkstra(
     banned_nodes: set[int],
     banned_edges: set[tuple[int, int]],
 ) -> tuple[float, list[int]] | None:
-    dist = {s: 0.0}
-    prev: dict[int, int] = {}
-    heap = [(0.0, s)]
-    while heap:
-        d, x = heapq.heappop(heap)
-        if x == t:
-            path = [t]
-            while path[-1] != s:
-                path.append(prev[path[-1]])
-            return d, path[::-1]
-        if d > dist.get(x, math.inf):
-            continue
-        for y, (g, _line) in adj[x].items():
-            if y in banned_nodes or (x, y) in banned_edges:
-                continue
-            nd = d + g
-            if nd < dist.get(y, math.inf):
-                dist[y] = nd
-                prev[y] = x
-                heapq.heappush(heap, (nd, y))
-    return None
+    return shortest_path(
+        lambda x: ((y, g) for y, (g, _line) in adj[x].items()),
+        s,
+        t,
+        banned_nodes=banned_nodes,
+        banned_edges=banned_edges,
+    )
 
 
 def k_shortest_paths(

@@ -9,12 +9,12 @@ wall-clock field (``planning_time_s``) and the environment (``movplan_version``,
 from __future__ import annotations
 
 import json
-import math
 import statistics
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from movplan.compare import Difference, first_difference
 from movplan.events import RunManifest, RunResult
 from recorder.errors import RecorderError
 from recorder.summary import load_summary
@@ -83,36 +83,8 @@ class RunDiff:
         }
 
 
-def _first_difference(
-    a: Any, b: Any, where: str, rtol: float, atol: float, ignore: frozenset[str]
-) -> tuple[str, Any, Any] | None:
-    if isinstance(a, dict) and isinstance(b, dict):
-        for k in list(a) + [k for k in b if k not in a]:
-            if k in ignore:
-                continue
-            path = f"{where}.{k}" if where else k
-            if k not in a or k not in b:
-                return path, a.get(k, "<absent>"), b.get(k, "<absent>")
-            d = _first_difference(a[k], b[k], path, rtol, atol, ignore)
-            if d:
-                return d
-        return None
-    if isinstance(a, list) and isinstance(b, list):
-        for i, (x, y) in enumerate(zip(a, b, strict=False)):
-            d = _first_difference(x, y, f"{where}[{i}]", rtol, atol, ignore)
-            if d:
-                return d
-        if len(a) != len(b):
-            return f"{where}.length", len(a), len(b)
-        return None
-    num = (int, float)
-    if isinstance(a, num) and isinstance(b, num) and not isinstance(a, bool | str):
-        if isinstance(b, bool):
-            return (where, a, b)
-        if not math.isclose(a, b, rel_tol=rtol, abs_tol=atol):
-            return where, a, b
-        return None
-    return None if a == b else (where, a, b)
+def _where(d: Difference | None) -> tuple[str, Any, Any] | None:
+    return None if d is None else (d.where, d.a, d.b)
 
 
 def _summary(log: Log) -> dict[str, Any]:
@@ -153,7 +125,11 @@ def diff_runs(
         if x.topic != y.topic:
             here = Divergence(x.sequence, x.topic, "(topic)", x.topic, y.topic)
         else:
-            d = _first_difference(json.loads(x.data), json.loads(y.data), "", rtol, atol, ignore)
+            d = _where(
+                first_difference(
+                    json.loads(x.data), json.loads(y.data), rtol=rtol, atol=atol, ignore=ignore
+                )
+            )
             if d:
                 here = Divergence(x.sequence, x.topic, *d)
         if here is not None:
