@@ -3,94 +3,150 @@
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 from typing import Any
 
 from .errors import ParamsError
 
 
 @dataclass(frozen=True, slots=True)
+class Knob:
+    """What a parameter takes: its type and bounds (and, for text, its choices). Every list
+    of the parameters (the scene schema's planner block, the CLI's ``--param``, the docs'
+    table) is derived from these."""
+
+    kind: type
+    help: str
+    minimum: float | None = None
+    #: the minimum itself is excluded (``> minimum``, not ``>=``)
+    exclusive: bool = False
+    maximum: float | None = None
+    choices: tuple[str, ...] = ()
+
+    def check(self, name: str, v: Any) -> None:
+        if self.kind is str:
+            if v not in self.choices:
+                options = " or ".join(repr(c) for c in self.choices)
+                raise ParamsError(name, f"must be {options}, got {v!r}")
+            return
+        if self.kind is int:
+            ok = isinstance(v, int) and not isinstance(v, bool)
+            what = "an integer"
+        else:
+            ok = isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+            what = "a number"
+        lo, hi = self.minimum, self.maximum
+        if ok and lo is not None:
+            ok = v > lo if self.exclusive else v >= lo
+        if not ok:
+            bound = "" if lo is None else f" {'>' if self.exclusive else '>='} {lo:g}"
+            raise ParamsError(name, f"must be {what}{bound}, got {v!r}")
+        if hi is not None and v > hi:
+            raise ParamsError(name, f"must be at most {hi:g}, got {v!r}")
+
+    def json_schema(self) -> dict[str, Any]:
+        if self.kind is str:
+            return {"enum": list(self.choices)}
+        out: dict[str, Any] = {"type": "integer" if self.kind is int else "number"}
+        if self.minimum is not None:
+            key = "exclusiveMinimum" if self.exclusive else "minimum"
+            out[key] = int(self.minimum) if self.kind is int else self.minimum
+        if self.maximum is not None:
+            out["maximum"] = int(self.maximum) if self.kind is int else self.maximum
+        return out
+
+
+def _knob(default: Any, kind: type, help: str, **bounds: Any) -> Any:
+    return field(default=default, metadata={"knob": Knob(kind, help, **bounds)})
+
+
+POSITIVE = {"minimum": 0, "exclusive": True}
+AT_LEAST_ONE = {"minimum": 1}
+
+
+@dataclass(frozen=True, slots=True)
 class PlanParams:
     """Every knob of the planner. Budgets count iterations, never seconds."""
 
-    #: the global planner: "grid" (Section 3.1) or "voronoi" (Section 3.3)
-    global_planner: str = "grid"
-    #: side of the square cells of the global planner's grid (and, for voronoi, the
-    #: largest gap between the subgoals a path is cut into)
-    cell_size: float = 1.0
-    #: random positions drawn per cell; the one with the lowest node cost f becomes the subgoal
-    samples_per_cell: int = 8
-    #: seed of the run's numpy Generator, the only source of randomness
-    seed: int = 0
-    #: slide's step length for the robot
-    step: float = 0.05
-    #: shove_aside's step length for objects; at most contact_tolerance so that one step can
-    #: never penetrate further than the tolerance allows
-    shove_step: float = 0.01
-    #: how deep an object may penetrate another (or the robot, or the border) before the
-    #: penetrated one must move: the paper's model of contact
-    contact_tolerance: float = 0.01
-    #: headings shove_aside tries per step: 1 is the paper's pure gradient step; more adds
-    #: headings at 30, 60 and 90 degrees off it that still increase d(B, W)
-    shove_headings: int = 7
-    #: partial clearing: shove again only if slide advanced more than this many steps
-    min_advance_steps: int = 2
-    #: budget: calls of the local planner L before giving up with budget_exhausted
-    max_local_calls: int = 2000
-    #: deepest shove_aside recursion
-    max_shove_depth: int = 6
-    #: voronoi: spacing of the samples along object outlines the diagram is built from
-    voronoi_spacing: float = 0.15
-    #: voronoi: same-object edges are kept (pockets of concave objects) from this many
-    #: robot radii of clearance
-    voronoi_pocket: float = 1.0
-    #: voronoi: candidate paths (k shortest) tested per diagram
-    voronoi_paths: int = 6
-    #: voronoi: diagram nodes s and t are joined to
-    voronoi_links: int = 3
-    #: slide/shove_aside rounds inside one local move
-    max_shove_rounds: int = 12
-    #: slide steps inside one slide call
-    max_slide_steps: int = 2000
-    #: steps one object may take in one shove_aside call
-    max_shove_steps: int = 2000
+    global_planner: str = _knob(
+        "grid",
+        str,
+        "the global planner: grid (Section 3.1) or voronoi (Section 3.3)",
+        choices=("grid", "voronoi"),
+    )
+    cell_size: float = _knob(
+        1.0,
+        float,
+        "side of the square cells of the grid (voronoi: the largest gap between "
+        "the subgoals a path is cut into)",
+        **POSITIVE,
+    )
+    samples_per_cell: int = _knob(
+        8,
+        int,
+        "random positions drawn per cell; the one of least node cost f is its subgoal",
+        **AT_LEAST_ONE,
+    )
+    seed: int = _knob(0, int, "seed of the run's numpy Generator, its only randomness", minimum=0)
+    step: float = _knob(0.05, float, "slide's step length for the robot", **POSITIVE)
+    shove_step: float = _knob(
+        0.01,
+        float,
+        "shove_aside's step length for objects; at most contact_tolerance",
+        **POSITIVE,
+    )
+    contact_tolerance: float = _knob(
+        0.01,
+        float,
+        "how deep an object may penetrate another (or the robot, or the border) "
+        "before the penetrated one must move: the paper's contact model",
+        **POSITIVE,
+    )
+    shove_headings: int = _knob(
+        7,
+        int,
+        "headings shove_aside tries per step: 1 is the paper's pure gradient; more "
+        "adds 30, 60 and 90 degrees off it",
+        minimum=1,
+        maximum=7,
+    )
+    min_advance_steps: int = _knob(
+        2,
+        int,
+        "partial clearing: shove again only if slide advanced more steps than this",
+        minimum=0,
+    )
+    max_local_calls: int = _knob(
+        2000, int, "budget: calls of L before budget_exhausted", **AT_LEAST_ONE
+    )
+    max_shove_depth: int = _knob(6, int, "deepest shove_aside recursion", **AT_LEAST_ONE)
+    voronoi_spacing: float = _knob(
+        0.15, float, "voronoi: spacing of the samples along object outlines", **POSITIVE
+    )
+    voronoi_pocket: float = _knob(
+        1.0,
+        float,
+        "voronoi: pockets of concave objects are kept from this many robot radii of clearance",
+        **POSITIVE,
+    )
+    voronoi_paths: int = _knob(
+        6, int, "voronoi: candidate paths (k shortest) tested per diagram", **AT_LEAST_ONE
+    )
+    voronoi_links: int = _knob(
+        3, int, "voronoi: diagram nodes s and t are joined to", **AT_LEAST_ONE
+    )
+    max_shove_rounds: int = _knob(
+        12, int, "slide/shove_aside rounds inside one local move", **AT_LEAST_ONE
+    )
+    max_slide_steps: int = _knob(2000, int, "slide steps inside one slide call", **AT_LEAST_ONE)
+    max_shove_steps: int = _knob(
+        2000, int, "steps one object may take in one shove_aside call", **AT_LEAST_ONE
+    )
 
     def __post_init__(self) -> None:
-        if self.global_planner not in ("grid", "voronoi"):
-            raise ParamsError(
-                "global_planner", f"must be 'grid' or 'voronoi', got {self.global_planner!r}"
-            )
-        for name in (
-            "cell_size",
-            "step",
-            "shove_step",
-            "contact_tolerance",
-            "voronoi_spacing",
-            "voronoi_pocket",
-        ):
-            v = getattr(self, name)
-            if not isinstance(v, int | float) or isinstance(v, bool) or not v > 0:
-                raise ParamsError(name, f"must be a number > 0, got {v!r}")
-        for name in (
-            "samples_per_cell",
-            "shove_headings",
-            "voronoi_paths",
-            "voronoi_links",
-            "max_local_calls",
-            "max_shove_depth",
-            "max_shove_rounds",
-            "max_slide_steps",
-            "max_shove_steps",
-        ):
-            v = getattr(self, name)
-            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-                raise ParamsError(name, f"must be an integer >= 1, got {v!r}")
-        for name in ("seed", "min_advance_steps"):
-            v = getattr(self, name)
-            if not isinstance(v, int) or isinstance(v, bool) or v < 0:
-                raise ParamsError(name, f"must be an integer >= 0, got {v!r}")
-        if self.shove_headings > 7:
-            raise ParamsError("shove_headings", f"must be at most 7, got {self.shove_headings}")
+        for f in dataclasses.fields(self):
+            f.metadata["knob"].check(f.name, getattr(self, f.name))
         if self.shove_step > self.contact_tolerance:
             raise ParamsError(
                 "shove_step",
@@ -113,3 +169,32 @@ def resolve_params(scene_planner: dict[str, Any], **overrides: Any) -> PlanParam
         return base.replace(**scene_planner).replace(**overrides)
     except TypeError as exc:
         raise ParamsError("planner", str(exc)) from None
+
+
+#: every parameter, with what it takes, in declaration order
+KNOBS: dict[str, Knob] = {f.name: f.metadata["knob"] for f in dataclasses.fields(PlanParams)}
+PARAM_NAMES: frozenset[str] = frozenset(KNOBS)
+
+
+def planner_schema() -> dict[str, Any]:
+    """The scene schema's ``planner`` block, derived from the knobs."""
+    return {
+        "type": "object",
+        "additionalProperties": False,
+        "properties": {name: k.json_schema() for name, k in KNOBS.items()},
+    }
+
+
+def parse_param(text: str) -> tuple[str, Any]:
+    """``name=value`` from the command line, the value read as the parameter's type."""
+    name, sep, raw = text.partition("=")
+    name = name.strip().replace("-", "_")
+    if not sep or name not in KNOBS:
+        known = ", ".join(KNOBS)
+        raise ParamsError(name or text, f"expected NAME=VALUE with NAME one of {known}")
+    kind = KNOBS[name].kind
+    try:
+        value: Any = kind(raw.strip()) if kind is not float else float(raw.strip())
+    except ValueError:
+        raise ParamsError(name, f"expected {kind.__name__}, got {raw!r}") from None
+    return name, value

@@ -18,33 +18,13 @@ import numpy as np
 
 from .errors import SceneError
 from .geometry import Array, Disk, ccw, generalized_distance
+from .params import PARAM_NAMES
 
 FORMAT = "movplan.scene/1"
 FORMAT_PREFIX = "movplan.scene/"
 
 #: planner keys a scene may carry; their meaning and ranges live in :mod:`movplan.params`
-PLANNER_KEYS = frozenset(
-    {
-        "global_planner",
-        "voronoi_spacing",
-        "voronoi_pocket",
-        "voronoi_paths",
-        "voronoi_links",
-        "cell_size",
-        "samples_per_cell",
-        "seed",
-        "step",
-        "shove_step",
-        "shove_headings",
-        "contact_tolerance",
-        "min_advance_steps",
-        "max_local_calls",
-        "max_shove_depth",
-        "max_shove_rounds",
-        "max_slide_steps",
-        "max_shove_steps",
-    }
-)
+PLANNER_KEYS = PARAM_NAMES
 
 
 @dataclass(frozen=True, slots=True, eq=False)

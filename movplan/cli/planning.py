@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from ..errors import ParamsError, SceneError
-from ..params import resolve_params
+from ..params import parse_param, resolve_params
 from ..planner import plan
 from ..run import PlanResult, motion_to_json
 from ..scene import load_scene
@@ -62,6 +62,15 @@ def plan_cmd(
         str | None,
         typer.Option("--global", help="Global planner: grid (Section 3.1) or voronoi (3.3)."),
     ] = None,
+    param: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--param",
+            "-p",
+            help="Any planner parameter as NAME=VALUE (repeatable; see docs/parameters.md). "
+            "The flags above win over it.",
+        ),
+    ] = None,
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Record the run to this MCAP file.")
     ] = None,
@@ -77,8 +86,9 @@ def plan_cmd(
     budget ran out or the run was interrupted, 2 on bad input."""
     try:
         sc = load_scene(scene)
+        given = dict(parse_param(t) for t in param or ())
         params = resolve_params(
-            sc.planner,
+            {**sc.planner, **given},
             seed=seed,
             cell_size=cell_size,
             samples_per_cell=samples_per_cell,
