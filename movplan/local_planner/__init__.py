@@ -14,7 +14,7 @@ Modules in pipeline order: ``context`` (what a move shares), ``slide``, ``step_c
 
 from .context import ONE_STEP_PER_CALL, ROUNDING, Context, Motion, Runs, as_points
 from .move import LocalResult, local_move
-from .shove import SHOVE_ANGLES, Pusher, shove_aside, sweep_rectangle
+from .shove import SHOVE_ANGLES, Chain, Pusher, Shoved, shove_aside, sweep_rectangle
 from .slide import SLIDE_ANGLES, slide
 from .step_checks import StepChecks, check_steps, step_checks
 
@@ -23,11 +23,13 @@ __all__ = [
     "ROUNDING",
     "SHOVE_ANGLES",
     "SLIDE_ANGLES",
+    "Chain",
     "Context",
     "LocalResult",
     "Motion",
     "Pusher",
     "Runs",
+    "Shoved",
     "StepChecks",
     "as_points",
     "check_steps",

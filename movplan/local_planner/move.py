@@ -13,7 +13,7 @@ from ..geometry import (
 )
 from ..world import World
 from .context import Context, Motion, as_points
-from .shove import Pusher, shove_aside, sweep_rectangle
+from .shove import Chain, Pusher, shove_aside, sweep_rectangle
 from .slide import slide
 
 
@@ -69,7 +69,7 @@ def local_move(world: World, start: Array, goal: Array, ctx: Context) -> LocalRe
         if not targets:
             outcome = "blocked_without_obstacle"
             break
-        shove_aside(w, pusher, targets, 0, (), 0.0, pos, ctx)
+        shove_aside(w, pusher, targets, Chain(), pos, ctx)
         pos, reached, n = run_slide(pos)
         steps += n
         if not reached and n <= prm.min_advance_steps:

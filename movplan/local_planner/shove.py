@@ -10,7 +10,7 @@ from functools import partial
 
 import numpy as np
 
-from ..events import ObjectMoved, ShoveAsideCall, blocked_by
+from ..events import ObjectMoved, ShoveAsideCall, ShoveOutcome, blocked_by
 from ..geometry import (
     Array,
     Padded,
@@ -96,192 +96,230 @@ def _depth(world: World, b: int, query: tuple[PieceLists, float, float]) -> floa
     return lists.depth(px - sx, py - sy)
 
 
+@dataclass(frozen=True, slots=True)
+class Chain:
+    """Where in the recursion a shove_aside call is: its ``depth``, the ``objects`` being moved
+    further up (they cannot give way) and their accumulated ``weight`` (what the robot's
+    push capacity bounds)."""
+
+    depth: int = 0
+    objects: tuple[int, ...] = ()
+    weight: float = 0.0
+
+    def push(self, b: int, weight: float) -> Chain:
+        """The chain one level down, with ``b`` pushing at accumulated ``weight``."""
+        return Chain(self.depth + 1, (*self.objects, b), weight)
+
+
+@dataclass(frozen=True, slots=True)
+class Shoved:
+    """How shoving one target ended."""
+
+    #: the shove outcome as it travels (``blocked_by:<id>`` for a blocking object)
+    outcome: str
+    #: b is known to be still in W's contact set (it stepped back out of a contact)
+    inside_w: bool
+    #: d(B, W) and its gradient where b ended, when known without asking again
+    separation: tuple[float, Array] | None
+
+
+@dataclass(frozen=True, slots=True)
+class Step:
+    """One step b takes: to ``new`` from ``prev`` (where d(B, W) <= 0 still held), into
+    contact with ``colliders``."""
+
+    new: Array
+    prev: Array
+    colliders: list[int]
+
+
 def shove_aside(
-    world: World,
-    pusher: Pusher,
-    targets: list[int],
-    depth: int,
-    chain: tuple[int, ...],
-    chain_weight: float,
-    robot: Array,
-    ctx: Context,
+    world: World, pusher: Pusher, targets: list[int], chain: Chain, robot: Array, ctx: Context
 ) -> bool:
     """Shove each target away from W until d(B, W) > 0; recurse on collisions.
 
-    ``chain`` holds the objects being moved further up the recursion (with their weights in
-    ``chain_weight``): they cannot give way, and their weight counts against the robot's push
-    capacity. Every target overlaps W (d(B, W) <= 0) when the call starts; one that an
-    earlier target's shove moves out of W is skipped. Returns whether every target was
-    separated from W.
+    Every target overlaps W (d(B, W) <= 0) when the call starts; one that an earlier
+    target's shove moves out of W is skipped. Returns whether every target was separated
+    from W.
     """
-    prm = ctx.params
-    tol = prm.contact_tolerance
     all_clear = True
-    from_object = world.ids[chain[-1]] if chain else None
-    ctx.max_depth = max(ctx.max_depth, depth)
+    from_object = world.ids[chain.objects[-1]] if chain.objects else None
+    ctx.max_depth = max(ctx.max_depth, chain.depth)
     w_pts = as_points(pusher.shape.start[0, : pusher.shape.count[0]])
     standing = world.offsets[targets]
     for i, b in enumerate(targets):
         if i and (world.offsets[b] != standing[i]).any() and pusher.overlap(world, b) > 0:
             continue
         ctx.shove_calls += 1
-        outcome = "separated"
-        if not world.movable[b]:
-            outcome = "immovable"
-        elif chain_weight + world.weight[b] > ctx.capacity:
-            outcome = "over_capacity"
-        elif depth >= prm.max_shove_depth:
-            outcome = "too_deep"
-        if outcome != "separated":
+        refused = _refusal(world, b, chain, ctx)
+        if refused is not None:
+            # an immovable object adds no finite weight: it is simply refused
+            weight = chain.weight + (float(world.weight[b]) if world.movable[b] else 0.0)
             ctx.sink.emit(
                 ShoveAsideCall(
-                    ctx.tick(),
-                    depth,
-                    world.ids[b],
-                    from_object,
-                    w_pts,
-                    outcome,
-                    # an immovable object adds no finite weight: it is simply refused
-                    chain_weight + (float(world.weight[b]) if world.movable[b] else 0.0),
+                    ctx.tick(), chain.depth, world.ids[b], from_object, w_pts, refused, weight
                 )
             )
             all_clear = False
             continue
-        piece = [world.offsets[b].copy()]
-        weight_here = chain_weight + float(world.weight[b])
-        headings = SHOVE_ANGLES[: prm.shove_headings]
-        n_head = len(headings)
-        steps = 0
-        run = ctx.runs.low
-        inside_w = False  # known to be in W's contact set without asking
-        # d(B, W) and its gradient where b stands, None when b has moved since
-        sep: tuple[float, Array] | None = pusher.separation(world, b)
-        while True:
-            if steps >= prm.max_shove_steps:
-                outcome = "step_budget"
-                break
-            here = world.offsets[b].copy()
-            if sep is None:
-                sep = pusher.separation(world, b)
-            sep_d, grad = sep
-            if sep_d > 0:
-                break
-            dirs = TURNS[:n_head] @ grad
-            news = here + prm.shove_step * dirs
-            # beyond the gradient step, a straight run of further gradient steps is
-            # checked in the same call; it only saves calls, the steps are the same
-            n_run = min(run, prm.max_shove_steps - steps)
-            # summed step by step, as single steps would reach them
-            run_pts = np.empty((n_run + 1, 2))
-            run_pts[0] = here
-            run_pts[1:] = prm.shove_step * dirs[0]
-            np.cumsum(run_pts, axis=0, out=run_pts)
-            path = run_pts[1:]
-            # the gradient step and its run first: the other headings only when it is blocked
-            # (each position's distances are computed once: a run's steps share their ends)
-            whys, hits = check_steps(
-                world,
-                b,
-                run_pts,
-                np.arange(n_run),
-                np.arange(1, n_run + 1),
-                chain,
-                robot,
-                tol,
-            )
-            if whys[0] and n_head > 1:
-                more = check_steps(
-                    world,
-                    b,
-                    np.vstack([here[None, :], news[1:]]),
-                    np.zeros(n_head - 1, dtype=np.intp),
-                    np.arange(1, n_head),
-                    chain,
-                    robot,
-                    tol,
-                )
-                whys = [whys[0], *more[0], *whys[1:]]
-                hits = [hits[0], *more[1], *hits[1:]]
-            else:
-                whys = [whys[0], *[""] * (n_head - 1), *whys[1:]]
-                hits = [hits[0], *[[]] * (n_head - 1), *hits[1:]]
-            chosen = None
-            if not whys[0] and not hits[0]:
-                taken, sep, contact = _run_length(
-                    whys[len(news) :],
-                    hits[len(news) :],
-                    path,
-                    grad,
-                    partial(pusher.separation, world, b),
-                )
-                if not contact:
-                    world.offsets[b] = path[taken - 1].copy()
-                    piece.extend(p.copy() for p in path[:taken])
-                    steps += taken
-                    outcome = "separated"
-                    run = min(2 * run, ctx.runs.high) if taken == n_run else ctx.runs.low
-                    continue
-                # the run ends in a contact: its last step is handled as a chosen one
-                piece.extend(p.copy() for p in path[: taken - 1])
-                steps += taken - 1
-                run = ctx.runs.low
-                chosen = (path[taken - 1], path[taken - 2], contact)
-            steps += 1
-            if chosen is None:
-                h, why = _first_heading(
-                    headings, whys, news, sep_d, partial(pusher.separation, world, b)
-                )
-                if h < 0:
-                    outcome = why or outcome
-                    break
-                chosen = (news[h], here, hits[h])
-                sep = None
-            # prev: where b stood before this step, with d(B, W) <= 0 there (else it
-            # would not have stepped)
-            new, prev, colliders = chosen
-            outcome = "separated"
-            world.offsets[b] = new
-            piece.append(new.copy())
-            if colliders:
-                # hand the contact on: the penetrated objects must move out of b's way first
-                _flush(world, b, piece, ctx)
-                piece = [new.copy()]
-                before = world.offsets[colliders]
-                shove_aside(
-                    world,
-                    Pusher(world.padded(b), b),
-                    colliders,
-                    depth + 1,
-                    (*chain, b),
-                    weight_here,
-                    robot,
-                    ctx,
-                )
-                # one that did not move is still penetrated as deep as the step check found
-                still = [
-                    c
-                    for c, was in zip(colliders, before, strict=True)
-                    if (world.offsets[c] == was).all()
-                    or _depth(world, b, world.contact_lists(b, c)) < 0
-                ]
-                if still:
-                    outcome = blocked_by(world.ids[still[0]])
-                    # step back out of the contact the others could not clear
-                    world.offsets[b] = prev.copy()
-                    piece.append(prev.copy())
-                    inside_w = True
-                    break
-        _flush(world, b, piece, ctx)
-        if inside_w or (sep[0] if sep is not None else pusher.overlap(world, b)) <= 0:
+        weight_here = chain.weight + float(world.weight[b])
+        done = _shove_one(world, pusher, b, chain.push(b, weight_here), robot, ctx)
+        outcome = done.outcome
+        sep = done.separation
+        if done.inside_w or (sep[0] if sep is not None else pusher.overlap(world, b)) <= 0:
             all_clear = False
             if outcome == "separated":
                 outcome = "not_separated"
         ctx.sink.emit(
             ShoveAsideCall(
-                ctx.tick(), depth, world.ids[b], from_object, w_pts, outcome, weight_here
+                ctx.tick(), chain.depth, world.ids[b], from_object, w_pts, outcome, weight_here
             )
         )
     return all_clear
+
+
+def _refusal(world: World, b: int, chain: Chain, ctx: Context) -> ShoveOutcome | None:
+    """Why b may not be shoved at all, or None."""
+    if not world.movable[b]:
+        return "immovable"
+    if chain.weight + world.weight[b] > ctx.capacity:
+        return "over_capacity"
+    if chain.depth >= ctx.params.max_shove_depth:
+        return "too_deep"
+    return None
+
+
+def _shove_one(
+    world: World, pusher: Pusher, b: int, below: Chain, robot: Array, ctx: Context
+) -> Shoved:
+    """Move b in steps of ``shove_step`` until d(B, W) > 0, handing each contact on to the
+    objects it penetrates (``below``: the chain with b in it); its motion goes to the sink."""
+    prm = ctx.params
+    headings = SHOVE_ANGLES[: prm.shove_headings]
+    piece = [world.offsets[b].copy()]
+    steps = 0
+    run = ctx.runs.low
+    outcome = "separated"
+    # d(B, W) and its gradient where b stands, None when b has moved since
+    sep: tuple[float, Array] | None = pusher.separation(world, b)
+    separation = partial(pusher.separation, world, b)
+    while True:
+        if steps >= prm.max_shove_steps:
+            outcome = "step_budget"
+            break
+        here = world.offsets[b].copy()
+        if sep is None:
+            sep = separation()
+        sep_d, grad = sep
+        if sep_d > 0:
+            break
+        # beyond the gradient step, a straight run of further gradient steps is checked in
+        # the same call; it only saves calls, the steps are the same
+        n_run = min(run, prm.max_shove_steps - steps)
+        news, path, whys, hits = _candidates(world, b, here, grad, n_run, below, robot, ctx)
+        step: Step | None = None
+        if not whys[0] and not hits[0]:
+            taken, sep, contact = _run_length(
+                whys[len(news) :], hits[len(news) :], path, grad, separation
+            )
+            if not contact:
+                world.offsets[b] = path[taken - 1].copy()
+                piece.extend(p.copy() for p in path[:taken])
+                steps += taken
+                outcome = "separated"
+                run = min(2 * run, ctx.runs.high) if taken == n_run else ctx.runs.low
+                continue
+            # the run ends in a contact: its last step is handled as a chosen one
+            piece.extend(p.copy() for p in path[: taken - 1])
+            steps += taken - 1
+            run = ctx.runs.low
+            step = Step(path[taken - 1], path[taken - 2], contact)
+        steps += 1
+        if step is None:
+            h, why = _first_heading(headings, whys, news, sep_d, separation)
+            if h < 0:
+                outcome = why or outcome
+                break
+            step = Step(news[h], here, hits[h])
+            sep = None
+        outcome = "separated"
+        world.offsets[b] = step.new
+        piece.append(step.new.copy())
+        if step.colliders:
+            # hand the contact on: the penetrated objects must move out of b's way first
+            _flush(world, b, piece, ctx)
+            piece = [step.new.copy()]
+            still = _hand_on(world, b, step.colliders, below, robot, ctx)
+            if still:
+                # step back out of the contact the others could not clear
+                world.offsets[b] = step.prev.copy()
+                piece.append(step.prev.copy())
+                _flush(world, b, piece, ctx)
+                return Shoved(blocked_by(world.ids[still[0]]), True, sep)
+    _flush(world, b, piece, ctx)
+    return Shoved(outcome, False, sep)
+
+
+def _candidates(
+    world: World,
+    b: int,
+    here: Array,
+    grad: Array,
+    n_run: int,
+    below: Chain,
+    robot: Array,
+    ctx: Context,
+) -> tuple[Array, Array, list[str], list[list[int]]]:
+    """The steps b may take from ``here``: every heading's step (``news``, the gradient's
+    first) and the gradient's straight run (``path``), with the step checks of all of them
+    in the order [gradient, other headings, rest of the run]. The other headings are checked
+    only when the gradient step is blocked; a run's steps share their ends, so each position
+    is asked about once."""
+    prm = ctx.params
+    n_head = prm.shove_headings
+    tol = prm.contact_tolerance
+    chain = below.objects[:-1]
+    dirs = TURNS[:n_head] @ grad
+    news = here + prm.shove_step * dirs
+    # summed step by step, as single steps would reach them
+    run_pts = np.empty((n_run + 1, 2))
+    run_pts[0] = here
+    run_pts[1:] = prm.shove_step * dirs[0]
+    np.cumsum(run_pts, axis=0, out=run_pts)
+    whys, hits = check_steps(
+        world, b, run_pts, np.arange(n_run), np.arange(1, n_run + 1), chain, robot, tol
+    )
+    if whys[0] and n_head > 1:
+        more = check_steps(
+            world,
+            b,
+            np.vstack([here[None, :], news[1:]]),
+            np.zeros(n_head - 1, dtype=np.intp),
+            np.arange(1, n_head),
+            chain,
+            robot,
+            tol,
+        )
+        whys = [whys[0], *more[0], *whys[1:]]
+        hits = [hits[0], *more[1], *hits[1:]]
+    else:
+        whys = [whys[0], *[""] * (n_head - 1), *whys[1:]]
+        hits = [hits[0], *[[]] * (n_head - 1), *hits[1:]]
+    return news, run_pts[1:], whys, hits
+
+
+def _hand_on(
+    world: World, b: int, colliders: list[int], below: Chain, robot: Array, ctx: Context
+) -> list[int]:
+    """shove_aside the objects b penetrates, away from b; those still in its way (one that
+    did not move is still penetrated as deep as the step check found)."""
+    before = world.offsets[colliders]
+    shove_aside(world, Pusher(world.padded(b), b), colliders, below, robot, ctx)
+    return [
+        c
+        for c, was in zip(colliders, before, strict=True)
+        if (world.offsets[c] == was).all() or _depth(world, b, world.contact_lists(b, c)) < 0
+    ]
 
 
 def _first_heading(
