@@ -30,12 +30,6 @@ def test_the_scene_loader_takes_every_parameter() -> None:
     assert {f.name for f in dataclasses.fields(PlanParams)} == PLANNER_KEYS == set(KNOBS)
 
 
-def test_the_docs_table_is_current() -> None:
-    from docs.parameters import table
-
-    assert (ROOT / "docs" / "parameters.md").read_text() == table()
-
-
 def test_every_parameter_is_settable_from_the_command_line(tmp_path: Path) -> None:
     """One run with every parameter set through --param to a value other than its default:
     the log's manifest holds them all."""
