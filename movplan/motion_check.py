@@ -1,12 +1,14 @@
 """The one geometric re-check of executed motions, shared by ``check_plan`` and ``validate``.
 
-It asks only the exact public distance (``union_point_separations``: the distance of many
-points to a union of rounded convex pieces, the question ``generalized_distance`` answers),
-never the planner's shortcut kernels, so a bug in those cannot hide from it.
-
-A motion is checked at samples no farther apart than the planner's step over ``REFINE``;
-the robot against every object, the border; an object against the robot where it stands,
-every other object and the border; immovable objects never move.
+Motions are checked as continuous motion, not at samples: each straight piece of a path is
+a sweep (a capsule for the robot, a Minkowski sweep for an object), and the deepest
+penetration over it is computed exactly against every convex piece
+(``geometry.sweep.segment_signed_distances``). Against a union of several pieces the depth
+is decided against the tolerance by bisection with the exact union depth at points, where
+the 1-Lipschitz bound proves the points between enough (``geometry.sweep.swept_union_depth``).
+Only the exact public distance and these sweeps are asked, never the planner's shortcut
+kernels. The border is checked at the path's points: a translation's reach past a straight
+border is linear along each piece, so its largest value is at a point.
 """
 
 from __future__ import annotations
@@ -17,15 +19,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .geometry import Array, Padded, concat, point_signed_distances, union_point_separations
+from .geometry import Array, Padded, translate, union_point_separations
+from .geometry.sweep import segment_signed_distances, swept_union_depth
 from .params import PlanParams
 from .scene import Scene
 from .world import World
 
 #: floating-point slack on top of the contact tolerance (the planner allows 1e-9)
 SLACK = 1e-7
-#: motions are sampled this many times more finely than the planner stepped
-REFINE = 4
 
 Path = Sequence[Sequence[float]]
 
@@ -47,18 +48,15 @@ def densify(path: Path | Array, step: float) -> Array:
 
 
 class MotionChecker:
-    """Re-checks motions of one scene; every method returns the problems found, as text."""
+    """Re-checks motions of one scene; every method returns the problems found, as text.
 
-    def __init__(self, scene: Scene, params: PlanParams, *, reference: bool = False) -> None:
-        #: ask union_point_separations of every sample and object (the reference the fast
-        #: path is property-tested against); otherwise only where a piece's distance alone
-        #: does not settle the answer
-        self.reference = reference
+    ``tolerance`` overrides the parameters' contact tolerance (a log cannot prove its own).
+    """
+
+    def __init__(self, scene: Scene, params: PlanParams, *, tolerance: float | None = None) -> None:
         self.world = World(scene)
-        self.tolerance = params.contact_tolerance
-        self.tol = params.contact_tolerance + SLACK
-        self.robot_step = params.step / REFINE
-        self.object_step = params.shove_step / REFINE
+        self.tolerance = params.contact_tolerance if tolerance is None else tolerance
+        self.tol = self.tolerance + SLACK
 
     def _place(self, offsets: Array) -> None:
         self.world.offsets = np.asarray(offsets, dtype=np.float64).reshape(-1, 2).copy()
@@ -67,26 +65,22 @@ class MotionChecker:
         """The robot along ``path`` with the objects at ``offsets`` (scene order)."""
         w = self.world
         self._place(offsets)
-        samples = densify(path, self.robot_step)
+        points = np.asarray(path, dtype=np.float64).reshape(-1, 2)
         problems = []
-        if w.robot_border_penetration(samples).max(initial=0.0) > SLACK:
+        if w.robot_border_penetration(points).max(initial=0.0) > SLACK:
             problems.append("robot leaves the workspace")
-        lo, hi = samples.min(axis=0), samples.max(axis=0)
+        lo, hi = points.min(axis=0), points.max(axis=0)
         worst: tuple[int, int, float] | None = None
-        near = w.near(lo, hi, w.radius + self.tol).tolist()
-        depths = self._depths(
-            samples, [w.padded(j) for j in near], [bool(w.multi_part[j]) for j in near], w.radius
-        )
-        for j, d in zip(near, depths, strict=True):
-            i = int(np.argmax(d < -self.tol))
-            if d[i] < -self.tol and (worst is None or i < worst[0]):
-                worst = (i, j, float(d[i]))
+        for j in w.near(lo, hi, w.radius + self.tol).tolist():
+            hit = self._sweep(points, w.padded(j), w.radius)
+            if hit is not None and (worst is None or hit[0] < worst[0]):
+                worst = (hit[0], j, hit[1])
         if worst is not None:
-            i, j, d_ij = worst
-            x, y = samples[i]
+            i, j, depth = worst
+            (x0, y0), (x1, y1) = points[i], points[min(i + 1, len(points) - 1)]
             problems.append(
-                f"robot penetrates {w.ids[j]!r} by {-d_ij:.4f} at ({x:.3f}, {y:.3f})"
-                f" (tolerance {self.tolerance:g})"
+                f"robot penetrates {w.ids[j]!r} by {depth:.4f} moving from "
+                f"({x0:.3f}, {y0:.3f}) to ({x1:.3f}, {y1:.3f}) (tolerance {self.tolerance:g})"
             )
         return problems
 
@@ -101,7 +95,6 @@ class MotionChecker:
         if not w.movable[k]:
             problems.append(f"immovable object {oid!r} moved")
         self._place(offsets)
-        # the samples lie on the path's segments, so its points bound the box swept
         points = np.asarray(path, dtype=np.float64).reshape(-1, 2)
         lo = points.min(axis=0) + w.base_bounds[k, :2]
         hi = points.max(axis=0) + w.base_bounds[k, 2:]
@@ -109,56 +102,45 @@ class MotionChecker:
         if pen > self.tol:
             problems.append(f"{oid!r} penetrates the border by {pen:.4f}")
         r = np.asarray(robot, dtype=np.float64)
-        others = [int(o) for o in w.near(lo, hi, 0.0) if o != k]
-        robot_near = bool((r - w.radius <= hi).all() and (r + w.radius >= lo).all())
-        if not others and not robot_near:
-            return problems
-        samples = densify(points, self.object_step)
-        if robot_near:
-            # the robot seen from the object's frame: d(R, B + t) = d(R - t, B)
-            d_r = union_point_separations(r[None, :] - samples, w.radius, w.pads[k])[0]
-            if d_r.min() < -self.tol:
-                problems.append(f"{oid!r} penetrates the robot by {-d_r.min():.4f}")
-        sets = [w.contact_set(k, j) for j in others]
-        multi = [len(c.count) > 1 for c in sets]
-        for j, d in zip(others, self._depths(samples, sets, multi, 0.0), strict=True):
-            worst = int(np.argmin(d))
-            if d[worst] < -self.tol:
+        if (r - w.radius <= hi).all() and (r + w.radius >= lo).all():
+            # the offsets at which the object meets the robot where it stands
+            hit = self._sweep(points, translate(w.robot_set(k), r), w.radius)
+            if hit is not None:
+                problems.append(f"{oid!r} penetrates the robot by {hit[1]:.4f}")
+        for j in (int(o) for o in w.near(lo, hi, 0.0) if o != k):
+            hit = self._sweep(points, w.contact_set(k, j), 0.0)
+            if hit is not None:
+                x, y = points[hit[0] + 1] if hit[0] + 1 < len(points) else points[hit[0]]
                 problems.append(
-                    f"{oid!r} penetrates {w.ids[j]!r} by {-d[worst]:.4f} at "
-                    f"offset ({samples[worst][0]:.3f}, {samples[worst][1]:.3f})"
+                    f"{oid!r} penetrates {w.ids[j]!r} by {hit[1]:.4f} moving to "
+                    f"offset ({x:.3f}, {y:.3f})"
                 )
                 break
         return problems
 
-    def _depths(
-        self, points: Array, unions: list[Padded], multi: list[bool], radius: float
-    ) -> list[Array]:
-        """d(disk of ``radius`` at each point, union) for each union, exact wherever it could
-        be below -tol (elsewhere a bound that is not: the verdict is the same).
-
-        Outside every piece, the distance to the union is the least distance to a piece;
-        inside a single convex piece, that piece's depth: the per-piece distances settle
-        both. Inside a union of several pieces, d is 1-Lipschitz along the path (the points
-        are consecutive samples of one): within the tolerance's length of path from a point
-        that was clear, d >= -tol, and the deepest piece's depth (a bound below the union's)
-        is kept. Only the other points inside a union are asked the exact question.
-        """
-        if self.reference or not unions:
-            return [union_point_separations(points, radius, u)[0] for u in unions]
-        sizes = [len(u.count) for u in unions]
-        first = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)
-        sd = point_signed_distances(points, concat(unions))
-        low = np.minimum.reduceat(sd, first, axis=1) - radius
-        along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
-        out = []
-        for col, (u, many) in enumerate(zip(unions, multi, strict=True)):
-            d = low[:, col].copy()
-            inside = np.zeros(0, dtype=np.intp)
-            if many and (d < 0).any():
-                clear_at = np.maximum.accumulate(np.where(d >= 0, along, -np.inf))
-                inside = np.nonzero((d < 0) & (along - clear_at > self.tol))[0]
-            if len(inside):
-                d[inside] = union_point_separations(points[inside], radius, u)[0]
-            out.append(d)
-        return out
+    def _sweep(self, points: Array, pieces: Padded, radius: float) -> tuple[int, float] | None:
+        """The first piece of the path (index of its start) whose sweep penetrates the
+        union of ``pieces`` past the tolerance, and how deep; None if none does."""
+        if len(points) == 1:
+            d = -union_point_separations(points, radius, pieces)[0][0]
+            return (0, float(d)) if d > self.tol else None
+        p, q = points[:-1], points[1:]
+        per_piece = -segment_signed_distances(p, q, pieces) + radius
+        if len(pieces.count) == 1:
+            depth = per_piece[:, 0]
+            bad = np.nonzero(depth > self.tol)[0]
+            return (int(bad[0]), float(depth[bad[0]])) if len(bad) else None
+        # a union: past the tolerance where one piece is; settled by the Lipschitz bound
+        # between the exact depths at the path's points; bisected elsewhere
+        at = -union_point_separations(points, radius, pieces)[0]
+        lengths = np.hypot(*(q - p).T)
+        piece_max = per_piece.max(axis=1)
+        for i in range(len(p)):
+            if piece_max[i] > self.tol or at[i] > self.tol or at[i + 1] > self.tol:
+                return i, float(max(piece_max[i], at[i], at[i + 1]))
+            if (at[i] + at[i + 1] + lengths[i]) / 2 <= self.tol:
+                continue
+            swept, _ = swept_union_depth(p[i], q[i], pieces, radius, self.tol)
+            if swept > self.tol:
+                return i, swept
+        return None

@@ -1,20 +1,26 @@
-"""The one motion checker: its fast path against its reference (every sample asked the exact
-public distance), and against shapely where the answer is a plain penetration."""
+"""The one motion checker checks continuous motion: its verdicts against an independent
+shapely sweep. A disk swept along a segment penetrates a union U past the tolerance exactly
+when the segment meets U grown by the radius and shrunk by the tolerance; a translating union
+B against a union O, when its offsets' segment meets O (+) -B shrunk by the tolerance (the
+Minkowski sum built here from the parts' vertices, not by movplan)."""
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
 import shapely
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from movplan import parse_scene, resolve_params
-from movplan.motion_check import MotionChecker, densify
+from movplan.motion_check import MotionChecker
+
+TOL = 0.01
 
 
-def _scene(tol: float = 0.01) -> Any:
+def _scene() -> Any:
     doc = {
         "format": "movplan.scene/1",
         "name": "corner",
@@ -37,55 +43,92 @@ def _scene(tol: float = 0.01) -> Any:
                     [[0.7, 0.3], [0.9, 0.3], [0.9, 0.5], [0.7, 0.5]],
                 ],
             },
+            # a thin wall: what sampled checks tunnel through
+            {"id": "wall", "movable": False, "parts": [[[-2, -1], [-1.9, -1], [-1.9, 1], [-2, 1]]]},
         ],
-        "planner": {"contact_tolerance": tol, "shove_step": tol},
+        "planner": {"contact_tolerance": TOL, "shove_step": TOL},
     }
     scene = parse_scene(doc)
     return scene, resolve_params(scene.planner)
 
 
-point = st.tuples(st.floats(-0.6, 0.6), st.floats(-0.6, 0.6))
+def _union(parts: Any) -> Any:
+    return shapely.union_all([shapely.Polygon(p) for p in parts])
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.lists(point, min_size=2, max_size=4), st.sampled_from([0.01, 0.05]))
-def test_fast_path_reports_what_the_reference_reports(path: list[Any], tol: float) -> None:
-    """The box moved along random paths around the L's inner corner (unions on both sides),
-    and the robot along the same paths near it: the same problems, word for word."""
-    scene, params = _scene(tol)
-    fast, ref = MotionChecker(scene, params), MotionChecker(scene, params, reference=True)
-    offsets = np.zeros((2, 2))
-    robot = (-2.5, -2.5)
-    assert fast.object(offsets, robot, 1, path) == ref.object(offsets, robot, 1, path)
-    robot_path = [(x + 0.35, y + 0.35) for x, y in path]
-    assert fast.robot(offsets, robot_path) == ref.robot(offsets, robot_path)
+def _verdicts(region: Any, segments: list[Any]) -> tuple[bool, bool]:
+    """Whether some segment meets the region shrunk by the tolerance, asked just inside
+    and just outside it (the two differ only for a sweep within rounding of the bar)."""
+    outer, inner = region.buffer(-(TOL - 1e-4)), region.buffer(-(TOL + 1e-4))
+    return any(s.intersects(outer) for s in segments), any(s.intersects(inner) for s in segments)
 
 
-@settings(max_examples=40, deadline=None)
-@given(st.lists(point, min_size=2, max_size=3))
-def test_robot_penetration_agrees_with_shapely(path: list[Any]) -> None:
-    """The penetration of the robot into the L and the box at the samples, against shapely:
-    a disk's depth in a union U is its centre's depth in U grown by the radius (the shortest
-    translation that frees it), not the radius less its distance to U."""
+def _segments(path: list[Any]) -> list[Any]:
+    return [shapely.LineString([a, b]) for a, b in itertools.pairwise(path)]
+
+
+point = st.tuples(st.floats(-2.4, 2.4), st.floats(-2.4, 2.4)).map(
+    lambda p: (round(p[0], 4), round(p[1], 4))
+)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(point, min_size=2, max_size=4, unique=True))
+def test_robot_sweeps_agree_with_shapely(path: list[Any]) -> None:
     scene, params = _scene()
     checker = MotionChecker(scene, params)
-    robot_path = [(x + 0.35, y + 1.0) for x, y in path]
-    found = checker.robot(np.zeros((2, 2)), robot_path)
-    grown = [
-        shapely.union_all([shapely.Polygon(p) for p in scene.object(oid).parts]).buffer(
-            0.2, quad_segs=256
-        )
-        for oid in ("ell", "box")
+    found = [p for p in checker.robot(np.zeros((3, 2)), path) if "penetrates" in p]
+    verdicts = [
+        _verdicts(_union(scene.object(oid).parts).buffer(0.2, quad_segs=128), _segments(path))
+        for oid in ("ell", "box", "wall")
     ]
-    deepest = 0.0
-    for x, y in densify(robot_path, checker.robot_step):
-        c = shapely.Point(x, y)
-        for body in grown:
-            if body.contains(c):
-                deepest = max(deepest, body.boundary.distance(c))
-    says = any("penetrates" in p for p in found)
-    assert says == (deepest > checker.tol), (found, deepest)
-    if says:
-        got = float(next(p for p in found if "penetrates" in p).split(" by ")[1].split()[0])
-        # the first sample past the tolerance is reported, not necessarily the deepest
-        assert checker.tol - 1e-4 < got <= deepest + 1e-4
+    outer = any(v[0] for v in verdicts)
+    inner = any(v[1] for v in verdicts)
+    assume(outer == inner)
+    assert bool(found) == outer, (found, path)
+
+
+def _minkowski(o_parts: Any, b_parts: Any) -> Any:
+    """O (+) -B: the offsets at which B meets O, each part pair's hull of vertex sums."""
+    pieces = []
+    for o in o_parts:
+        for b in b_parts:
+            sums = np.asarray(o)[:, None, :] - np.asarray(b)[None, :, :]
+            pieces.append(shapely.MultiPoint(sums.reshape(-1, 2)).convex_hull)
+    return shapely.union_all(pieces)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(point, min_size=2, max_size=4, unique=True))
+def test_object_sweeps_agree_with_shapely(path: list[Any]) -> None:
+    """The box (two parts) moved along random offsets against the L and the wall; the robot
+    far away."""
+    scene, params = _scene()
+    checker = MotionChecker(scene, params)
+    offsets = [(x * 0.5, y * 0.5) for x, y in path]
+    found = checker.object(np.zeros((3, 2)), (-2.8, 2.8), 1, offsets)
+    hits = [p for p in found if "penetrates" in p and "border" not in p and "robot" not in p]
+    box = scene.object("box").parts
+    verdicts = [
+        _verdicts(_minkowski(scene.object(oid).parts, box), _segments(offsets))
+        for oid in ("ell", "wall")
+    ]
+    outer = any(v[0] for v in verdicts)
+    inner = any(v[1] for v in verdicts)
+    assume(outer == inner)
+    assert bool(hits) == outer, (found, offsets)
+
+
+def test_a_thin_wall_is_not_tunnelled() -> None:
+    """One long step straight through the 0.1 m wall: its ends are far from it."""
+    scene, params = _scene()
+    found = MotionChecker(scene, params).robot(np.zeros((3, 2)), [(-2.6, 0.0), (-1.3, 0.0)])
+    assert any("robot penetrates 'wall' by 0.2500" in p for p in found), found
+
+
+def test_a_tolerance_of_ones_own() -> None:
+    """A log cannot prove its own tolerance: the user's bar decides."""
+    scene, params = _scene()
+    path = [(-1.72, 0.0), (-1.73, 0.0)]  # the disk 0.02 to 0.03 deep in the wall
+    assert MotionChecker(scene, params).robot(np.zeros((3, 2)), path)
+    assert not MotionChecker(scene, params, tolerance=0.05).robot(np.zeros((3, 2)), path)

@@ -336,30 +336,64 @@ def test_batched_runs_agree_on_random_scenes(doc: dict[str, Any], grow: float) -
     assert_runs_equal(batched.events, single.events, rel_tol=1e-9, abs_tol=1e-12)
 
 
+def _swept(parts_way: list, target: Any, allowed: float, length: float) -> tuple[float, bool]:
+    """The distance at the way's end, and whether the way goes deeper into ``target`` than
+    ``allowed`` (or than where it starts, if deeper)."""
+    from movplan.geometry import Disk, generalized_distance
+
+    ds = [
+        generalized_distance(target, ps).distance
+        if isinstance(target, Disk)
+        else generalized_distance(ps, target).distance
+        for ps in parts_way
+    ]
+    floor = max(allowed, -ds[0])
+    deepest = -min(ds)
+    assume(not (deepest - 1e-9 <= floor < deepest + length / 64 + 1e-7))
+    return ds[-1], deepest > floor
+
+
 def _reference_steps(
     world: Any, news: np.ndarray, chain: tuple[int, ...], robot: np.ndarray, tol: float
 ) -> list[tuple[str, list[int]]]:
-    """What a step of object 0 to each of ``news`` must give, by definition, object by object
-    with the generalized distance (the separating-axis formulation, not the planner's
-    collision sets): blocked by the border, the robot, or the first object penetrated past
-    the tolerance or unable to give way; otherwise the movable objects penetrated give way.
-    Steps within rounding of a threshold are left out (``assume``)."""
-    from movplan.geometry import Disk, generalized_distance
+    """What a step of object 0 from where it stands to each of ``news`` must give, by
+    definition, object by object with the generalized distance (the separating-axis
+    formulation, not the planner's collision sets), at the step's end and along it (33
+    points: a lower bound within a 64th of the step of the sweep's deepest, steps nearer a
+    threshold than that left out): blocked by the border, the robot, or the first object
+    penetrated past the tolerance (or at all, when it cannot give way) anywhere on the way;
+    otherwise the movable objects penetrated at the end give way."""
+    from movplan.geometry import Disk
     from movplan.local_planner import ROUNDING
 
     bar = tol + ROUNDING
+    here = world.offsets[0].copy()
+    along = np.linspace(0.0, 1.0, 33)
+    disk = Disk((float(robot[0]), float(robot[1])), world.radius)
     out = []
     for new in news:
-        parts_new = world.parts(0, new)
-        lo = np.min([p.min(axis=0) for p in parts_new], axis=0)
-        hi = np.max([p.max(axis=0) for p in parts_new], axis=0)
-        disk = Disk((float(robot[0]), float(robot[1])), world.radius)
-        d_robot = generalized_distance(disk, parts_new).distance
+        length = float(np.hypot(*(new - here)))
+        way = [here + u * (new - here) for u in along]
+        parts_way = [world.parts(0, x) for x in way]
+        parts_new = parts_way[-1]
+        boxes = [
+            (
+                np.min([p.min(axis=0) for p in ps], axis=0),
+                np.max([p.max(axis=0) for p in ps], axis=0),
+            )
+            for ps in (parts_way[0], parts_new)
+        ]
+        lo = np.minimum(boxes[0][0], boxes[1][0])
+        hi = np.maximum(boxes[0][1], boxes[1][1])
+
+        d_robot, robot_swept = _swept(parts_way, disk, bar, length)
         assume(abs(d_robot + bar) > 1e-7)
         want, colliders = "", []
-        if max(*(world.ws_min - lo), *(hi - world.ws_max)) > bar:
+        end_lo = boxes[1][0]
+        end_hi = boxes[1][1]
+        if max(*(world.ws_min - end_lo), *(end_hi - world.ws_max)) > bar:
             want = "blocked_by_border"
-        elif d_robot < -bar:
+        elif d_robot < -bar or robot_swept:
             want = "blocked_by_robot"
         else:
             for o in range(1, world.n):
@@ -370,14 +404,14 @@ def _reference_steps(
                 o_hi = np.max([p.max(axis=0) for p in parts_o], axis=0)
                 if (o_lo > hi).any() or (o_hi < lo).any():
                     continue
-                d = generalized_distance(parts_new, parts_o).distance
+                gives = bool(world.movable[o]) and o not in chain
+                d, too_deep = _swept(parts_way, parts_o, bar if gives else ROUNDING, length)
                 assume(abs(d) > 1e-9 and abs(d + bar) > 1e-7)
-                if d >= 0:
-                    continue
-                if d < -bar or not world.movable[o] or o in chain:
+                if too_deep or (d < 0 and (d < -bar or not gives)):
                     want, colliders = f"blocked_by:{world.ids[o]}", []
                     break
-                colliders.append(o)
+                if d < 0:
+                    colliders.append(o)
         event(want.split(":")[0] or ("give way" if colliders else "free"))
         out.append((want, colliders))
     return out

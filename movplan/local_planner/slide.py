@@ -5,11 +5,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..events import SlideProgress
 from ..geometry import (
     Array,
 )
+from ..geometry.sweep import swept_depth
 from ..world import World
 from .context import Context, as_points
 
@@ -77,6 +79,8 @@ def slide(world: World, pos: Array, goal: Array, ctx: Context) -> tuple[list[Arr
                     d_all[row] = dist_fn(rows[row][None, :], -np.inf)[0].tolist()
                     if any(x < f for x, f in zip(d_all[row], floor, strict=True)):
                         continue
+                if _sweeps_in(world, near, cur, rows[row], d_cur, d_all[row], floor):
+                    continue
                 k = row - lo
                 break
             if k < 0:
@@ -129,3 +133,30 @@ def _slide_candidates(
         np.array(rows, dtype=np.float64).reshape(-1, 2),
         np.array(starts),
     )
+
+
+def _sweeps_in(
+    world: World,
+    near: NDArray[np.intp],
+    cur: Array,
+    new: Array,
+    d_cur: list[float],
+    d_new: list[float],
+    floor: list[float],
+) -> bool:
+    """Whether the straight step from ``cur`` to ``new`` penetrates an object on its way
+    deeper than its ends may (``floor``: no deeper than it is, none deeper than the
+    tolerance; a step that gets out of a deeper overlap may start there).
+
+    The distances at both ends are exact, and d is 1-Lipschitz: no point of a step of
+    length l is deeper than (-d_cur - d_new + l) / 2, so only steps that bound leaves open
+    are swept exactly (``geometry.sweep``)."""
+    length = math.hypot(float(new[0] - cur[0]), float(new[1] - cur[1]))
+    for j, (a, b, f) in enumerate(zip(d_cur, d_new, floor, strict=True)):
+        allowed = max(-f, -a)
+        if (-a - b + length) / 2 <= allowed:
+            continue
+        pieces = world.padded(int(near[j]))
+        if swept_depth(cur, new, pieces, world.radius, allowed) > allowed:
+            return True
+    return False

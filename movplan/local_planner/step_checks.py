@@ -9,12 +9,14 @@ from numpy.typing import NDArray
 
 from ..geometry import (
     Array,
+    Padded,
     point_depths,
     point_signed_distances,
     refine_unions,
     translate,
     union_point_distances,
 )
+from ..geometry.sweep import swept_depth
 from ..world import World
 from .context import ROUNDING
 
@@ -69,14 +71,15 @@ def check_steps(
     # rounding, so the bar gets a rounding allowance
     tol = tol + ROUNDING
     news = pts[to]
+    olds = pts[frm]
     h_count = len(news)
     whys = [""] * h_count
     hits: list[list[int]] = [[] for _ in range(h_count)]
-    # every object the box of all the steps reaches: a penetration (d < 0) needs the boxes
-    # to meet, so the distances themselves tell which of them each step reaches
+    # every object the box of all the steps' sweeps reaches: a penetration (d < 0) needs
+    # the boxes to meet, so the distances themselves tell which of them each step reaches
     base = world.base_bounds[b]
-    lo = base[:2] + news.min(axis=0)
-    hi = base[2:] + news.max(axis=0)
+    lo = base[:2] + np.minimum(news.min(axis=0), olds.min(axis=0))
+    hi = base[2:] + np.maximum(news.max(axis=0), olds.max(axis=0))
     blocked_border: list[bool] | None = None
     if not (lo >= world.ws_min).all() or not (hi <= world.ws_max).all():
         past = np.maximum(world.ws_min - (base[:2] + news), base[2:] + news - world.ws_max)
@@ -98,14 +101,20 @@ def check_steps(
     r = world.radius
     with_robot = rx - r <= hi[0] and rx + r >= lo[0] and ry - r <= hi[1] and ry + r >= lo[1]
     robot_d = np.full(h_count, np.inf)
+    lengths = np.hypot(*(news - olds).T)
+    robot_swept = [False] * h_count
     if with_robot:
-        sd_r = point_signed_distances(pts, translate(world.robot_set(b), robot)).min(axis=1) - r
+        robot_set = translate(world.robot_set(b), robot)
+        sd_r = point_signed_distances(pts, robot_set).min(axis=1) - r
         robot_d = sd_r[to]
         was_in = np.nonzero(sd_r[frm] < 0)[0]
         if len(was_in) and world.multi_part[b]:
             robot_d[was_in] = union_point_distances(
                 robot - news[was_in], r, world.pads[b], refine_above=-tol, decide_at=-tol
             )[:, 0]
+        robot_swept = _sweeps_past(
+            olds, news, sd_r[frm], robot_d, lengths, robot_set, r, tol, bool(world.multi_part[b])
+        )
     if len(near):
         pieces, first = world.contact_sets(b, tuple(near.tolist()))
         # objects are asked only whether and how deep b is inside: the depth kernel
@@ -125,9 +134,28 @@ def check_steps(
     gives = world.movable[near]
     for c in chain:
         gives = gives & (near != c)
-    # a contact deeper than tol, or with what cannot give way, blocks the step
+    # a contact deeper than tol, or with what cannot give way, blocks the step; and so does
+    # a step that sweeps deeper on its way than the tolerance (or into what cannot give
+    # way), whatever its ends
     hard = contact & ((d < -tol) | ~gives[None, :])
-    blocked_robot = (robot_d < -tol).tolist()
+    if len(near):
+        for c, (o, giving) in enumerate(zip(near.tolist(), gives.tolist(), strict=True)):
+            swept = _sweeps_past(
+                olds,
+                news,
+                start[:, c],
+                d[:, c],
+                lengths,
+                world.contact_set(b, o),
+                0.0,
+                tol if giving else ROUNDING,
+                bool(multi[c]),
+                skip=hard[:, c],
+            )
+            hard[:, c] |= swept
+    blocked_robot = [
+        bool(x < -tol) or s for x, s in zip(robot_d.tolist(), robot_swept, strict=True)
+    ]
     # the decisions on plain values, a few per step
     objs = near.tolist()
     first_hard = [-1] * h_count
@@ -144,3 +172,35 @@ def check_steps(
         elif any(touching[h]):
             hits[h] = [o for o, t in zip(objs, touching[h], strict=True) if t]
     return StepChecks(whys, hits)
+
+
+def _sweeps_past(
+    olds: Array,
+    news: Array,
+    start: Array,
+    end: Array,
+    lengths: Array,
+    pieces: Padded,
+    radius: float,
+    allowed: float,
+    multi: bool,
+    skip: NDArray[np.bool_] | None = None,
+) -> list[bool]:
+    """For each step, whether its sweep penetrates the union of ``pieces`` deeper than
+    ``allowed`` (or than the step's start, if that was deeper: a step may always get out).
+
+    ``start`` and ``end`` are the signed distances at the ends, each no larger than the true
+    one except inside a union of several pieces: d is 1-Lipschitz, so no point of a step of
+    length l is deeper than (-start - end + l) / 2, and only the steps that bound leaves
+    open are swept exactly (``geometry.sweep``)."""
+    bound = (-start - end + lengths) / 2
+    floor = np.maximum(allowed, -start)
+    open_ = bound > floor
+    if multi:
+        open_ |= (start < 0) | (end < 0)
+    if skip is not None:
+        open_ &= ~skip
+    out = [False] * len(olds)
+    for h in np.nonzero(open_)[0].tolist():
+        out[h] = swept_depth(olds[h], news[h], pieces, radius, float(floor[h])) > floor[h]
+    return out

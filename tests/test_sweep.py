@@ -1,0 +1,65 @@
+"""Continuous motion against shapely: a segment's deepest penetration into a convex piece
+(exact), and a disk swept into a union (decided against the tolerance, with a proven bound)."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from movplan.geometry import pad, union_point_separations
+from movplan.geometry.sweep import segment_signed_distances, swept_union_depth
+
+from .conftest import convex_polygons
+
+points = st.tuples(st.floats(-2.0, 8.0), st.floats(-2.0, 8.0))
+
+
+def _samples(p: np.ndarray, q: np.ndarray, n: int = 4001) -> np.ndarray:
+    return p + np.linspace(0.0, 1.0, n)[:, None] * (q - p)
+
+
+@settings(max_examples=300, deadline=None)
+@given(convex_polygons(), points, points)
+def test_segment_distance_to_a_convex_piece(poly: np.ndarray, a: tuple, b: tuple) -> None:
+    p, q = np.array(a), np.array(b)
+    got = float(segment_signed_distances(p[None], q[None], pad([poly]))[0, 0])
+    shape, line = shapely.Polygon(poly), shapely.LineString([a, b]) if a != b else shapely.Point(a)
+    if not shape.intersects(line):
+        assert abs(got - shape.distance(line)) <= 1e-9
+        return
+    pts = _samples(p, q)
+    depths = np.array([shape.exterior.distance(shapely.Point(x)) for x in pts[::40]])
+    inside = np.array([shape.covers(shapely.Point(x)) for x in pts[::40]])
+    sampled = float(np.where(inside, depths, 0.0).max())
+    spacing = float(np.hypot(*(q - p))) / 100
+    assert got <= 1e-9
+    # the exact deepest point is at least as deep as any sample, and within half a spacing
+    assert sampled - 1e-9 <= -got <= sampled + spacing / 2 + 1e-9
+
+
+@settings(max_examples=120, deadline=None)
+@given(
+    st.lists(convex_polygons(center=2.0, size=1.5), min_size=2, max_size=3),
+    points,
+    points,
+    st.sampled_from([0.0, 0.3]),
+    st.sampled_from([0.01, 0.2]),
+)
+def test_swept_union_depth_decides_the_tolerance(
+    parts: list, a: tuple, b: tuple, radius: float, tol: float
+) -> None:
+    """Against the union's exact depth at 4,001 points along the segment: a reported excess
+    is reached; a reported pass bounds every sample."""
+    p, q = np.array(a), np.array(b)
+    pieces = pad(parts)
+    depth, _where = swept_union_depth(p, q, pieces, radius, tol)
+    pts = _samples(p, q)
+    sampled = -union_point_separations(pts, radius, pieces)[0]
+    spacing = float(np.hypot(*(q - p))) / 4000
+    if depth > tol:
+        assert depth <= sampled.max() + spacing / 2 + 1e-7
+    else:
+        assert sampled.max() <= depth + 1e-9
+        assert sampled.max() <= tol + 1e-9
