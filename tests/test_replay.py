@@ -353,3 +353,20 @@ def test_union_depth_is_checked_where_no_part_is_too_deep(a: float, deep: bool) 
         assert any("'box' penetrates 'ell' by 0.0113" in m for m in found), found
     else:
         assert found == []
+
+
+def test_genuine_logs_validate_across_scenes_seeds_and_planners() -> None:
+    """The sweep of ``movplan bench --validation-sweep`` at a size that fits in CI: every
+    bundled paper and example scene and the two smallest warehouses, seeds 0 and 1, both
+    global planners: no genuine log is rejected."""
+    from replay.bench import validation_sweep
+
+    paths = [
+        *sorted((SCENES / "paper").glob("*.json")),
+        *sorted((SCENES / "examples").glob("*.json")),
+        SCENES / "bench" / "warehouse-10m-10.json",
+        SCENES / "bench" / "warehouse-20m-40.json",
+    ]
+    runs, rejected = validation_sweep(paths, [0, 1])
+    assert runs == len(paths) * 2 * 2
+    assert rejected == []

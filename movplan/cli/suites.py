@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 from pathlib import Path
 from typing import Annotated
 
@@ -153,13 +154,34 @@ def compare_cmd(
 def bench_cmd(
     repeats: Annotated[int, typer.Option(help="Runs per figure; medians are quoted.")] = 5,
     quick: Annotated[bool, typer.Option(help="Smaller inputs, for a smoke run.")] = False,
+    validation_sweep: Annotated[
+        str | None,
+        typer.Option(
+            help="Instead: plan the bundled scenes with these seeds (N..M) and both global "
+            "planners, validate every log, and count the genuine logs rejected."
+        ),
+    ] = None,
 ) -> None:
     """Benchmarks: generalized distance throughput, planning times, Dijkstra repair."""
     from recorder.bench import bench_sinks, bench_suite
+    from recorder.suite import parse_seeds, progress_bar
     from replay.bench import bench_replay
+    from replay.bench import validation_sweep as sweep
 
     from ..bench import run_all
 
+    if validation_sweep is not None:
+        root = Path(__file__).resolve().parent.parent.parent / "scenes"
+        paths = sorted(p for d in ("paper", "examples", "bench") for p in (root / d).glob("*.json"))
+        t0 = time.perf_counter()
+        runs, rejected = sweep(paths, parse_seeds(validation_sweep), progress=progress_bar)
+        for line in rejected:
+            typer.echo(f"REJECTED {line}")
+        typer.echo(
+            f"validation sweep: {runs} runs of {len(paths)} scenes, {len(rejected)} genuine logs "
+            f"rejected, {time.perf_counter() - t0:.0f} s"
+        )
+        raise typer.Exit(1 if rejected else 0)
     run_all(repeats=repeats, quick=quick)
     bench_sinks(repeats, quick)
     bench_replay(repeats, quick)
