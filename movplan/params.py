@@ -31,8 +31,11 @@ class Knob:
                 raise ParamsError(name, f"must be {options}, got {v!r}")
             return
         if self.kind is int:
+            # within 64 bits: what every JSON reader of a log gives back as an integer
             ok = isinstance(v, int) and not isinstance(v, bool)
             what = "an integer"
+            if ok and abs(v) > 2**63 - 1:
+                raise ParamsError(name, "integer too large (beyond 64 bits)")
         else:
             ok = isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
             what = "a number"

@@ -16,9 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import SceneError
+from .errors import ParamsError, SceneError
 from .geometry import Array, Disk, ccw, generalized_distance
-from .params import PARAM_NAMES
+from .params import KNOBS, PARAM_NAMES, resolve_params
 
 FORMAT = "movplan.scene/1"
 FORMAT_PREFIX = "movplan.scene/"
@@ -232,12 +232,49 @@ def _check_object(ck: _Checker, v: object, i: int) -> SceneObject | None:
     return SceneObject(oid, movable, weight, tuple(parts))
 
 
+#: integers beyond this magnitude do not survive JSON readers that parse into 64 bits
+INT_LIMIT = 2**63 - 1
+#: at most this many problems are listed; the count of the rest is given
+MAX_PROBLEMS = 50
+
+
+def _check_values(ck: _Checker, v: object, path: str, free: bool = False) -> None:
+    """Every value of the document: integers within 64 bits, strings that UTF-8 can encode,
+    and (under ``x-`` keys, whose values nothing else checks) finite numbers."""
+    if isinstance(v, dict):
+        for k, x in v.items():
+            _check_values(ck, k, f"{path}.<key>" if path else "<key>")
+            inner = free or (isinstance(k, str) and k.startswith("x-"))
+            _check_values(ck, x, f"{path}.{k}" if path else str(k), inner)
+    elif isinstance(v, list):
+        for i, x in enumerate(v):
+            _check_values(ck, x, f"{path}[{i}]", free)
+    elif isinstance(v, bool) or v is None:
+        return
+    elif isinstance(v, int):
+        if abs(v) > INT_LIMIT:
+            ck.add(path, "integer too large (beyond 64 bits)")
+    elif isinstance(v, float):
+        if free and not math.isfinite(v):
+            ck.add(path, "must be finite")
+    elif isinstance(v, str):
+        try:
+            v.encode("utf-8")
+        except UnicodeEncodeError:
+            ck.add(path, "string is not valid Unicode (a lone surrogate)")
+
+
 def parse_scene(data: object, source: str = "<scene>") -> Scene:
     """Check a decoded JSON document and build the scene; raise :class:`SceneError` listing
     every problem with its JSON path."""
     ck = _Checker()
     if not isinstance(data, dict):
         raise SceneError(source, ["(root): expected a JSON object"])
+    # values a log could not carry back exactly are refused at the door, wherever they are
+    # (``x-`` keys too): a scene is written into every log and its digest checked
+    _check_values(ck, data, "")
+    if ck.problems:
+        raise SceneError(source, ck.problems[:MAX_PROBLEMS])
     ck.keys(data, {"format", "name", "description", "workspace", "robot", "objects", "planner"}, "")
     fmt = data.get("format")
     if fmt != FORMAT:
@@ -304,9 +341,21 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
         ck.add("planner", "expected an object")
         planner = {}
     else:
-        for k in planner:
+        for k, v in planner.items():
             if k not in PLANNER_KEYS:
                 ck.add(f"planner.{k}", "unknown parameter")
+            elif v is None:
+                ck.add(f"planner.{k}", "null is no value (leave the key out for the default)")
+            else:
+                try:
+                    KNOBS[k].check(k, v)
+                except ParamsError as exc:
+                    ck.add(f"planner.{k}", str(exc).removeprefix(f"{k}: "))
+        if not any(p.startswith("planner.") for p in ck.problems):
+            try:
+                resolve_params(planner)
+            except ParamsError as exc:
+                ck.add(f"planner.{exc.field}", str(exc).removeprefix(f"{exc.field}: "))
 
     # first index of each id: duplicates were dropped above, so this names the kept one
     index: dict[str, int] = {}
@@ -345,8 +394,13 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
                 ck.add(f"robot.{label}", "robot disk lies outside the workspace")
             disk = Disk(pos, radius)
             for obj in objects:
-                if not obj.movable and generalized_distance(disk, list(obj.parts)).distance < 0:
+                d = generalized_distance(disk, list(obj.parts)).distance
+                if not obj.movable and d < 0:
                     ck.add(f"robot.{label}", f"inside immovable object {obj.id!r}")
+                elif label == "start" and d < -1e-9:
+                    # the robot cannot stand where an object is: the run would begin with a
+                    # penetration no motion made, which no executed plan can contain
+                    ck.add("robot.start", f"overlaps movable object {obj.id!r}")
     if ck.problems:
         raise SceneError(source, ck.problems)
     assert isinstance(name, str) and wmin and wmax and radius and start and goal
@@ -369,13 +423,42 @@ def load_scene(path: str | Path) -> Scene:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise SceneError(str(p), [f"(file): cannot read: {exc}"]) from None
+    return parse_scene(parse_json(text, str(p)), str(p))
+
+
+class _Duplicate(ValueError):
+    pass
+
+
+def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in pairs:
+        if k in out:
+            raise _Duplicate(k)
+        out[k] = v
+    return out
+
+
+def _no_constant(name: str) -> None:
+    raise _Duplicate(f"\0{name}")
+
+
+def parse_json(text: str, source: str) -> Any:
+    """Strict JSON: a key given twice, ``NaN`` or ``Infinity``, or nesting too deep for any
+    scene is one problem naming it, never a silent choice or a traceback."""
     try:
-        data = json.loads(text)
+        return json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_no_constant)
     except json.JSONDecodeError as exc:
         raise SceneError(
-            str(p), [f"(file): not valid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"]
+            source, [f"(file): not valid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"]
         ) from None
-    return parse_scene(data, str(p))
+    except _Duplicate as exc:
+        what = str(exc)
+        if what.startswith("\0"):
+            raise SceneError(source, [f"(file): {what[1:]} is not a JSON number"]) from None
+        raise SceneError(source, [f"(file): key {what!r} appears twice in one object"]) from None
+    except RecursionError:
+        raise SceneError(source, ["(file): nested too deeply to be a scene"]) from None
 
 
 def iter_scene_files(paths: list[Path]) -> Iterator[Path]:

@@ -68,6 +68,10 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path: Path) -> None:
         ("plan", str(SCENES / "paper" / "fig2.json"), "--seed", "abc"),
         ("plan",),
         ("plan", str(SCENES / "paper" / "fig2.json"), "--rrd", str(tmp_path / "a.rrd"), "--spawn"),
+        # an integer a log could not carry back (it would come back a float)
+        ("plan", str(SCENES / "paper" / "fig2.json"), "--seed", str(2**64)),
+        ("plan", str(SCENES / "paper" / "fig2.json"), "--param", "min_advance_steps=" + "9" * 30),
+        ("plan", str(SCENES / "paper" / "fig2.json"), "--param", "nope=1"),
     ]
     for args in cases:
         r = movplan(*args)

@@ -174,3 +174,43 @@ def test_digest_is_stable_and_content_sensitive() -> None:
     b = parse_scene(copy.deepcopy(GOOD))
     c = parse_scene(with_change("objects[1].weight", 3.0))
     assert a.digest() == b.digest() != c.digest()
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "expected"),
+    [
+        # the robot cannot begin inside an object: refused, not planned and then rejected
+        ("robot.start", [4.5, 3.6], "robot.start: overlaps movable object 'crate'"),
+        # values a log could not carry back exactly
+        ("x-note", 10**40, "x-note: integer too large (beyond 64 bits)"),
+        ("x-deep", {"a": [1, float("nan")]}, "x-deep.a[1]: must be finite"),
+        ("name", "bad\udcff", "name: string is not valid Unicode"),
+        ("planner.min_advance_steps", 10**30, "planner.min_advance_steps: integer too large"),
+        ("planner.seed", 2**64, "planner.seed: integer too large"),
+        # a null planner value is an error, not a silent default the log then contradicts
+        ("planner.shove_step", None, "planner.shove_step: null is no value"),
+        # one loader, one verdict: what plan refuses, scene check refuses
+        ("planner.samples_per_cell", -1, "planner.samples_per_cell: must be an integer >= 1"),
+        ("planner.shove_step", 0.5, "planner.shove_step: must not exceed contact_tolerance"),
+        ("planner.global_planner", "astar", "planner.global_planner: must be 'grid' or"),
+    ],
+)
+def test_values_refused_at_the_door(path: str, value: Any, expected: str) -> None:
+    found = problems_of(with_change(path, value))
+    assert any(p.startswith(expected) for p in found), found
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ('{"format": "movplan.scene/1", "name": "a", "name": "b"}', "key 'name' appears twice"),
+        ('{"format": "movplan.scene/1", "x-v": NaN}', "NaN is not a JSON number"),
+        ("[" * 5000 + "]" * 5000, "nested too deeply"),
+    ],
+)
+def test_strict_json(tmp_path: Path, text: str, expected: str) -> None:
+    f = tmp_path / "s.json"
+    f.write_text(text)
+    with pytest.raises(SceneError) as info:
+        load_scene(f)
+    assert expected in info.value.problems[0]
