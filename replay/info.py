@@ -8,6 +8,7 @@ from typing import Any
 from movplan.events import RunResult
 
 from .reader import Log
+from .validate import remote_pushes
 
 
 def summarize(log: Log) -> dict[str, Any]:
@@ -42,6 +43,8 @@ def summarize(log: Log) -> dict[str, Any]:
         out["status"] = None
     if log.damage:
         out["damage"] = log.damage
+    remote = remote_pushes(log)
+    out["remote_pushes"] = None if remote is None else len(remote)
     return out
 
 
@@ -64,6 +67,11 @@ def format_summary(info: dict[str, Any]) -> str:
             "counters   " + ", ".join(f"{k}={v}" for k, v in info["counters"].items()),
             f"time       {info['planning_time_s'] * 1000:.1f} ms planning",
         ]
+        if info.get("remote_pushes"):
+            lines.append(
+                f"remote     {info['remote_pushes']} object motion(s) with nothing touching the "
+                "object (the paper's W model; `validate` lists them)"
+            )
     else:
         lines.append("status     (no result: the run did not finish)")
     span = info["span_steps"]

@@ -54,6 +54,7 @@ def test_corpus_log_reads_and_validates(log_path: Path) -> None:
     expected = json.loads(log_path.with_suffix(".expected.json").read_text())
     info = summarize(log)
     info.pop("source")
-    assert json.loads(json.dumps(info)) == expected
+    # what the log said when it was recorded; info may report more since
+    assert {k: v for k, v in json.loads(json.dumps(info)).items() if k in expected} == expected
     report = validate(log)
     assert report.ok, [str(v) for v in report.violations]

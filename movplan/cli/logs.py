@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -20,14 +21,29 @@ def validate_cmd(
     rerun_planner: Annotated[
         bool, typer.Option(help="Also re-run the planner and require the same event stream.")
     ] = False,
+    tolerance: Annotated[
+        float | None,
+        typer.Option(
+            help="Hold the motions to this contact tolerance instead of the log's own "
+            "(a log cannot prove its own tolerance)."
+        ),
+    ] = None,
+    physical: Annotated[
+        bool,
+        typer.Option(
+            help="Remote pushes (objects moved with nothing touching them) are violations."
+        ),
+    ] = False,
     json_out: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
 ) -> None:
     """Check a recorded run from its log alone. Exit 0 when every check holds, 1 on any
     violation (or a partial log), 2 when the file is damaged or not a movplan log."""
     from replay.validate import validate
 
+    if tolerance is not None and not (tolerance >= 0 and math.isfinite(tolerance)):
+        fail(f"--tolerance must be a finite number >= 0, got {tolerance}")
     data = read_log_or_fail(log, recover)
-    report = validate(data, rerun_planner=rerun_planner)
+    report = validate(data, rerun_planner=rerun_planner, tolerance=tolerance, physical=physical)
     if json_out:
         typer.echo(
             json.dumps(
@@ -37,6 +53,10 @@ def validate_cmd(
                     "damage": data.damage,
                     "messages": report.messages,
                     "violations": [{"seq": v.seq, "message": v.message} for v in report.violations],
+                    "warnings": [{"seq": v.seq, "message": v.message} for v in report.warnings],
+                    "remote_pushes": len(report.remote_pushes),
+                    "tolerance": report.tolerance,
+                    "tolerance_from": report.tolerance_source,
                 },
                 indent=2,
             )
@@ -44,6 +64,8 @@ def validate_cmd(
     else:
         for v in report.violations:
             typer.echo(str(v))
+        for v in report.warnings:
+            typer.echo(f"warning: {v}")
         n = len(report.violations)
         if report.partial:
             typer.echo(
@@ -52,7 +74,12 @@ def validate_cmd(
             )
         else:
             verdict = "OK" if report.ok else f"{n} violation(s)"
-            typer.echo(f"{verdict}: {log} ({report.messages} messages)")
+            remote = len(report.remote_pushes)
+            extra = f", {remote} remote push(es) (--physical to reject them)" if remote else ""
+            typer.echo(
+                f"{verdict}: {log} ({report.messages} messages, contact tolerance "
+                f"{report.tolerance:g} from {report.tolerance_source}{extra})"
+            )
     raise typer.Exit(0 if report.ok else 1)
 
 

@@ -27,21 +27,30 @@ One rule family per module, all over one walk of the events (``walk``): ``struct
 from __future__ import annotations
 
 from movplan.errors import MovplanError
-from movplan.events import RunManifest, SceneLoaded
+from movplan.events import ObjectMoved, RunManifest, SceneLoaded, ShoveAsideCall
 from movplan.params import PlanParams
+from movplan.run_state import RunState
 from movplan.scene import parse_scene
 
 from ..reader import Log
-from .calls import GeometryCheck
+from .calls import DriverCheck, GeometryCheck
 from .report import Checker, Report, Violation
 from .rerun import check_rerun
 from .structure import check_structure
 from .walk import check_events
 
-__all__ = ["Checker", "GeometryCheck", "Report", "Violation", "validate"]
+__all__ = ["Checker", "GeometryCheck", "Report", "Violation", "remote_pushes", "validate"]
 
 
-def validate(log: Log, *, rerun_planner: bool = False) -> Report:
+def validate(
+    log: Log,
+    *,
+    rerun_planner: bool = False,
+    tolerance: float | None = None,
+    physical: bool = False,
+) -> Report:
+    """Check a log. ``tolerance`` holds the motions to a contact tolerance of the user's
+    (a log cannot prove its own); ``physical`` makes remote pushes violations."""
     ck = Checker()
     msgs = log.messages
     if not msgs:
@@ -60,16 +69,57 @@ def validate(log: Log, *, rerun_planner: bool = False) -> Report:
         return Report(ck.violations, log.partial, len(msgs))
     if scene.digest() != manifest.scene_digest:
         ck.add(scene_ev.sequence, "scene digest differs from the manifest's")
+    if manifest.params.get("seed") != manifest.seed:
+        ck.add(0, f"manifest seed {manifest.seed} differs from params.seed")
     try:
         params = PlanParams(**manifest.params)
     except (MovplanError, TypeError) as exc:
         ck.add(0, f"manifest parameters are not valid: {exc}")
         return Report(ck.violations, log.partial, len(msgs))
+    warnings: list[Violation] = []
     try:
-        check_events(log, scene, params, ck)
+        warnings = check_events(log, scene, params, ck, tolerance=tolerance, physical=physical)
     except (KeyError, IndexError, ValueError, TypeError) as exc:
         # a log inconsistent enough to break the replay itself is a violation, not a crash
         ck.add(ck.current, f"the events cannot be replayed past here ({type(exc).__name__}: {exc})")
     if rerun_planner and not log.partial:
         check_rerun(log, scene, params, ck)
-    return Report(ck.violations, log.partial, len(msgs))
+    return Report(
+        ck.violations,
+        log.partial,
+        len(msgs),
+        warnings=[] if physical else warnings,
+        tolerance=params.contact_tolerance if tolerance is None else tolerance,
+        tolerance_source="the log" if tolerance is None else "--tolerance",
+    )
+
+
+def remote_pushes(log: Log) -> list[Violation] | None:
+    """The remote pushes of a log (object motions at depth 0 that start out of the robot's
+    reach), without the rest of validation; None when the log has no scene to judge by."""
+    scene_ev = next((m.event for m in log.messages if isinstance(m.event, SceneLoaded)), None)
+    manifest = log.manifest
+    if scene_ev is None or manifest is None:
+        return None
+    try:
+        scene = parse_scene(scene_ev.document, "/scene")
+        params = PlanParams(**manifest.params)
+    except (MovplanError, TypeError):
+        return None
+    drivers = DriverCheck(scene, params, params.contact_tolerance, Checker(), physical=False)
+    state = RunState()
+    for m in log.messages:
+        ev = m.event
+        if isinstance(ev, ObjectMoved):
+            att = state.attempt
+            drivers.moved(
+                m.sequence,
+                ev.object_id,
+                ev.path,
+                att.offsets if att else state.offsets,
+                state.robot,
+            )
+        elif isinstance(ev, ShoveAsideCall):
+            drivers.call(m.sequence, ev)
+        state.apply(m.sequence, ev)
+    return drivers.remote

@@ -5,28 +5,31 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from movplan.events import (
-    ShoveAsideCall,
-)
-from movplan.motion_check import MotionChecker
+from movplan.events import SHOVE_REFUSALS, ShoveAsideCall
+from movplan.geometry import minkowski_pieces, pad, union_point_separations
+from movplan.motion_check import SLACK, MotionChecker
 from movplan.params import PlanParams
 from movplan.scene import Scene
+from movplan.world import World
 
-from .report import Checker, close
+from .report import Checker, Violation, close
 
-REFUSALS = {"immovable", "over_capacity", "too_deep"}
+REFUSALS = SHOVE_REFUSALS
 
 
 class GeometryCheck:
     """Each motion of a call re-checked by the shared motion checker (``movplan.motion_check``:
     the exact public distance only), its problems reported against the event."""
 
-    def __init__(self, scene: Scene, params: PlanParams, ck: Checker) -> None:
-        self.motions = MotionChecker(scene, params)
+    def __init__(
+        self, scene: Scene, params: PlanParams, ck: Checker, tolerance: float | None = None
+    ) -> None:
+        self.motions = MotionChecker(scene, params, tolerance=tolerance)
         self.ids = self.motions.world.ids
         self.ck = ck
 
@@ -79,3 +82,134 @@ def check_chain(
         ck.add(seq, f"moving {ev.object_id!r} takes {ev.chain_weight}, over capacity {capacity}")
     if ev.depth > 0:
         pending.setdefault(ev.depth, []).append(ev)
+
+
+@dataclass
+class PendingMotion:
+    """An object motion waiting for the shove_aside call it belongs to (calls are logged
+    when they end, after their motions)."""
+
+    seq: int
+    path: tuple[tuple[float, float], ...]
+    #: every object's offset and the robot where the motion began
+    offsets: dict[str, Any]
+    robot: tuple[float, float]
+
+
+class DriverCheck:
+    """Every object motion is driven, in the paper's model and in the physical sense.
+
+    The paper's model (violations): a motion belongs to the shove_aside call of its object
+    that follows it; each of its points but the last lies in the contact set of what it is
+    shoved from (the rectangle W at depth 0, the pushing object where it stood at deeper
+    ones): shove_aside steps only while d(B, W) <= 0. The one exception is the step back out
+    of a contact the objects ahead could not clear, which returns to the point before. Each
+    step is at most ``shove_step`` long, a slide's at most ``step``.
+
+    The physical sense (warnings; violations with ``physical``): at depth 0 nothing but the
+    robot can push, so a motion whose object, where it starts, is not in contact with the
+    robot (within the tolerance) is a remote push: the rectangle W moved it from afar, which
+    the paper's model allows and a real robot cannot do.
+    """
+
+    def __init__(
+        self, scene: Scene, params: PlanParams, tol: float, ck: Checker, *, physical: bool
+    ) -> None:
+        self.world = World(scene)
+        self.ids = self.world.ids
+        self.params = params
+        self.tol = tol
+        self.ck = ck
+        self.physical = physical
+        self.pending: dict[str, list[PendingMotion]] = {}
+        self.remote: list[Violation] = []
+
+    def slide(self, seq: int, path: Sequence[Sequence[float]]) -> None:
+        self._steps(seq, path, self.params.step, "slide")
+
+    def moved(
+        self,
+        seq: int,
+        oid: str,
+        path: tuple[tuple[float, float], ...],
+        offsets: dict[str, Any],
+        robot: tuple[float, float],
+    ) -> None:
+        self._steps(seq, path, self.params.shove_step, f"{oid!r}")
+        self.pending.setdefault(oid, []).append(PendingMotion(seq, path, dict(offsets), robot))
+
+    def _steps(self, seq: int, path: Sequence[Sequence[float]], limit: float, what: str) -> None:
+        longest = max(map(math.dist, path[:-1], path[1:]), default=0.0)
+        if longest > limit * (1 + 1e-9) + SLACK:
+            self.ck.add(seq, f"{what} takes a step of {longest:.6g}, longer than {limit:g}")
+
+    def call(self, seq: int, ev: ShoveAsideCall) -> None:
+        motions = self.pending.pop(ev.object_id, [])
+        if ev.object_id not in self.ids:
+            return
+        if ev.outcome in REFUSALS and motions:
+            self.ck.add(motions[0].seq, f"{ev.object_id!r} moves in a call that refused it")
+        k = self.ids.index(ev.object_id)
+        for j, m in enumerate(motions):
+            # a step back out of a contact the objects ahead could not clear returns to the
+            # point the last step left: it is no push, and starts where the push ended
+            back = (
+                j > 0
+                and len(m.path) == 2
+                and len(motions[j - 1].path) >= 2
+                and m.path[1] == motions[j - 1].path[-2]
+            )
+            if not back:
+                self._in_contact_set(k, ev, m)
+            if ev.depth == 0 and not back:
+                self._pushed_by_robot(k, m)
+
+    def finish(self, seq: int) -> None:
+        for oid, motions in self.pending.items():
+            for m in motions:
+                self.ck.add(m.seq, f"{oid!r} moves outside any call of shove_aside")
+        self.pending = {}
+
+    def _offsets(self, offsets: dict[str, Any]) -> np.ndarray:
+        return np.array([offsets[i] for i in self.ids], dtype=np.float64).reshape(-1, 2)
+
+    def _in_contact_set(self, k: int, ev: ShoveAsideCall, m: PendingMotion) -> None:
+        w = self.world
+        w.offsets = self._offsets(m.offsets)
+        if ev.from_object is None:
+            pieces = minkowski_pieces(w.pads[k], pad([np.asarray(ev.w, dtype=np.float64)]))
+        elif ev.from_object in self.ids:
+            pieces = w.contact_set(k, self.ids.index(ev.from_object))
+        else:
+            self.ck.add(m.seq, f"{ev.object_id!r} shoved from unknown {ev.from_object!r}")
+            return
+        points = np.asarray(m.path[:-1], dtype=np.float64).reshape(-1, 2)
+        if not len(points):
+            return
+        d = union_point_separations(points, 0.0, pieces)[0]
+        worst = int(np.argmax(d))
+        if d[worst] > SLACK:
+            source = "W" if ev.from_object is None else repr(ev.from_object)
+            self.ck.add(
+                m.seq,
+                f"{ev.object_id!r} moves on {d[worst]:.4f} clear of {source} (point "
+                f"{worst} of its path): nothing shoves it there",
+            )
+
+    def _pushed_by_robot(self, k: int, m: PendingMotion) -> None:
+        w = self.world
+        w.offsets = self._offsets(m.offsets)
+        start = np.asarray(m.path[0], dtype=np.float64)
+        gap = float(
+            union_point_separations(
+                np.asarray(m.robot, dtype=np.float64)[None] - start[None], w.radius, w.pads[k]
+            )[0][0]
+        )
+        if gap > self.tol:
+            message = (
+                f"remote push: {self.ids[k]!r} moves with the robot {gap:.3f} away "
+                "(the paper's rectangle W moves it; a robot could not)"
+            )
+            self.remote.append(Violation(m.seq, message))
+            if self.physical:
+                self.ck.add(m.seq, message)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 
 @dataclass(frozen=True, slots=True)
@@ -21,6 +21,15 @@ class Report:
     violations: list[Violation]
     partial: bool
     messages: int
+    #: what does not make the log invalid but a user should know (remote pushes)
+    warnings: list[Violation] = field(default_factory=list)
+    #: the contact tolerance the motions were held to, and where it came from
+    tolerance: float | None = None
+    tolerance_source: str = "the log"
+
+    @property
+    def remote_pushes(self) -> list[Violation]:
+        return [w for w in self.warnings if w.message.startswith("remote push")]
 
     @property
     def ok(self) -> bool:

@@ -6,14 +6,21 @@ from __future__ import annotations
 import itertools
 import math
 
+import numpy as np
+
 from movplan.events import (
     CandidateSequence,
+    EdgesAdded,
+    GridBuilt,
+    SubgoalSampled,
     VoronoiBuilt,
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
+from movplan.geometry import union_point_separations
 from movplan.params import PlanParams
 from movplan.scene import Scene
+from movplan.world import World
 
 from ..state import GOAL, Reconstruction, shortest_paths
 from .report import Checker, close, same
@@ -134,3 +141,106 @@ def check_voronoi_path(
         if math.dist(p, q) > params.cell_size + 1e-9:
             ck.add(seq, "path subgoals farther apart than a cell")
             break
+
+
+class GraphCheck:
+    """The grid planner's subgoal graph re-derived from the scene: node ids in order, one
+    subgoal per cell in row-major order and inside its cell, each admissible, its node cost
+    f recomputed, and the edges exactly the pairs of the same or 8-adjacent cells with their
+    Euclidean lengths. Checked when the edges arrive (the graph is complete then)."""
+
+    def __init__(self, scene: Scene, ck: Checker) -> None:
+        self.scene = scene
+        self.ck = ck
+        self.grid: GridBuilt | None = None
+        self.nodes: list[tuple[int, SubgoalSampled]] = []
+
+    def grid_built(self, ev: GridBuilt) -> None:
+        self.grid = ev
+
+    def sampled(self, seq: int, ev: SubgoalSampled) -> None:
+        self.nodes.append((seq, ev))
+
+    def edges(self, seq: int, ev: EdgesAdded) -> None:
+        if self.grid is None:
+            return
+        nodes = [n for _, n in self.nodes]
+        for i, (s, n) in enumerate(self.nodes):
+            if n.node != i:
+                self.ck.add(s, f"subgoal {n.node} logged as node {i}: ids out of order")
+                return
+        self._cells(nodes)
+        self._costs(nodes)
+        self._edges(seq, nodes, ev)
+
+    def _cells(self, nodes: list[SubgoalSampled]) -> None:
+        g = self.grid
+        assert g is not None
+        lo, hi = np.array(self.scene.workspace.min), np.array(self.scene.workspace.max)
+        last: tuple[int, int] | None = None
+        for s, n in self.nodes[2:]:
+            i, j = n.cell
+            if not (0 <= i < g.nx and 0 <= j < g.ny):
+                self.ck.add(s, f"subgoal {n.node} in cell {n.cell}, outside the grid")
+                continue
+            if last is not None and (j, i) <= (last[1], last[0]):
+                self.ck.add(s, f"subgoal {n.node} in cell {n.cell} out of row-major order")
+            last = (i, j)
+            c_lo = np.array(g.origin) + np.array([i, j]) * g.cell_size
+            c_hi = np.minimum(c_lo + g.cell_size, hi)
+            p = np.array(n.position)
+            if (p < c_lo - 1e-9).any() or (p > c_hi + 1e-9).any():
+                self.ck.add(s, f"subgoal {n.node} at {n.position} is not in its cell {n.cell}")
+        del lo
+
+    def _costs(self, nodes: list[SubgoalSampled]) -> None:
+        world = World(self.scene)
+        pos = np.array([n.position for n in nodes], dtype=np.float64).reshape(-1, 2)
+        f = np.zeros(len(pos))
+        ok = world.robot_border_penetration(pos) <= 1e-9
+        r = world.radius
+        for k in range(world.n):
+            x0, y0, x1, y1 = world.base_bounds[k]
+            near = np.nonzero(
+                (pos[:, 0] >= x0 - r)
+                & (pos[:, 0] <= x1 + r)
+                & (pos[:, 1] >= y0 - r)
+                & (pos[:, 1] <= y1 + r)
+            )[0]
+            if not len(near):
+                continue
+            d = union_point_separations(pos[near], r, world.pads[k])[0]
+            if world.movable[k]:
+                f[near] -= np.minimum(0.0, world.weight[k] * d)
+            else:
+                ok[near] &= d >= -1e-9
+        for (s, n), want, fine in zip(self.nodes, f.tolist(), ok.tolist(), strict=True):
+            if not math.isclose(n.node_cost, want, rel_tol=1e-7, abs_tol=1e-7):
+                self.ck.add(s, f"subgoal {n.node}: node cost {n.node_cost}, the scene gives {want}")
+            if n.node >= 2 and not fine:
+                self.ck.add(s, f"subgoal {n.node} at {n.position} is not admissible")
+
+    def _edges(self, seq: int, nodes: list[SubgoalSampled], ev: EdgesAdded) -> None:
+        by_cell: dict[tuple[int, int], list[int]] = {}
+        for n in nodes:
+            by_cell.setdefault(n.cell, []).append(n.node)
+        want: dict[tuple[int, int], float] = {}
+        for (ci, cj), members in by_cell.items():
+            for di in (-1, 0, 1):
+                for dj in (-1, 0, 1):
+                    for u in members:
+                        for v in by_cell.get((ci + di, cj + dj), ()):
+                            if u < v:
+                                want[(u, v)] = math.dist(nodes[u].position, nodes[v].position)
+        got = {(u, v): g for u, v, g in ev.edges}
+        if set(got) != set(want):
+            extra = sorted(set(got) - set(want))[:3]
+            missing = sorted(set(want) - set(got))[:3]
+            self.ck.add(
+                seq, f"the edges are not the 8-adjacent pairs (extra {extra}, missing {missing})"
+            )
+            return
+        for e, g in got.items():
+            if not math.isclose(g, want[e], rel_tol=1e-9, abs_tol=1e-9):
+                self.ck.add(seq, f"edge {e} has cost {g}, its length is {want[e]}")
+                return

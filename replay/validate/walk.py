@@ -31,10 +31,10 @@ from movplan.scene import Scene
 
 from ..reader import Log
 from ..state import Reconstruction
-from .calls import GeometryCheck, check_chain
-from .report import Checker, close, same
+from .calls import DriverCheck, GeometryCheck, check_chain
+from .report import Checker, Violation, close, same
 from .result import check_result
-from .search import check_candidate, check_deleted, check_diagram, check_voronoi_path
+from .search import GraphCheck, check_candidate, check_deleted, check_diagram, check_voronoi_path
 
 #: where each event type is checked (a test holds the keys to EVENT_TYPES): the rest of what
 #: every event says is folded into the shared state and checked where the state is used
@@ -60,9 +60,21 @@ RULES: dict[type[Event], str] = {
 }
 
 
-def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> None:
+def check_events(
+    log: Log,
+    scene: Scene,
+    params: PlanParams,
+    ck: Checker,
+    *,
+    tolerance: float | None = None,
+    physical: bool = False,
+) -> list[Violation]:
+    """Apply every rule family in one walk; return the warnings (remote pushes)."""
     rec = Reconstruction()
-    geo = GeometryCheck(scene, params, ck)
+    geo = GeometryCheck(scene, params, ck, tolerance)
+    drivers = DriverCheck(scene, params, geo.motions.tol, ck, physical=physical)
+    graph = GraphCheck(scene, ck)
+    deepest = 0
     weights = {o.id: o.weight for o in scene.objects}
     candidate: list[int] = []
     cursor = 0  # next edge of the candidate that L must be called on
@@ -75,7 +87,13 @@ def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> Non
         # the state before this event, from the shared fold
         robot = rec.robot
         attempt_offsets = rec.attempt.offsets if rec.attempt is not None else rec.offsets
-        if isinstance(ev, CandidateSequence):
+        if isinstance(ev, GridBuilt):
+            graph.grid_built(ev)
+        elif isinstance(ev, SubgoalSampled):
+            graph.sampled(seq, ev)
+        elif isinstance(ev, EdgesAdded):
+            graph.edges(seq, ev)
+        elif isinstance(ev, CandidateSequence):
             check_candidate(rec, ev, seq, ck)
             candidate, cursor = list(ev.nodes), 0
         elif isinstance(ev, VoronoiBuilt):
@@ -101,6 +119,7 @@ def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> Non
             if rec.attempt is not None and not same(ev.path[0], robot):
                 ck.add(seq, f"slide starts at {ev.path[0]}, robot is at {robot}")
             geo.robot_motion(seq, attempt_offsets, ev.path)
+            drivers.slide(seq, ev.path)
         elif isinstance(ev, ObjectMoved):
             if ev.object_id in attempt_offsets and not same(
                 ev.path[0], attempt_offsets[ev.object_id]
@@ -117,9 +136,13 @@ def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> Non
                     seq, f"{ev.object_id!r} weight {ev.weight}, scene says {weights[ev.object_id]}"
                 )
             geo.object_motion(seq, attempt_offsets, robot, ev.object_id, ev.path)
+            drivers.moved(seq, ev.object_id, ev.path, attempt_offsets, robot)
         elif isinstance(ev, ShoveAsideCall):
+            drivers.call(seq, ev)
+            deepest = max(deepest, ev.depth)
             check_chain(ev, seq, pending, weights, scene.robot.push_capacity, ck)
         elif isinstance(ev, LocalMoveAttempt):
+            drivers.finish(seq)
             att = rec.attempt
             if att is not None:
                 robot_len = sum(mm.length for _, mm in att.motions if isinstance(mm, RobotMotion))
@@ -139,5 +162,12 @@ def check_events(log: Log, scene: Scene, params: PlanParams, ck: Checker) -> Non
         elif isinstance(ev, RunResult):
             result = (seq, ev)
         rec.apply(seq, ev)
+    if not log.partial:
+        # a cut log may end inside a call, before the call's own event
+        drivers.finish(rec.seq)
     if result is not None:
-        check_result(rec, result[0], result[1], scene, params, rec.counts, geo, ck)
+        counts = dict(rec.counts, deepest_recursion=deepest)
+        if graph.grid is not None:
+            counts.update(subgoals=len(graph.nodes) - 2, edges=len(rec.edges))
+        check_result(rec, result[0], result[1], scene, params, counts, geo, ck)
+    return drivers.remote
