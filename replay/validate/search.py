@@ -149,8 +149,9 @@ class GraphCheck:
     f recomputed, and the edges exactly the pairs of the same or 8-adjacent cells with their
     Euclidean lengths. Checked when the edges arrive (the graph is complete then)."""
 
-    def __init__(self, scene: Scene, ck: Checker) -> None:
+    def __init__(self, scene: Scene, params: PlanParams, ck: Checker) -> None:
         self.scene = scene
+        self.params = params
         self.ck = ck
         self.grid: GridBuilt | None = None
         self.nodes: list[tuple[int, SubgoalSampled]] = []
@@ -171,6 +172,7 @@ class GraphCheck:
                 return
         self._cells(nodes)
         self._costs(nodes)
+        self._samples()
         self._edges(seq, nodes, ev)
 
     def _cells(self, nodes: list[SubgoalSampled]) -> None:
@@ -193,9 +195,10 @@ class GraphCheck:
                 self.ck.add(s, f"subgoal {n.node} at {n.position} is not in its cell {n.cell}")
         del lo
 
-    def _costs(self, nodes: list[SubgoalSampled]) -> None:
+    def _node_costs(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """f at each robot position and whether the robot may stand there, from the scene
+        with the exact distance."""
         world = World(self.scene)
-        pos = np.array([n.position for n in nodes], dtype=np.float64).reshape(-1, 2)
         f = np.zeros(len(pos))
         ok = world.robot_border_penetration(pos) <= 1e-9
         r = world.radius
@@ -214,11 +217,58 @@ class GraphCheck:
                 f[near] -= np.minimum(0.0, world.weight[k] * d)
             else:
                 ok[near] &= d >= -1e-9
+        return f, ok
+
+    def _costs(self, nodes: list[SubgoalSampled]) -> None:
+        pos = np.array([n.position for n in nodes], dtype=np.float64).reshape(-1, 2)
+        f, ok = self._node_costs(pos)
         for (s, n), want, fine in zip(self.nodes, f.tolist(), ok.tolist(), strict=True):
             if not math.isclose(n.node_cost, want, rel_tol=1e-7, abs_tol=1e-7):
                 self.ck.add(s, f"subgoal {n.node}: node cost {n.node_cost}, the scene gives {want}")
             if n.node >= 2 and not fine:
                 self.ck.add(s, f"subgoal {n.node} at {n.position} is not admissible")
+
+    def _samples(self) -> None:
+        """The samples drawn, re-drawn from the logged seed by the documented scheme (one
+        ``Generator.random((cells, samples_per_cell, 2))`` over the cells in row-major
+        order): each cell with an admissible sample has a subgoal, the one of least node
+        cost (the first drawn of equal ones), and its count of admissible samples; a cell
+        with none has no subgoal."""
+        g = self.grid
+        assert g is not None
+        prm = self.params
+        lo, hi = np.array(self.scene.workspace.min), np.array(self.scene.workspace.max)
+        ii, jj = np.meshgrid(np.arange(g.nx), np.arange(g.ny), indexing="xy")
+        cells = np.stack([ii.ravel(), jj.ravel()], axis=1)
+        cell_lo = lo + cells * g.cell_size
+        cell_hi = np.minimum(cell_lo + g.cell_size, hi)
+        k = prm.samples_per_cell
+        u = np.random.default_rng(prm.seed).random((len(cells), k, 2))
+        pts = cell_lo[:, None, :] + u * (cell_hi - cell_lo)[:, None, :]
+        f, ok = self._node_costs(pts.reshape(-1, 2))
+        f, ok = f.reshape(-1, k), ok.reshape(-1, k)
+        logged = {tuple(n.cell): (s, n) for s, n in self.nodes[2:]}
+        for c, (i, j) in enumerate(cells.tolist()):
+            got = logged.get((i, j))
+            if not ok[c].any():
+                if got is not None:
+                    self.ck.add(got[0], f"cell ({i}, {j}) has a subgoal but no admissible sample")
+                continue
+            if got is None:
+                self.ck.add(0, f"cell ({i}, {j}) has admissible samples but no subgoal")
+                continue
+            s, n = got
+            best = float(np.where(ok[c], f[c], np.inf).min())
+            ties = np.nonzero(ok[c] & (f[c] <= best + 1e-9))[0]
+            at = pts[c, ties[0]]
+            if abs(at[0] - n.position[0]) > 1e-9 or abs(at[1] - n.position[1]) > 1e-9:
+                self.ck.add(s, f"subgoal {n.node} is not its cell's sample of least node cost")
+            if n.admissible_samples != int(ok[c].sum()):
+                self.ck.add(
+                    s,
+                    f"subgoal {n.node}: {n.admissible_samples} admissible samples logged, "
+                    f"the scene gives {int(ok[c].sum())}",
+                )
 
     def _edges(self, seq: int, nodes: list[SubgoalSampled], ev: EdgesAdded) -> None:
         by_cell: dict[tuple[int, int], list[int]] = {}

@@ -73,7 +73,7 @@ def check_events(
     rec = Reconstruction()
     geo = GeometryCheck(scene, params, ck, tolerance)
     drivers = DriverCheck(scene, params, geo.motions.tol, ck, physical=physical)
-    graph = GraphCheck(scene, ck)
+    graph = GraphCheck(scene, params, ck)
     deepest = 0
     weights = {o.id: o.weight for o in scene.objects}
     candidate: list[int] = []
