@@ -1,6 +1,6 @@
 """Output files that are never seen half-written: the one atomic writer every command uses.
 
-A file is written under a temporary name beside its final one (``.NAME.partial-PID``) and put
+A file is written under a temporary name beside its final one (``.NAME.partial-PID.N``) and put
 in place only when finished. Without ``force`` it is linked into place (``os.link`` fails if
 the name appeared meanwhile, so two writers racing for one name cannot both win); with
 ``force`` it replaces a regular file, never a directory, device, FIFO or symlink. A process
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import errno
+import itertools
 import os
 import re
 import stat
@@ -31,7 +32,9 @@ class FileError(MovplanError, OSError):
         super().__init__(f"{path}: {reason}")
 
 
-_PARTIAL = re.compile(r"^\.(?P<name>.+)\.partial-(?P<pid>\d+)$")
+_PARTIAL = re.compile(r"^\.(?P<name>.+)\.partial-(?P<pid>\d+)(\.\d+)?$")
+#: writers of one process to one name get apart temporary names
+_SERIAL = itertools.count()
 
 
 def check_target(path: Path, force: bool) -> None:
@@ -70,7 +73,7 @@ class AtomicFile:
         check_target(self.path, force)
         if not self.path.parent.is_dir():
             raise FileError(self.path, "cannot write: its folder does not exist")
-        self.tmp = self.path.with_name(f".{self.path.name}.partial-{os.getpid()}")
+        self.tmp = self.path.with_name(f".{self.path.name}.partial-{os.getpid()}.{next(_SERIAL)}")
         self._file: IO[Any] | None = None
         self.done = False
 

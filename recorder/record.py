@@ -11,6 +11,7 @@ from types import FrameType
 from typing import Any, Protocol
 
 from movplan.events import Event, LocalMoveStarted, RunResult, Sink
+from movplan.files import remove_stale_partials
 from movplan.params import PlanParams
 from movplan.planner import plan
 from movplan.run import PlanResult
@@ -75,9 +76,10 @@ def record_plan(
 ) -> PlanResult:
     """Plan into ``sinks``; close them all on any ending, abort them all on a crash.
 
-    The first Ctrl-C asks the planner to stop after the current local move (the logs then
-    end with status ``interrupted`` and are finished); a second one aborts at once and
-    discards the unfinished files.
+    The first Ctrl-C (or SIGTERM, what a CI timeout sends) asks the planner to stop after
+    the current local move (the logs then end with status ``interrupted`` and are
+    finished); a second one aborts at once and discards the unfinished files. Stale
+    ``.partial-PID`` files of processes gone from the output's folder are removed first.
     """
     stop = threading.Event()
 
@@ -89,6 +91,15 @@ def record_plan(
     main = threading.current_thread() is threading.main_thread()
     # the handler goes in before any file exists, so no Ctrl-C can strand a partial file
     previous = signal.signal(signal.SIGINT, on_sigint) if main else None
+    previous_term = signal.signal(signal.SIGTERM, on_sigint) if main else None
+    for target in (
+        out,
+        Path(rerun_target[1])
+        if rerun_target and rerun_target[0] == "file" and rerun_target[1]
+        else None,
+    ):
+        if target is not None:
+            remove_stale_partials(target.parent)
     sinks: list[Closable] = []
     try:
         sinks = open_sinks(out, rerun_target, force=force)
@@ -103,6 +114,7 @@ def record_plan(
     finally:
         if main:
             signal.signal(signal.SIGINT, previous)
+            signal.signal(signal.SIGTERM, previous_term)
     errors = []
     for s in sinks:
         try:

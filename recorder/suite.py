@@ -18,7 +18,7 @@ from typing import Any
 
 from movplan.bounds import lower_bound_length
 from movplan.errors import MovplanError
-from movplan.files import write_atomic
+from movplan.files import remove_stale_partials, write_atomic
 from movplan.params import resolve_params
 from movplan.run import PlanResult
 from movplan.scene import Scene, load_scene
@@ -67,8 +67,15 @@ def run_one(scene_path: str, seed: int, out_dir: str, force: bool) -> dict[str, 
     return _row(scene.name, seed, _record(scene, seed, log, force), log.name)
 
 
+def slug(name: str) -> str:
+    """A file-name-safe form of a scene name: never a path (``../x`` or ``/abs`` stays in the
+    suite's folder), never empty."""
+    out = re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip(".-")
+    return out[:80] or "scene"
+
+
 def log_name(scene: str, seed: int) -> str:
-    return f"{scene}-s{seed}.mcap"
+    return f"{slug(scene)}-s{seed}.mcap"
 
 
 def _record(scene: Scene, seed: int, log: Path, force: bool) -> PlanResult:
@@ -101,20 +108,57 @@ def run_suite(
     *,
     workers: int = 1,
     force: bool = False,
+    resume: Callable[[Path, str, int], dict[str, Any] | None] | None = None,
     progress: Callable[[int, int], None] | None = None,
     scheduler: str | None = None,
     retries: int = 2,
 ) -> tuple[list[dict[str, Any]], bool]:
-    """Run the suite; return its rows and whether it completed."""
-    out_dir.mkdir(parents=True, exist_ok=True)
+    """Run the suite; return its rows and whether it completed.
+
+    A folder that already holds a suite is refused unless ``force`` (run everything again,
+    replacing the logs) or ``resume`` is given: it returns the row of a run whose log is
+    kept (the shell passes one that keeps logs that exist and validate), None to run it
+    again. A second suite into the same folder must not overwrite a good summary with
+    failures.
+    """
     loaded = {str(p): load_scene(p) for p in scenes}  # bad scenes fail here, before any run
-    names = [s.name for s in loaded.values()]
+    names = [log_name(s.name, 0) for s in loaded.values()]
     if len(set(names)) != len(names):
-        raise RecorderError("two scene files share a scene name; logs would collide")
+        raise RecorderError(
+            "two scene files share a scene name (or its file name); logs would collide"
+        )
+    planned = [(p, seed) for p in loaded for seed in seeds]
+    if out_dir.exists() and not force and resume is None:
+        taken = [
+            n
+            for n in (
+                "summary.json",
+                "summary.csv",
+                *(log_name(loaded[p].name, sd) for p, sd in planned),
+            )
+            if (out_dir / n).exists()
+        ]
+        if taken:
+            raise RecorderError(
+                f"{out_dir}: holds a suite already ({taken[0]}"
+                f"{f' and {len(taken) - 1} more' if len(taken) > 1 else ''}); pass --force "
+                "to run it again or --resume to finish it"
+            )
+    out_dir.mkdir(parents=True, exist_ok=True)
+    remove_stale_partials(out_dir)
     bounds = {p: lower_bound_length(s) for p, s in loaded.items()}
-    tasks = [(p, seed) for p in loaded for seed in seeds]
     rows: list[dict[str, Any]] = []
     complete = True
+    tasks = planned
+    kept: list[tuple[str, dict[str, Any]]] = []
+    if resume is not None:
+        tasks = []
+        for p, seed in planned:
+            row = resume(out_dir / log_name(loaded[p].name, seed), loaded[p].name, seed)
+            if row is None:
+                tasks.append((p, seed))
+            else:
+                kept.append((p, row))
 
     def finish(path: str, row: dict[str, Any]) -> None:
         lb = bounds[path]
@@ -123,8 +167,12 @@ def run_suite(
         row["cost_over_bound"] = row["cost_total"] / lb if ok else None
         rows.append(row)
         if progress:
-            progress(len(rows), len(tasks))
+            progress(len(rows), len(planned))
 
+    for path, row in kept:
+        finish(path, row)
+    # what resume runs again replaces a damaged or invalid log
+    force = force or resume is not None
     try:
         if scheduler is not None:
             _run_on_cluster(scheduler, loaded, tasks, out_dir, force, retries, finish)
@@ -211,9 +259,10 @@ def _failed(scene: str, seed: int, reason: str) -> dict[str, Any]:
         "scene": scene,
         "seed": seed,
         "status": "failed",
-        "cost_total": math.nan,
-        "cost_robot_length": math.nan,
-        "cost_work": math.nan,
+        # null, not NaN: summary.json is JSON every reader takes
+        "cost_total": None,
+        "cost_robot_length": None,
+        "cost_work": None,
         "time_s": 0.0,
         "counters": {},
         "log": None,

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from collections import Counter
+from pathlib import Path
 from typing import Any
 
+from movplan.errors import MovplanError
 from movplan.events import RunResult
 
-from .reader import Log
-from .validate import remote_pushes
+from .reader import Log, read_log
+from .validate import remote_pushes, validate
 
 
 def summarize(log: Log) -> dict[str, Any]:
@@ -81,3 +83,30 @@ def format_summary(info: dict[str, Any]) -> str:
     width = max((len(t) for t in info["topics"]), default=0)
     lines += [f"  {t:<{width}}  {n:6d}" for t, n in info["topics"].items()]
     return "\n".join(lines)
+
+
+def finished_row(log: Path, scene: str, seed: int) -> dict[str, Any] | None:
+    """The suite row of a finished run whose log exists and validates, else None (run it
+    again): what ``suite --resume`` keeps."""
+    if not log.is_file():
+        return None
+    try:
+        data = read_log(log)
+        if not validate(data).ok:
+            return None
+    except MovplanError:
+        return None
+    res = data.messages[-1].event
+    if not isinstance(res, RunResult):
+        return None
+    return {
+        "scene": scene,
+        "seed": seed,
+        "status": res.status,
+        "cost_total": res.cost["total"],
+        "cost_robot_length": res.cost["robot_length"],
+        "cost_work": res.cost["work"],
+        "time_s": res.planning_time_s,
+        "counters": dict(res.counters),
+        "log": log.name,
+    }

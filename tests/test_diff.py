@@ -171,7 +171,7 @@ def test_cli_suite_and_suite_diff(tmp_path: Path) -> None:
         "--out",
         str(tmp_path / "A"),
     )
-    assert r.returncode == 2 and "exists" in r.stderr  # never overwrites without --force
+    assert r.returncode == 2 and "holds a suite already" in r.stderr  # never without --force
     movplan(
         "suite",
         str(SCENES / "paper" / "fig4.json"),

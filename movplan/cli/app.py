@@ -6,6 +6,8 @@ from pathlib import Path
 
 import typer
 
+from ..version import __version__
+
 app = typer.Typer(
     help="Path planning among movable obstacles (Chen & Hwang 1991).",
     no_args_is_help=True,
@@ -18,6 +20,21 @@ scene_app = typer.Typer(help="Work with scene files.", no_args_is_help=True)
 
 
 app.add_typer(scene_app, name="scene")
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"movplan {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    """Path planning among movable obstacles (Chen & Hwang 1991)."""
 
 
 def rerun_targets(

@@ -110,6 +110,8 @@ def replay_cmd(
     from recorder.errors import WriterError
     from replay.view import replay_to_rerun
 
+    if until is not None and until < 0:
+        fail(f"--until must be a sequence number >= 0, got {until}")
     targets = rerun_targets(rrd, spawn, connect)
     if len(targets) != 1:
         fail("choose one target: --rrd FILE, --spawn or --connect URL")

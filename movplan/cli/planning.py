@@ -110,6 +110,8 @@ def plan_cmd(
     targets = rerun_targets(rrd, spawn, connect)
     if len(targets) > 1:
         fail("choose one rerun target: --rrd, --spawn or --connect")
+    if out is not None and rrd is not None and out.resolve() == rrd.resolve():
+        fail(f"--out and --rrd are the same file {out}: give each its own")
     if out is None and not targets:
         result = plan(sc, params)
     else:

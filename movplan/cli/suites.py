@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -24,12 +25,21 @@ def suite_cmd(
         str | None,
         typer.Option(help="Run on a Dask cluster at this address (tcp://HOST:PORT) instead."),
     ] = None,
-    force: Annotated[bool, typer.Option(help="Overwrite existing logs.")] = False,
+    force: Annotated[
+        bool, typer.Option(help="Run again into a folder that holds a suite.")
+    ] = False,
+    resume: Annotated[
+        bool, typer.Option(help="Finish a suite: keep the logs that exist and validate.")
+    ] = False,
     json_out: Annotated[bool, typer.Option("--json", help="Print the rows as JSON.")] = False,
 ) -> None:
     """Run every scene with every seed: one log per run, summary.csv and summary.json."""
     from recorder.errors import RecorderError
     from recorder.suite import format_suite, parse_seeds, progress_bar, run_suite
+    from replay.info import finished_row
+
+    if force and resume:
+        fail("choose one of --force and --resume")
 
     if workers < 1:
         fail(f"--workers must be >= 1, got {workers}")
@@ -44,6 +54,7 @@ def suite_cmd(
             out,
             workers=workers,
             force=force,
+            resume=finished_row if resume else None,
             progress=progress_bar if sys.stderr.isatty() else None,
             scheduler=scheduler,
         )
@@ -58,12 +69,18 @@ def suite_cmd(
 
 
 def _percent(text: str, flag: str) -> float:
+    """``2%`` or ``0.02``; a bare number above 1 is refused (``5`` is not silently 500 %)."""
     t = text.strip()
     try:
-        return float(t[:-1]) / 100 if t.endswith("%") else float(t)
+        value = float(t[:-1]) / 100 if t.endswith("%") else float(t)
     except ValueError:
         fail(f"{flag} {text!r}: expected a fraction or a percentage like 2%")
         raise
+    if not t.endswith("%") and value > 1:
+        fail(f"{flag} {text!r}: a fraction above 1; write {t}% for a percentage")
+    if not (value >= 0 and math.isfinite(value)):
+        fail(f"{flag} {text!r}: expected a finite fraction >= 0")
+    return value
 
 
 def diff_cmd(

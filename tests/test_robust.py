@@ -1,0 +1,207 @@
+"""Never report success on failure (#16): each case built in code, asserting the exit code,
+one line, no traceback, nothing left looking complete and the previous good file intact."""
+
+from __future__ import annotations
+
+import errno
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import orjson
+import pytest
+
+from movplan import load_scene, resolve_params
+from movplan.files import AtomicFile, FileError, remove_stale_partials, write_atomic
+from recorder.errors import WriterError
+from recorder.record import record_plan
+from recorder.suite import _failed, log_name
+from recorder.summary import write_summary
+from replay.reader import read_log
+
+from .conftest import ROOT, SCENES
+
+FIG2 = str(SCENES / "paper" / "fig2.json")
+FIG5 = str(SCENES / "paper" / "fig5.json")
+
+
+def movplan(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "movplan", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        check=False,
+    )
+
+
+def one_line(r: subprocess.CompletedProcess[str], code: int = 2) -> str:
+    assert r.returncode == code, (r.returncode, r.stderr)
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("movplan: "), r.stderr
+    assert "Traceback" not in r.stderr
+    return lines[0]
+
+
+def test_a_suite_into_a_folder_that_holds_one_is_refused(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    assert movplan("suite", FIG2, "--seeds", "0..1", "--out", str(out)).returncode == 0
+    before = (out / "summary.json").read_bytes()
+    line = one_line(movplan("suite", FIG2, "--seeds", "0..1", "--out", str(out)))
+    assert "--force" in line and "--resume" in line
+    assert (out / "summary.json").read_bytes() == before
+
+
+def test_resume_keeps_the_valid_logs_and_runs_the_rest(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    movplan("suite", FIG2, "--seeds", "0..2", "--out", str(out))
+    kept = (out / log_name("fig2", 0)).stat().st_mtime_ns
+    (out / log_name("fig2", 1)).unlink()
+    (out / log_name("fig2", 2)).write_bytes(b"damaged")
+    r = movplan("suite", FIG2, "--seeds", "0..2", "--out", str(out), "--resume", "--json")
+    assert r.returncode == 0, r.stderr
+    assert [row["seed"] for row in json.loads(r.stdout)] == [0, 1, 2]
+    assert (out / log_name("fig2", 0)).stat().st_mtime_ns == kept
+    assert read_log(out / log_name("fig2", 2)).messages  # run again, valid
+
+
+def test_summary_json_is_json_with_failed_rows(tmp_path: Path) -> None:
+    write_summary(tmp_path, [_failed("x", 0, "boom")], True)
+    doc = orjson.loads((tmp_path / "summary.json").read_bytes())
+    assert doc["runs"][0]["cost_total"] is None
+
+
+def test_log_names_never_leave_the_folder() -> None:
+    for name in ("../../escaped", "/etc/passwd", "a/b", "..", ""):
+        n = log_name(name, 0)
+        assert "/" not in n and not n.startswith(".") and n.endswith("-s0.mcap"), n
+
+
+def test_a_bare_number_is_not_a_percentage(tmp_path: Path) -> None:
+    line = one_line(movplan("diff", str(tmp_path), str(tmp_path), "--max-time-regression", "5"))
+    assert "5%" in line
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("plan", FIG2, "--out", "{d}/x.mcap", "--rrd", "{d}/x.mcap"),
+        (
+            "replay",
+            str(ROOT / "tests" / "golden" / "fig2.mcap"),
+            "--rrd",
+            "{d}/r.rrd",
+            "--until",
+            "-5",
+        ),
+        ("suite", FIG2, "--out", "{d}/s", "--force", "--resume"),
+        ("validate", str(ROOT / "tests" / "golden" / "fig2.mcap"), "--tolerance", "-1"),
+    ],
+)
+def test_bad_flags_are_one_line(tmp_path: Path, args: tuple[str, ...]) -> None:
+    one_line(movplan(*(a.format(d=tmp_path) for a in args)))
+    assert not list(tmp_path.glob("x.mcap"))
+
+
+def test_version() -> None:
+    r = movplan("--version")
+    assert r.returncode == 0 and r.stdout.startswith("movplan ")
+
+
+class _Full:
+    """A file that takes ``room`` bytes, then fails as a full disk does."""
+
+    def __init__(self, real: Any, room: int) -> None:
+        self.real, self.room = real, room
+
+    def write(self, data: bytes) -> int:
+        if len(data) > self.room:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        self.room -= len(data)
+        return int(self.real.write(data))
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.real, name)
+
+
+def test_a_full_disk_while_logging_leaves_nothing_looking_complete(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    out = tmp_path / "run.mcap"
+    real_open = AtomicFile.open
+    monkeypatch.setattr(
+        AtomicFile, "open", lambda self, mode="wb": _Full(real_open(self, mode), 4096)
+    )
+    scene = load_scene(FIG2)
+    with pytest.raises(WriterError, match=r"(?i)no space left"):
+        record_plan(scene, resolve_params(scene.planner), out)
+    assert not out.exists()
+    assert not list(tmp_path.glob(".*partial*"))
+
+
+def test_two_writers_racing_for_one_name(tmp_path: Path) -> None:
+    target = tmp_path / "x.txt"
+    a, b = AtomicFile(target), AtomicFile(target)
+    a.write("first")
+    b.write("second")
+    a.commit()
+    with pytest.raises(FileError, match=r"appeared while writing"):
+        b.commit()
+    assert target.read_text() == "first"
+    assert not list(tmp_path.glob(".*partial*"))
+
+
+def test_force_replaces_only_a_regular_file(tmp_path: Path) -> None:
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    link = tmp_path / "link"
+    link.symlink_to(tmp_path / "elsewhere")
+    for target in (fifo, link):
+        with pytest.raises(FileError, match=r"not a regular file"):
+            write_atomic(target, "x", force=True)
+    regular = tmp_path / "f"
+    regular.write_text("old")
+    write_atomic(regular, "new", force=True)
+    assert regular.read_text() == "new"
+
+
+def test_stale_partials_of_dead_processes_are_removed(tmp_path: Path) -> None:
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    stale = tmp_path / f".run.mcap.partial-{dead.stdout.strip()}"
+    stale.write_bytes(b"x")
+    live = tmp_path / f".other.mcap.partial-{os.getpid()}"
+    live.write_bytes(b"x")
+    assert remove_stale_partials(tmp_path) == [stale]
+    assert live.exists() and not stale.exists()
+
+
+def test_sigterm_finishes_the_run_as_interrupted(tmp_path: Path) -> None:
+    """What a CI timeout sends: the run ends after the current local move, with status
+    interrupted and a finished, valid log."""
+    out = tmp_path / "run.mcap"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "movplan", "plan", FIG5, "--out", str(out), "-p", "step=0.01"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 60
+    while not list(tmp_path.glob(".run.mcap.partial-*")) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGTERM)
+    stdout, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 1, stdout
+    assert "interrupted" in stdout
+    log = read_log(out)
+    assert log.messages[-1].event.status == "interrupted"  # type: ignore[attr-defined]
