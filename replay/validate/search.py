@@ -231,8 +231,8 @@ class GraphCheck:
     def _samples(self) -> None:
         """The samples drawn, re-drawn from the logged seed by the documented scheme (one
         ``Generator.random((cells, samples_per_cell, 2))`` over the cells in row-major
-        order): each cell with an admissible sample has a subgoal, the one of least node
-        cost (the first drawn of equal ones), and its count of admissible samples; a cell
+        order): each cell with an admissible sample has a subgoal, one of least node cost
+        (to 1e-9), and its count of admissible samples; a cell
         with none has no subgoal."""
         g = self.grid
         assert g is not None
@@ -259,9 +259,11 @@ class GraphCheck:
                 continue
             s, n = got
             best = float(np.where(ok[c], f[c], np.inf).min())
+            # equal costs computed by two kernels differ in their last bits, so any sample
+            # within 1e-9 of the least is the planner's to choose
             ties = np.nonzero(ok[c] & (f[c] <= best + 1e-9))[0]
-            at = pts[c, ties[0]]
-            if abs(at[0] - n.position[0]) > 1e-9 or abs(at[1] - n.position[1]) > 1e-9:
+            gap = np.abs(pts[c, ties] - np.asarray(n.position)).max(axis=1)
+            if not (gap <= 1e-9).any():
                 self.ck.add(s, f"subgoal {n.node} is not its cell's sample of least node cost")
             if n.admissible_samples != int(ok[c].sum()):
                 self.ck.add(
