@@ -216,7 +216,9 @@ def _run_on_cluster(
     try:
         from distributed import Client, as_completed
     except ImportError:
-        raise RecorderError("--scheduler needs Dask: pip install 'movplan[cluster]'") from None
+        raise RecorderError(
+            "--scheduler needs Dask: pip install -e '.[cluster]' (from the movplan checkout)"
+        ) from None
     for path, seed in tasks:
         log = out_dir / log_name(loaded[path].name, seed)
         if log.exists() and not force:

@@ -209,7 +209,13 @@ def diff_suites(
     max_cost_regression: float = 0.02,
     max_time_regression: float = 0.20,
     max_success_drop: float = 0.0,
+    min_time_runs: int = 10,
+    time_floor_s: float = 0.05,
 ) -> SuiteDiff:
+    """Compare two suites. Time is judged only where it can be: runs of at least
+    ``time_floor_s`` in both suites (shorter ones are mostly noise on a shared machine), and
+    only when at least ``min_time_runs`` of them are paired; the thresholds are in the
+    verdict."""
     try:
         ra, rb = load_summary(a), load_summary(b)
     except RecorderError as exc:
@@ -233,7 +239,8 @@ def diff_suites(
                 cost_ratios.append(row["cost_ratio"])
             if x["time_s"] > 0:
                 row["time_ratio"] = y["time_s"] / x["time_s"]
-                time_ratios.append(row["time_ratio"])
+                if min(x["time_s"], y["time_s"]) >= time_floor_s:
+                    time_ratios.append(row["time_ratio"])
         rows.append(row)
 
     def rate(r: dict[tuple[str, int], dict[str, Any]]) -> float:
@@ -259,7 +266,16 @@ def diff_suites(
     if mc is not None and mc > 1 + max_cost_regression:
         reg.append(f"median cost ratio {mc:.4f} exceeds {1 + max_cost_regression:.4f}")
     mt = agg["median_time_ratio"]
-    if mt is not None and mt > 1 + max_time_regression:
+    agg["thresholds"] = {
+        "max_cost_regression": max_cost_regression,
+        "max_time_regression": max_time_regression,
+        "max_success_drop": max_success_drop,
+        "min_time_runs": min_time_runs,
+        "time_floor_s": time_floor_s,
+    }
+    agg["time_judged_runs"] = len(time_ratios)
+    agg["time_judged"] = len(time_ratios) >= min_time_runs
+    if agg["time_judged"] and mt is not None and mt > 1 + max_time_regression:
         reg.append(f"median time ratio {mt:.3f} exceeds {1 + max_time_regression:.3f}")
     lost = [c for c in changed if c.endswith("-> no_path") or c.endswith("-> budget_exhausted")]
     if lost:
@@ -284,10 +300,22 @@ def format_suite_diff(d: SuiteDiff) -> str:
         f"runs               {a['runs_a']} -> {a['runs_b']}",
         f"success rate       {a['success_rate_a']:.1%} -> {a['success_rate_b']:.1%}",
         f"median cost ratio  {_ratio(a['median_cost_ratio'], 4)}",
-        f"median time ratio  {_ratio(a['median_time_ratio'], 3)}",
+        f"median time ratio  {_ratio(a['median_time_ratio'], 3)}"
+        + (
+            ""
+            if a["time_judged"]
+            else f"  (not judged: {a['time_judged_runs']} paired runs of at least "
+            f"{a['thresholds']['time_floor_s'] * 1000:g} ms, fewer than "
+            f"{a['thresholds']['min_time_runs']})"
+        ),
         f"changed status     {len(a['changed_status'])}",
     ]
     lines += [f"  {c}" for c in a["changed_status"]]
+    t = a["thresholds"]
+    lines.append(
+        f"thresholds         cost +{t['max_cost_regression']:.1%}, time "
+        f"+{t['max_time_regression']:.1%}, success -{t['max_success_drop']:.1%}"
+    )
     lines.append("verdict            " + ("no regression" if d.ok else "REGRESSION"))
     lines += [f"  {r}" for r in d.regressions]
     return "\n".join(lines)

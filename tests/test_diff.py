@@ -185,3 +185,41 @@ def test_cli_suite_and_suite_diff(tmp_path: Path) -> None:
     assert "no regression" in r.stdout
     r = movplan("diff", str(tmp_path / "A"), str(tmp_path / "B"), "--max-cost-regression", "x")
     assert r.returncode == 2
+
+
+def _rows(times: list[float]) -> list[dict[str, object]]:
+    return [
+        {
+            "scene": "s",
+            "seed": i,
+            "status": "success",
+            "cost_total": 1.0,
+            "cost_robot_length": 1.0,
+            "cost_work": 0.0,
+            "time_s": t,
+            "counters": {},
+            "log": f"s-s{i}.mcap",
+        }
+        for i, t in enumerate(times)
+    ]
+
+
+def test_the_time_gate_does_not_fire_on_noise(tmp_path: Path) -> None:
+    """Three times slower, but on two runs of a few milliseconds: not judged, and said so;
+    the same ratio on twelve runs of 100 ms is a regression."""
+    from recorder.summary import write_summary
+    from replay.diff import diff_suites
+
+    for name, times in (
+        ("a", [0.004] * 2),
+        ("b", [0.012] * 2),
+        ("c", [0.1] * 12),
+        ("d", [0.3] * 12),
+    ):
+        (tmp_path / name).mkdir()
+        write_summary(tmp_path / name, _rows(times), True)
+    few = diff_suites(tmp_path / "a", tmp_path / "b")
+    assert few.ok and not few.aggregate["time_judged"]
+    many = diff_suites(tmp_path / "c", tmp_path / "d")
+    assert not many.ok and many.aggregate["time_judged"]
+    assert many.aggregate["thresholds"]["max_time_regression"] == 0.2
