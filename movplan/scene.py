@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import shapely
 
 from .errors import ParamsError, SceneError
 from .geometry import Array, Disk, ccw, generalized_distance
@@ -168,9 +169,26 @@ def _check_polygon(ck: _Checker, v: object, path: str) -> Array | None:
         ck.add(path, "polygon repeats a vertex")
         return None
     poly = ccw(poly)
+    if len(poly) > MAX_VERTICES:
+        ck.add(path, f"{len(poly)} vertices, more than {MAX_VERTICES} (split it into parts)")
+        return None
+    reach = float(np.abs(poly).max())
+    if reach > MAX_COORDINATE:
+        ck.add(path, f"coordinates up to {reach:.3g}, beyond {MAX_COORDINATE:g}")
+        return None
     x, y = poly[:, 0], poly[:, 1]
-    area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
     scale = float(np.ptp(poly, axis=0).max())
+    if scale < reach * PRECISION:
+        ck.add(
+            path,
+            "coordinates too large for the precision (the polygon's size is below "
+            f"{PRECISION:g} of its distance from the origin)",
+        )
+        return None
+    if not shapely.Polygon(poly).is_valid and len(poly) > 3:
+        ck.add(path, "polygon is self-intersecting")
+        return None
+    area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
     if area <= 1e-12 * max(scale, 1.0) ** 2:
         ck.add(path, "polygon has zero area")
         return None
@@ -236,6 +254,13 @@ def _check_object(ck: _Checker, v: object, i: int) -> SceneObject | None:
 INT_LIMIT = 2**63 - 1
 #: at most this many problems are listed; the count of the rest is given
 MAX_PROBLEMS = 50
+#: a convex part with more vertices than this is refused (its queries cost per vertex)
+MAX_VERTICES = 1000
+#: coordinates beyond this are refused: products of them must stay finite
+MAX_COORDINATE = 1e12
+#: a polygon smaller than this fraction of its distance from the origin has lost its shape
+#: to rounding
+PRECISION = 1e-8
 
 
 def _check_values(ck: _Checker, v: object, path: str, free: bool = False) -> None:
@@ -262,6 +287,12 @@ def _check_values(ck: _Checker, v: object, path: str, free: bool = False) -> Non
             v.encode("utf-8")
         except UnicodeEncodeError:
             ck.add(path, "string is not valid Unicode (a lone surrogate)")
+
+
+def _capped(problems: list[str]) -> list[str]:
+    if len(problems) <= MAX_PROBLEMS:
+        return problems
+    return [*problems[:MAX_PROBLEMS], f"(and {len(problems) - MAX_PROBLEMS} more problems)"]
 
 
 def parse_scene(data: object, source: str = "<scene>") -> Scene:
@@ -402,7 +433,7 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
                     # penetration no motion made, which no executed plan can contain
                     ck.add("robot.start", f"overlaps movable object {obj.id!r}")
     if ck.problems:
-        raise SceneError(source, ck.problems)
+        raise SceneError(source, _capped(ck.problems))
     assert isinstance(name, str) and wmin and wmax and radius and start and goal
     assert capacity is not None and isinstance(description, str)
     return Scene(

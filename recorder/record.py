@@ -73,8 +73,10 @@ def record_plan(
     *,
     force: bool = False,
     progress: bool = False,
+    observers: tuple[Sink, ...] = (),
 ) -> PlanResult:
-    """Plan into ``sinks``; close them all on any ending, abort them all on a crash.
+    """Plan into ``sinks`` (and ``observers``, which see every event but write nothing);
+    close them all on any ending, abort them all on a crash.
 
     The first Ctrl-C (or SIGTERM, what a CI timeout sends) asks the planner to stop after
     the current local move (the logs then end with status ``interrupted`` and are
@@ -103,7 +105,7 @@ def record_plan(
     sinks: list[Closable] = []
     try:
         sinks = open_sinks(out, rerun_target, force=force)
-        fan: list[Sink] = list(sinks)
+        fan: list[Sink] = [*sinks, *observers]
         if progress:
             fan.append(Progress())
         result = plan(scene, params, TeeSink(fan), cancel=stop.is_set)

@@ -33,6 +33,9 @@ MAGIC = b"\x89MCAP0\r\n"
 KNOWN_FORMATS = (LOG_FORMAT,)
 #: no record of ours comes near this; a damaged length field must not ask for gigabytes
 RECORD_SIZE_LIMIT = 256 * 2**20
+#: a movplan log's JSON compresses 5 to 20 times; a chunk that claims more than this ratio
+#: (and more than 1 MiB) is a decompression bomb, refused unopened
+MAX_RATIO = 200
 
 
 @dataclass(frozen=True, slots=True)
@@ -286,8 +289,16 @@ def decompress_chunk(
     writes (zstd, lz4, none). The declared size is held to a limit before anything is
     decompressed, and the result to the declared size, so a damaged or hostile chunk cannot
     ask for gigabytes."""
-    if uncompressed_size > RECORD_SIZE_LIMIT:
-        raise ReaderError(source, "damaged MCAP: implausible chunk size", at)
+    if uncompressed_size > RECORD_SIZE_LIMIT or (
+        compression and uncompressed_size > max(1 << 20, MAX_RATIO * len(raw))
+    ):
+        # checked before anything is decompressed: a bomb of a few KB cannot ask for GB
+        raise ReaderError(
+            source,
+            f"damaged MCAP: implausible chunk size ({uncompressed_size} bytes declared for "
+            f"{len(raw)} compressed)",
+            at,
+        )
     try:
         if compression == "zstd":
             data = zstandard.decompress(raw, uncompressed_size)

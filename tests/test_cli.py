@@ -86,3 +86,24 @@ def test_help_on_every_command() -> None:
         r = movplan(*args, "--help")
         assert r.returncode == 0, args
         assert "Usage" in r.stdout
+
+
+def test_no_path_says_why_and_shows_no_cost(tmp_path: Path) -> None:
+    """A wall across the workspace: the summary names what blocked the last call of L, the
+    cost is '-', and the files written and the next commands are printed."""
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "wall",
+        "workspace": {"min": [0, 0], "max": [6, 4]},
+        "robot": {"radius": 0.3, "start": [1, 2], "goal": [5, 2]},
+        "objects": [
+            {"id": "wall", "movable": False, "parts": [[[2.9, 0], [3.1, 0], [3.1, 4], [2.9, 4]]]}
+        ],
+    }
+    scene = tmp_path / "wall.json"
+    scene.write_text(json.dumps(doc))
+    r = movplan("plan", str(scene), "--out", str(tmp_path / "w.mcap"))
+    assert r.returncode == 1
+    assert "why " in r.stdout and "wall is immovable" in r.stdout
+    assert "cost       -" in r.stdout
+    assert f"wrote      {tmp_path / 'w.mcap'}" in r.stdout and "movplan validate" in r.stdout

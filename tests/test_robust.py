@@ -205,3 +205,16 @@ def test_sigterm_finishes_the_run_as_interrupted(tmp_path: Path) -> None:
     assert "interrupted" in stdout
     log = read_log(out)
     assert log.messages[-1].event.status == "interrupted"  # type: ignore[attr-defined]
+
+
+def test_a_decompression_bomb_is_refused_unopened(tmp_path: Path) -> None:
+    from .logtools import good_log, raw_messages, write_raw
+
+    msgs = raw_messages(good_log(tmp_path))
+    msgs[1]["data"]["document"]["x-bomb"] = "0" * (50 * 2**20)
+    bomb = tmp_path / "bomb.mcap"
+    write_raw(msgs, bomb)
+    assert bomb.stat().st_size < 2**20
+    t0 = time.monotonic()
+    line = one_line(movplan("validate", str(bomb)))
+    assert "implausible chunk size" in line and time.monotonic() - t0 < 20

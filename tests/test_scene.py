@@ -214,3 +214,33 @@ def test_strict_json(tmp_path: Path, text: str, expected: str) -> None:
     with pytest.raises(SceneError) as info:
         load_scene(f)
     assert expected in info.value.problems[0]
+
+
+@pytest.mark.parametrize(
+    ("part", "expected"),
+    [
+        ([[0, 0], [1, 1], [1, 0], [0, 1]], "polygon is self-intersecting"),
+        (
+            [[1e9, 1e9], [1e9 + 1, 1e9], [1e9 + 1, 1e9 + 1], [1e9, 1e9 + 1]],
+            "coordinates too large for the precision",
+        ),
+        ([[0, 0], [1e154, 0], [0, 1e154]], "coordinates up to 1e+154, beyond"),
+        (
+            [[math.cos(a), math.sin(a)] for a in np.linspace(0, 2 * math.pi, 1500, endpoint=False)],
+            "1500 vertices, more than 1000",
+        ),
+    ],
+)
+def test_shapes_refused_with_their_reason(part: list[Any], expected: str) -> None:
+    found = problems_of(with_change("objects[1].parts", [part]))
+    assert any(expected in p for p in found), found
+
+
+def test_at_most_fifty_problems_are_listed() -> None:
+    doc = copy.deepcopy(GOOD)
+    doc["objects"] = [
+        {"id": f"o{i}", "weight": 1.0, "parts": [[[0, 0], [1, 1], [1, 0], [0, 1]]]}
+        for i in range(80)
+    ]
+    found = problems_of(doc)
+    assert len(found) == 51 and found[-1] == "(and 30 more problems)"

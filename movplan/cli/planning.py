@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 
 from ..errors import ParamsError, SceneError
+from ..events import Event, LocalMoveAttempt, LocalMoveStarted, ShoveAsideCall
 from ..params import parse_param, resolve_params
 from ..planner import plan
 from ..run import PlanResult, motion_to_json
@@ -17,13 +18,57 @@ from ..scene import load_scene
 from .app import fail, rerun_targets
 
 
-def summary(result: PlanResult, scene_name: str) -> str:
+class WhySink:
+    """Keeps what a user needs to know why a run failed: the last calls of L that failed,
+    their edges and what blocked their shoves."""
+
+    def __init__(self) -> None:
+        self.failed: list[tuple[tuple[int, int], str, list[str]]] = []
+        self._blocks: list[str] = []
+
+    def emit(self, event: Event) -> None:
+        if isinstance(event, LocalMoveStarted):
+            self._blocks = []
+        elif isinstance(event, ShoveAsideCall) and event.kind not in ("separated",):
+            what = {
+                "immovable": f"{event.object_id} is immovable",
+                "over_capacity": f"{event.object_id} is over the push capacity",
+                "too_deep": f"{event.object_id} is past the deepest recursion",
+                "blocked_by_border": f"{event.object_id} meets the border",
+                "blocked_by_robot": f"{event.object_id} meets the robot",
+                "blocked_by": f"{event.object_id} is blocked by {event.blocked_by}",
+                "step_budget": f"{event.object_id} ran out of steps",
+                "not_separated": f"{event.object_id} could not leave W",
+            }[event.kind]
+            if what not in self._blocks:
+                self._blocks.append(what)
+        elif isinstance(event, LocalMoveAttempt) and event.outcome != "reached":
+            self.failed.append((event.edge, event.outcome, self._blocks))
+
+    def reason(self) -> str:
+        if not self.failed:
+            return ""
+        edge, outcome, blocks = self.failed[-1]
+        why = "; ".join(blocks[:3]) or outcome.replace("_", " ")
+        return (
+            f"why        {len(self.failed)} calls of L failed; the last, on edge {edge[0]} -> "
+            f"{edge[1]}: {outcome.replace('_', ' ')} ({why})"
+        )
+
+
+def summary(result: PlanResult, scene_name: str, why: str = "") -> str:
     c = result.counters
+    cost = (
+        f"total {result.cost.total:.3f} = robot path {result.cost.robot_length:.3f}"
+        f" + work {result.cost.work:.3f}"
+        if result.status == "success"
+        else "-"
+    )
     lines = [
         f"scene      {scene_name}",
         f"status     {result.status}",
-        f"cost       total {result.cost.total:.3f} = robot path {result.cost.robot_length:.3f}"
-        f" + work {result.cost.work:.3f}",
+        *([why] if why and result.status != "success" else []),
+        f"cost       {cost}",
         f"subgoals   {len(result.subgoals)} on the chain: {' '.join(map(str, result.subgoals))}",
         "moved      "
         + (
@@ -112,8 +157,9 @@ def plan_cmd(
         fail("choose one rerun target: --rrd, --spawn or --connect")
     if out is not None and rrd is not None and out.resolve() == rrd.resolve():
         fail(f"--out and --rrd are the same file {out}: give each its own")
+    why = WhySink()
     if out is None and not targets:
-        result = plan(sc, params)
+        result = plan(sc, params, why)
     else:
         from recorder.record import record_plan
 
@@ -124,11 +170,20 @@ def plan_cmd(
             targets[0] if targets else None,
             force=force,
             progress=sys.stderr.isatty(),
+            observers=(why,),
         )
     if json_out:
         typer.echo(json.dumps(result_to_json(result), indent=2))
     else:
-        typer.echo(summary(result, sc.name))
+        typer.echo(summary(result, sc.name, why.reason()))
+        wrote = [p for p in (out, rrd) if p is not None]
+        if wrote:
+            typer.echo("wrote      " + ", ".join(str(p) for p in wrote))
+        if out is not None:
+            typer.echo(
+                f"next       movplan validate {out}; movplan render {out} -o run.svg; "
+                f"movplan replay {out} --rrd view.rrd"
+            )
     raise typer.Exit(0 if result.status == "success" else 1)
 
 
