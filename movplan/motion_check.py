@@ -20,7 +20,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .geometry import Array, Padded, translate, union_point_separations
-from .geometry.sweep import segment_signed_distances, swept_union_depth
+from .geometry.sweep import swept_depths
 from .params import PlanParams
 from .scene import Scene
 from .world import World
@@ -124,23 +124,6 @@ class MotionChecker:
         if len(points) == 1:
             d = -union_point_separations(points, radius, pieces)[0][0]
             return (0, float(d)) if d > self.tol else None
-        p, q = points[:-1], points[1:]
-        per_piece = -segment_signed_distances(p, q, pieces) + radius
-        if len(pieces.count) == 1:
-            depth = per_piece[:, 0]
-            bad = np.nonzero(depth > self.tol)[0]
-            return (int(bad[0]), float(depth[bad[0]])) if len(bad) else None
-        # a union: past the tolerance where one piece is; settled by the Lipschitz bound
-        # between the exact depths at the path's points; bisected elsewhere
-        at = -union_point_separations(points, radius, pieces)[0]
-        lengths = np.hypot(*(q - p).T)
-        piece_max = per_piece.max(axis=1)
-        for i in range(len(p)):
-            if piece_max[i] > self.tol or at[i] > self.tol or at[i + 1] > self.tol:
-                return i, float(max(piece_max[i], at[i], at[i + 1]))
-            if (at[i] + at[i + 1] + lengths[i]) / 2 <= self.tol:
-                continue
-            swept, _ = swept_union_depth(p[i], q[i], pieces, radius, self.tol)
-            if swept > self.tol:
-                return i, swept
-        return None
+        exceeds, depth = swept_depths(points[:-1], points[1:], pieces, radius, self.tol)
+        bad = np.nonzero(exceeds)[0]
+        return (int(bad[0]), float(depth[bad[0]])) if len(bad) else None

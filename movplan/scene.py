@@ -15,7 +15,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import shapely
 
 from .errors import ParamsError, SceneError
 from .geometry import Array, Disk, ccw, generalized_distance
@@ -185,20 +184,19 @@ def _check_polygon(ck: _Checker, v: object, path: str) -> Array | None:
             f"{PRECISION:g} of its distance from the origin)",
         )
         return None
-    if not shapely.Polygon(poly).is_valid and len(poly) > 3:
-        ck.add(path, "polygon is self-intersecting")
-        return None
-    area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-    if area <= 1e-12 * max(scale, 1.0) ** 2:
-        ck.add(path, "polygon has zero area")
-        return None
     cross, total = _turning(poly)
     tol = 1e-12 * max(scale, 1.0) ** 2
-    if (cross < -tol).any():
-        ck.add(path, "polygon is not convex")
+    area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    if area <= 1e-12 * max(scale, 1.0) ** 2:
+        # no area: all on a line, or halves that cancel (a bow-tie, which turns)
+        turns = (np.abs(cross) > tol).any()
+        ck.add(path, "polygon is self-intersecting" if turns else "polygon has zero area")
         return None
     if abs(total - 2 * math.pi) > 1e-6:
         ck.add(path, "polygon is self-intersecting")
+        return None
+    if (cross < -tol).any():
+        ck.add(path, "polygon is not convex")
         return None
     # collinear vertices add nothing and would give zero-length normals downstream
     keep = np.abs(np.roll(cross, 1)) > tol
@@ -425,6 +423,11 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
                 ck.add(f"robot.{label}", "robot disk lies outside the workspace")
             disk = Disk(pos, radius)
             for obj in objects:
+                x0, y0, x1, y1 = obj.bounds()
+                if not (
+                    x0 - radius <= pos[0] <= x1 + radius and y0 - radius <= pos[1] <= y1 + radius
+                ):
+                    continue
                 d = generalized_distance(disk, list(obj.parts)).distance
                 if not obj.movable and d < 0:
                     ck.add(f"robot.{label}", f"inside immovable object {obj.id!r}")

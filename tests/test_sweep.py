@@ -63,3 +63,26 @@ def test_swept_union_depth_decides_the_tolerance(
     else:
         assert sampled.max() <= depth + 1e-9
         assert sampled.max() <= tol + 1e-9
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(convex_polygons(), min_size=1, max_size=3),
+    st.lists(st.tuples(points, points), min_size=1, max_size=4),
+    st.sampled_from([0.0, 0.4]),
+    st.floats(-0.2, 0.5),
+)
+def test_the_penetration_decision_is_the_exact_depth_compared(
+    polys: list, segments: list, radius: float, lim: float
+) -> None:
+    """``segments_penetrate`` (a decision without the depth) against the exact depth of
+    ``segment_signed_distances``, away from the bar itself."""
+    from movplan.geometry.sweep import segments_penetrate
+
+    p = np.array([a for a, _ in segments])
+    q = np.array([b for _, b in segments])
+    pieces = pad(polys)
+    depth = radius - segment_signed_distances(p, q, pieces)
+    hit = segments_penetrate(p, q, pieces, radius, np.full(len(p), lim))
+    clear_of_bar = np.abs(depth - lim) > 1e-9
+    assert (hit == (depth > lim))[clear_of_bar].all()

@@ -16,7 +16,7 @@ from ..geometry import (
     translate,
     union_point_distances,
 )
-from ..geometry.sweep import swept_depth
+from ..geometry.sweep import swept_depths
 from ..world import World
 from .context import ROUNDING
 
@@ -192,7 +192,7 @@ def _sweeps_past(
     ``start`` and ``end`` are the signed distances at the ends, each no larger than the true
     one except inside a union of several pieces: d is 1-Lipschitz, so no point of a step of
     length l is deeper than (-start - end + l) / 2, and only the steps that bound leaves
-    open are swept exactly (``geometry.sweep``)."""
+    open (or that touch a union) are swept exactly, all at once (``geometry.sweep``)."""
     bound = (-start - end + lengths) / 2
     floor = np.maximum(allowed, -start)
     open_ = bound > floor
@@ -201,6 +201,16 @@ def _sweeps_past(
     if skip is not None:
         open_ &= ~skip
     out = [False] * len(olds)
-    for h in np.nonzero(open_)[0].tolist():
-        out[h] = swept_depth(olds[h], news[h], pieces, radius, float(floor[h])) > floor[h]
+    idx = np.nonzero(open_)[0]
+    if len(idx):
+        exceeds, _ = swept_depths(
+            olds[idx],
+            news[idx],
+            pieces,
+            radius,
+            np.full(len(idx), allowed),
+            may_start_deeper=True,
+        )
+        for h, e in zip(idx.tolist(), exceeds.tolist(), strict=True):
+            out[h] = bool(e)
     return out

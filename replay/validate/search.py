@@ -17,7 +17,7 @@ from movplan.events import (
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
-from movplan.geometry import union_point_separations
+from movplan.geometry import point_signed_distances, union_point_separations
 from movplan.params import PlanParams
 from movplan.scene import Scene
 from movplan.world import World
@@ -212,7 +212,11 @@ class GraphCheck:
             )[0]
             if not len(near):
                 continue
-            d = union_point_separations(pos[near], r, world.pads[k])[0]
+            pads = world.pads[k]
+            if len(pads.count) == 1:
+                d = point_signed_distances(pos[near], pads)[:, 0] - r  # exact for one piece
+            else:
+                d = union_point_separations(pos[near], r, pads)[0]
             if world.movable[k]:
                 f[near] -= np.minimum(0.0, world.weight[k] * d)
             else:
