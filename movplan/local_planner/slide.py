@@ -11,7 +11,7 @@ from ..events import SlideProgress
 from ..geometry import (
     Array,
 )
-from ..geometry.sweep import swept_depth
+from ..geometry.sweep import swept_depths
 from ..world import World
 from .context import Context, as_points
 
@@ -157,6 +157,6 @@ def _sweeps_in(
         if (-a - b + length) / 2 <= allowed:
             continue
         pieces = world.padded(int(near[j]))
-        if swept_depth(cur, new, pieces, world.radius, allowed) > allowed:
+        if swept_depths(cur[None], new[None], pieces, world.radius, allowed)[0][0]:
             return True
     return False

@@ -154,6 +154,7 @@ class GraphCheck:
         self.params = params
         self.ck = ck
         self.grid: GridBuilt | None = None
+        self.world: World | None = None
         self.nodes: list[tuple[int, SubgoalSampled]] = []
 
     def grid_built(self, ev: GridBuilt) -> None:
@@ -198,7 +199,9 @@ class GraphCheck:
     def _node_costs(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """f at each robot position and whether the robot may stand there, from the scene
         with the exact distance."""
-        world = World(self.scene)
+        if self.world is None:
+            self.world = World(self.scene)
+        world = self.world
         f = np.zeros(len(pos))
         ok = world.robot_border_penetration(pos) <= 1e-9
         r = world.radius
