@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean golden bench-scenes figures
+.PHONY: demo test lint bench clean golden bench-scenes figures sweep
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -24,7 +24,7 @@ test: lint
 	$(BIN)/python -m pytest
 
 bench: $(STAMP)
-	$(BIN)/movplan bench
+	$(BIN)/movplan bench --doc docs/benchmark-figures.md
 
 clean:
 	rm -rf $(VENV) build *.egg-info
@@ -37,3 +37,6 @@ bench-scenes: $(STAMP)
 
 figures: $(STAMP)
 	$(BIN)/python docs/figures/make_figures.py
+
+sweep: $(STAMP)
+	$(BIN)/movplan bench --validation-sweep 0..30
