@@ -1,8 +1,7 @@
 """Scenes in the ``movplan.scene/1`` JSON format: loading with every problem reported.
 
 Format history:
-    movplan.scene/1 -- first version.
-"""
+    movplan.scene/1 -- first version."""
 
 from __future__ import annotations
 
@@ -17,11 +16,15 @@ from typing import Any
 import numpy as np
 
 from .errors import ParamsError, SceneError
-from .geometry import Array, Disk, ccw, generalized_distance
+from .geometry import Array, Disk, generalized_distance
 from .params import KNOBS, PARAM_NAMES, resolve_params
+from .scene_checks import MAX_PROBLEMS, Checker, capped, check_polygon, check_values, parse_json
 
 FORMAT = "movplan.scene/1"
+
+
 FORMAT_PREFIX = "movplan.scene/"
+
 
 #: planner keys a scene may carry; their meaning and ranges live in :mod:`movplan.params`
 PLANNER_KEYS = PARAM_NAMES
@@ -82,128 +85,7 @@ class Scene:
         return "sha256:" + hashlib.sha256(canon.encode()).hexdigest()
 
 
-# ----------------------------------------------------------------------------- validation
-
-
-def _is_number(v: object) -> bool:
-    return isinstance(v, int | float) and not isinstance(v, bool)
-
-
-class _Checker:
-    def __init__(self) -> None:
-        self.problems: list[str] = []
-
-    def add(self, path: str, message: str) -> None:
-        self.problems.append(f"{path}: {message}")
-
-    def number(
-        self,
-        data: dict[str, Any],
-        key: str,
-        path: str,
-        *,
-        required: bool = True,
-        positive: bool = False,
-        non_negative: bool = False,
-    ) -> float | None:
-        if key not in data:
-            if required:
-                self.add(f"{path}.{key}", "missing")
-            return None
-        v = data[key]
-        if not _is_number(v):
-            self.add(f"{path}.{key}", f"expected a number, got {type(v).__name__}")
-            return None
-        x = float(v)
-        if not math.isfinite(x):
-            self.add(f"{path}.{key}", "must be finite")
-            return None
-        if positive and x <= 0:
-            self.add(f"{path}.{key}", f"must be > 0, got {v}")
-            return None
-        if non_negative and x < 0:
-            self.add(f"{path}.{key}", f"must be >= 0, got {v}")
-            return None
-        return x
-
-    def point(self, v: object, path: str) -> tuple[float, float] | None:
-        if not isinstance(v, list) or len(v) != 2:
-            self.add(path, "expected a point [x, y]")
-            return None
-        if not all(_is_number(c) for c in v):
-            self.add(path, "point coordinates must be numbers")
-            return None
-        x, y = float(v[0]), float(v[1])
-        if not (math.isfinite(x) and math.isfinite(y)):
-            self.add(path, "point coordinates must be finite")
-            return None
-        return (x, y)
-
-    def keys(self, data: dict[str, Any], allowed: set[str], path: str) -> None:
-        for k in data:
-            if k not in allowed and not k.startswith("x-"):
-                self.add(f"{path}.{k}" if path else k, "unknown field")
-
-
-def _turning(poly: Array) -> tuple[Array, float]:
-    e = np.roll(poly, -1, axis=0) - poly
-    e_next = np.roll(e, -1, axis=0)
-    cross = e[:, 0] * e_next[:, 1] - e[:, 1] * e_next[:, 0]
-    dot = np.einsum("kd,kd->k", e, e_next)
-    return cross, float(np.arctan2(cross, dot).sum())
-
-
-def _check_polygon(ck: _Checker, v: object, path: str) -> Array | None:
-    if not isinstance(v, list):
-        ck.add(path, "expected a list of [x, y] vertices")
-        return None
-    if len(v) < 3:
-        ck.add(path, f"polygon needs at least 3 vertices, got {len(v)}")
-        return None
-    pts = [ck.point(p, f"{path}[{i}]") for i, p in enumerate(v)]
-    if any(p is None for p in pts):
-        return None
-    poly = np.array(pts, dtype=np.float64)
-    if len(np.unique(poly, axis=0)) != len(poly):
-        ck.add(path, "polygon repeats a vertex")
-        return None
-    poly = ccw(poly)
-    if len(poly) > MAX_VERTICES:
-        ck.add(path, f"{len(poly)} vertices, more than {MAX_VERTICES} (split it into parts)")
-        return None
-    reach = float(np.abs(poly).max())
-    if reach > MAX_COORDINATE:
-        ck.add(path, f"coordinates up to {reach:.3g}, beyond {MAX_COORDINATE:g}")
-        return None
-    x, y = poly[:, 0], poly[:, 1]
-    scale = float(np.ptp(poly, axis=0).max())
-    if scale < reach * PRECISION:
-        ck.add(
-            path,
-            "coordinates too large for the precision (the polygon's size is below "
-            f"{PRECISION:g} of its distance from the origin)",
-        )
-        return None
-    cross, total = _turning(poly)
-    tol = 1e-12 * max(scale, 1.0) ** 2
-    area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-    if area <= 1e-12 * max(scale, 1.0) ** 2:
-        # no area: all on a line, or halves that cancel (a bow-tie, which turns)
-        turns = (np.abs(cross) > tol).any()
-        ck.add(path, "polygon is self-intersecting" if turns else "polygon has zero area")
-        return None
-    if abs(total - 2 * math.pi) > 1e-6:
-        ck.add(path, "polygon is self-intersecting")
-        return None
-    if (cross < -tol).any():
-        ck.add(path, "polygon is not convex")
-        return None
-    # collinear vertices add nothing and would give zero-length normals downstream
-    keep = np.abs(np.roll(cross, 1)) > tol
-    return poly[keep]
-
-
-def _check_object(ck: _Checker, v: object, i: int) -> SceneObject | None:
+def _check_object(ck: Checker, v: object, i: int) -> SceneObject | None:
     path = f"objects[{i}]"
     if not isinstance(v, dict):
         ck.add(path, "expected an object")
@@ -236,7 +118,7 @@ def _check_object(ck: _Checker, v: object, i: int) -> SceneObject | None:
         ok = False
     else:
         for j, p in enumerate(parts_raw):
-            poly = _check_polygon(ck, p, f"{path}.parts[{j}]")
+            poly = check_polygon(ck, p, f"{path}.parts[{j}]")
             if poly is None:
                 ok = False
             else:
@@ -248,60 +130,15 @@ def _check_object(ck: _Checker, v: object, i: int) -> SceneObject | None:
     return SceneObject(oid, movable, weight, tuple(parts))
 
 
-#: integers beyond this magnitude do not survive JSON readers that parse into 64 bits
-INT_LIMIT = 2**63 - 1
-#: at most this many problems are listed; the count of the rest is given
-MAX_PROBLEMS = 50
-#: a convex part with more vertices than this is refused (its queries cost per vertex)
-MAX_VERTICES = 1000
-#: coordinates beyond this are refused: products of them must stay finite
-MAX_COORDINATE = 1e12
-#: a polygon smaller than this fraction of its distance from the origin has lost its shape
-#: to rounding
-PRECISION = 1e-8
-
-
-def _check_values(ck: _Checker, v: object, path: str, free: bool = False) -> None:
-    """Every value of the document: integers within 64 bits, strings that UTF-8 can encode,
-    and (under ``x-`` keys, whose values nothing else checks) finite numbers."""
-    if isinstance(v, dict):
-        for k, x in v.items():
-            _check_values(ck, k, f"{path}.<key>" if path else "<key>")
-            inner = free or (isinstance(k, str) and k.startswith("x-"))
-            _check_values(ck, x, f"{path}.{k}" if path else str(k), inner)
-    elif isinstance(v, list):
-        for i, x in enumerate(v):
-            _check_values(ck, x, f"{path}[{i}]", free)
-    elif isinstance(v, bool) or v is None:
-        return
-    elif isinstance(v, int):
-        if abs(v) > INT_LIMIT:
-            ck.add(path, "integer too large (beyond 64 bits)")
-    elif isinstance(v, float):
-        if free and not math.isfinite(v):
-            ck.add(path, "must be finite")
-    elif isinstance(v, str):
-        try:
-            v.encode("utf-8")
-        except UnicodeEncodeError:
-            ck.add(path, "string is not valid Unicode (a lone surrogate)")
-
-
-def _capped(problems: list[str]) -> list[str]:
-    if len(problems) <= MAX_PROBLEMS:
-        return problems
-    return [*problems[:MAX_PROBLEMS], f"(and {len(problems) - MAX_PROBLEMS} more problems)"]
-
-
 def parse_scene(data: object, source: str = "<scene>") -> Scene:
     """Check a decoded JSON document and build the scene; raise :class:`SceneError` listing
     every problem with its JSON path."""
-    ck = _Checker()
+    ck = Checker()
     if not isinstance(data, dict):
         raise SceneError(source, ["(root): expected a JSON object"])
     # values a log could not carry back exactly are refused at the door, wherever they are
     # (``x-`` keys too): a scene is written into every log and its digest checked
-    _check_values(ck, data, "")
+    check_values(ck, data, "")
     if ck.problems:
         raise SceneError(source, ck.problems[:MAX_PROBLEMS])
     ck.keys(data, {"format", "name", "description", "workspace", "robot", "objects", "planner"}, "")
@@ -436,7 +273,7 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
                     # penetration no motion made, which no executed plan can contain
                     ck.add("robot.start", f"overlaps movable object {obj.id!r}")
     if ck.problems:
-        raise SceneError(source, _capped(ck.problems))
+        raise SceneError(source, capped(ck.problems))
     assert isinstance(name, str) and wmin and wmax and radius and start and goal
     assert capacity is not None and isinstance(description, str)
     return Scene(
@@ -458,41 +295,6 @@ def load_scene(path: str | Path) -> Scene:
     except (OSError, UnicodeDecodeError) as exc:
         raise SceneError(str(p), [f"(file): cannot read: {exc}"]) from None
     return parse_scene(parse_json(text, str(p)), str(p))
-
-
-class _Duplicate(ValueError):
-    pass
-
-
-def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for k, v in pairs:
-        if k in out:
-            raise _Duplicate(k)
-        out[k] = v
-    return out
-
-
-def _no_constant(name: str) -> None:
-    raise _Duplicate(f"\0{name}")
-
-
-def parse_json(text: str, source: str) -> Any:
-    """Strict JSON: a key given twice, ``NaN`` or ``Infinity``, or nesting too deep for any
-    scene is one problem naming it, never a silent choice or a traceback."""
-    try:
-        return json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_no_constant)
-    except json.JSONDecodeError as exc:
-        raise SceneError(
-            source, [f"(file): not valid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"]
-        ) from None
-    except _Duplicate as exc:
-        what = str(exc)
-        if what.startswith("\0"):
-            raise SceneError(source, [f"(file): {what[1:]} is not a JSON number"]) from None
-        raise SceneError(source, [f"(file): key {what!r} appears twice in one object"]) from None
-    except RecursionError:
-        raise SceneError(source, ["(file): nested too deeply to be a scene"]) from None
 
 
 def iter_scene_files(paths: list[Path]) -> Iterator[Path]:
