@@ -20,8 +20,10 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check movplan recorder replay tests scenes docs
 	$(BIN)/mypy
 
+# CI replays the same hypothesis examples every run (tests/conftest.py), so a red build is a
+# regression, not a new draw; plain pytest at a desk keeps exploring
 test: lint
-	$(BIN)/python -m pytest
+	CI=1 $(BIN)/python -m pytest
 
 bench: $(STAMP)
 	$(BIN)/movplan bench --doc docs/benchmark-figures.md

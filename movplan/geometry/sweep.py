@@ -217,14 +217,32 @@ def swept_depths(
             rows = np.nonzero(hits)[0]
             depth[rows] = radius - segment_signed_distances(p[rows], q[rows], pieces)[:, 0]
         return hits, depth
-    # a union: the ends' exact depths first; the Lipschitz bound settles most segments
-    d, u = union_point_separations(np.vstack([p, q]), radius, pieces)
+    # a union, first where both ends are outside it: there the least distance to a piece is
+    # the union's, exact, and the Lipschitz bound settles most such segments at once
+    ends = np.vstack([p, q])
+    sd = point_signed_distances(ends, pieces).min(axis=1) - radius
+    out_a, out_b = sd[:n], sd[n:]
+    lengths = np.hypot(*(q - p).T)
+    far = (out_a >= 0) & (out_b >= 0) & ((-out_a - out_b + lengths) / 2 <= lim)
+    if far.all():
+        return np.zeros(n, dtype=bool), np.maximum(-out_a, -out_b)
+    if far.any():
+        near = np.nonzero(~far)[0]
+        hit = np.zeros(n, dtype=bool)
+        bound = np.maximum(-out_a, -out_b)
+        sub_e, sub_d = swept_depths(
+            p[near], q[near], pieces, radius, lim[near], may_start_deeper=may_start_deeper
+        )
+        hit[near], bound[near] = sub_e, sub_d
+        return hit, bound
+    # the ends' exact depths; the Lipschitz bound settles most segments
+    d, u = union_point_separations(ends, radius, pieces)
     da, db = -d[:n], -d[n:]
     if may_start_deeper:
         lim = np.maximum(lim, da)
     depth = np.maximum(da, db)
     exceeds: NDArray[np.bool_] = depth > lim
-    upper = (da + db + np.hypot(*(q - p).T)) / 2
+    upper = (da + db + lengths) / 2
     idx = np.nonzero(~exceeds & (upper > lim))[0]
     if not len(idx):
         return exceeds, np.where(exceeds, depth, np.maximum(depth, np.minimum(upper, lim)))
