@@ -248,6 +248,17 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
     return "\n".join(out) + "\n"
 
 
+def rasteriser() -> str | None:
+    """The SVG rasteriser this machine has (``rsvg-convert`` or Chromium), or None: asked
+    before anything is written, so a missing tool leaves no half-done output."""
+    import shutil
+
+    for tool in ("rsvg-convert", "chromium", "chromium-browser"):
+        if shutil.which(tool):
+            return tool
+    return None
+
+
 def rasterise(svg_path: str, png_path: str) -> str:
     """SVG to PNG with whichever rasteriser this machine has; returns the tool's name."""
     import shutil

@@ -218,3 +218,27 @@ def test_a_decompression_bomb_is_refused_unopened(tmp_path: Path) -> None:
     t0 = time.monotonic()
     line = one_line(movplan("validate", str(bomb)))
     assert "implausible chunk size" in line and time.monotonic() - t0 < 20
+
+
+def test_render_png_without_a_rasteriser_writes_nothing(tmp_path: Path) -> None:
+    """Checked first: no SVG is left behind that a retry would then need --force for."""
+    env = {**os.environ, "PATH": str(tmp_path)}  # no rsvg-convert, no chromium
+    out = tmp_path / "run.svg"
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "movplan",
+            "render",
+            str(ROOT / "tests" / "golden" / "fig2.mcap"),
+            "-o",
+            str(out),
+            "--png",
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
+    assert "rasteriser" in one_line(r)
+    assert not out.exists() and not list(tmp_path.glob(".*partial*"))

@@ -133,10 +133,12 @@ def render_cmd(
 ) -> None:
     """A filmstrip of the run in the style of the paper's figures, from the log alone."""
     from replay.errors import ReplayError
-    from replay.render import rasterise, render_svg
+    from replay.render import rasterise, rasteriser, render_svg
 
     if columns < 1:
         fail(f"--columns must be >= 1, got {columns}")
+    if png and rasteriser() is None:
+        fail("--png needs a rasteriser: install librsvg2-bin (rsvg-convert) or chromium")
     targets = [out] + ([out.with_suffix(".png")] if png else [])
     for t in targets:
         if t.exists() and not force:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+import warnings
 
 import typer
 
@@ -30,6 +31,8 @@ def _is_click_error(exc: BaseException) -> bool:
 
 def main() -> None:
     """Entry point: run the app without click's multi-line usage box on bad flags."""
+    # numpy's floating-point warnings are for developers; a user gets the one-line error
+    warnings.simplefilter("ignore", RuntimeWarning)
     command = typer.main.get_command(app)
     try:
         rv = command.main(standalone_mode=False)
