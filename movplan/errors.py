@@ -27,3 +27,7 @@ class ParamsError(MovplanError, ValueError):
     def __init__(self, field: str, message: str) -> None:
         self.field = field
         super().__init__(f"{field}: {message}")
+
+
+class ResourceError(MovplanError, MemoryError):
+    """A run that would need more memory than it is allowed; says how much and the limit."""

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -15,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .dijkstra import DijkstraStats, SubgoalGraph
+from .errors import ResourceError
 from .events import (
     CandidateSequence,
     DijkstraRun,
@@ -64,14 +66,52 @@ def node_costs(
     return f, ok, known
 
 
+#: bytes per sample while subgoals are drawn (its position, random numbers, node cost and
+#: flags), per sample and object (its distance, and the masks taken of it), and per cell
+#: (its subgoal, and its edges to the 8 cells around it)
+BYTES_PER_SAMPLE = 96
+BYTES_PER_SAMPLE_OBJECT = 24
+BYTES_PER_CELL = 9 * 3 * 8 + 256
+
+
+def grid_memory(scene: Scene, params: PlanParams) -> tuple[int, int, int]:
+    """The grid's cells across and up, and an estimate of the bytes planning it needs."""
+    lo, hi = scene.workspace.min, scene.workspace.max
+    size = params.cell_size
+    nx = max(1, math.ceil((hi[0] - lo[0]) / size - 1e-9))
+    ny = max(1, math.ceil((hi[1] - lo[1]) / size - 1e-9))
+    cells = nx * ny
+    per_sample = BYTES_PER_SAMPLE + BYTES_PER_SAMPLE_OBJECT * len(scene.objects)
+    return nx, ny, cells * (params.samples_per_cell * per_sample + BYTES_PER_CELL)
+
+
+def default_memory_limit() -> int:
+    """Half of this machine's memory."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // 2)
+    except (ValueError, OSError, AttributeError):
+        return 8 * 2**30
+
+
+def check_memory(scene: Scene, params: PlanParams, limit: int | None) -> None:
+    """Refuse, before allocating, a grid that would need more than ``limit`` bytes."""
+    nx, ny, need = grid_memory(scene, params)
+    cap = default_memory_limit() if limit is None else limit
+    if need > cap:
+        raise ResourceError(
+            f"the grid of {nx:,} x {ny:,} cells with {params.samples_per_cell} samples each "
+            f"needs about {need / 2**30:.3g} GiB, more than the limit of {cap / 2**30:.3g} GiB "
+            "(--max-memory; or a larger cell_size)"
+        )
+
+
 def sample_subgoals(
     scene: Scene, world: World, params: PlanParams, rng: np.random.Generator
 ) -> SubgoalLayout:
     lo = np.array(scene.workspace.min)
     hi = np.array(scene.workspace.max)
     size = params.cell_size
-    nx = max(1, math.ceil((hi[0] - lo[0]) / size - 1e-9))
-    ny = max(1, math.ceil((hi[1] - lo[1]) / size - 1e-9))
+    nx, ny, _ = grid_memory(scene, params)
     ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="xy")
     cell_i, cell_j = ii.ravel(), jj.ravel()  # row-major: y rows, x columns
     cell_lo = lo + np.stack([cell_i, cell_j], axis=1) * size
@@ -142,9 +182,13 @@ def plan_grid(
     *,
     cancel: Callable[[], bool] | None = None,
     runs: Runs = Runs(),
+    max_memory: int | None = None,
 ) -> PlanResult:
     """G over a grid of cells: one subgoal per cell by node cost, Dijkstra, repair (called
-    through ``movplan.planner.plan``, which resolves the parameters and the sink)."""
+    through ``movplan.planner.plan``, which resolves the parameters and the sink). A grid
+    that would need more than ``max_memory`` bytes (default half the machine's) is refused
+    before anything is allocated."""
+    check_memory(scene, prm, max_memory)
     t0 = time.perf_counter()
     rng = np.random.default_rng(prm.seed)
     world0 = World(scene)

@@ -23,6 +23,7 @@ class GlobalPlanner(Protocol):
         *,
         cancel: Callable[[], bool] | None = ...,
         runs: Runs = ...,
+        max_memory: int | None = ...,
     ) -> PlanResult: ...
 
 
@@ -37,6 +38,7 @@ def plan(
     *,
     cancel: object = None,
     runs: Runs = Runs(),
+    max_memory: int | None = None,
 ) -> PlanResult:
     """Plan a path for the robot from start to goal among the scene's movable obstacles.
 
@@ -44,9 +46,12 @@ def plan(
     to ``sink``. ``cancel``, if given, is polled (``cancel()``) between local moves: true ends
     the run with status ``interrupted``. ``runs`` sets how many steps slide and shove_aside
     check per call (``local_planner.ONE_STEP_PER_CALL`` is the plain reference loop); it
-    never changes the events.
+    never changes the events. ``max_memory`` (bytes) refuses, before allocating, a run
+    that would need more (``errors.ResourceError``); default half the machine's memory.
     """
     prm = params if params is not None else resolve_params(scene.planner)
     out: Sink = sink if sink is not None else NullSink()
     stop = cancel if callable(cancel) else None
-    return GLOBAL_PLANNERS[prm.global_planner](scene, prm, out, cancel=stop, runs=runs)
+    return GLOBAL_PLANNERS[prm.global_planner](
+        scene, prm, out, cancel=stop, runs=runs, max_memory=max_memory
+    )

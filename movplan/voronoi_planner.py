@@ -269,6 +269,7 @@ def plan_voronoi(
     *,
     cancel: Callable[[], bool] | None = None,
     runs: Runs = Runs(),
+    max_memory: int | None = None,
 ) -> PlanResult:
     """G over the generalized Voronoi diagram (Section 3.3); the same result, events and log
     as the grid's (called through ``movplan.planner.plan``)."""

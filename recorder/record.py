@@ -74,6 +74,7 @@ def record_plan(
     force: bool = False,
     progress: bool = False,
     observers: tuple[Sink, ...] = (),
+    max_memory: int | None = None,
 ) -> PlanResult:
     """Plan into ``sinks`` (and ``observers``, which see every event but write nothing);
     close them all on any ending, abort them all on a crash.
@@ -108,7 +109,7 @@ def record_plan(
         fan: list[Sink] = [*sinks, *observers]
         if progress:
             fan.append(Progress())
-        result = plan(scene, params, TeeSink(fan), cancel=stop.is_set)
+        result = plan(scene, params, TeeSink(fan), cancel=stop.is_set, max_memory=max_memory)
     except BaseException:
         for s in sinks:
             s.abort()

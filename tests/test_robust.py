@@ -242,3 +242,18 @@ def test_render_png_without_a_rasteriser_writes_nothing(tmp_path: Path) -> None:
     )
     assert "rasteriser" in one_line(r)
     assert not out.exists() and not list(tmp_path.glob(".*partial*"))
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        (FIG2, "--cell-size", "0.001"),
+        (str(SCENES / "bench" / "warehouse-50m-200.json"), "--samples-per-cell", "100000"),
+        (FIG2, "--max-memory", "0.00001"),
+    ],
+)
+def test_a_grid_too_large_is_refused_before_allocating(args: tuple[str, ...]) -> None:
+    t0 = time.monotonic()
+    line = one_line(movplan("plan", *args))
+    assert "needs about" in line and "GiB" in line and "--max-memory" in line
+    assert time.monotonic() - t0 < 30

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -125,6 +126,13 @@ def plan_cmd(
         str | None, typer.Option(help="Stream to a running rerun viewer at this gRPC URL.")
     ] = None,
     force: Annotated[bool, typer.Option(help="Overwrite existing log files.")] = False,
+    max_memory: Annotated[
+        float | None,
+        typer.Option(
+            help="Refuse a run needing more memory than this, in GiB (default: half "
+            "of this machine's)."
+        ),
+    ] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")] = False,
 ) -> None:
     """Plan a path and print a summary. Exit 0 on success, 1 when no path was found, the
@@ -157,9 +165,12 @@ def plan_cmd(
         fail("choose one rerun target: --rrd, --spawn or --connect")
     if out is not None and rrd is not None and out.resolve() == rrd.resolve():
         fail(f"--out and --rrd are the same file {out}: give each its own")
+    if max_memory is not None and not (max_memory > 0 and math.isfinite(max_memory)):
+        fail(f"--max-memory must be a number of GiB > 0, got {max_memory}")
+    limit = None if max_memory is None else int(max_memory * 2**30)
     why = WhySink()
     if out is None and not targets:
-        result = plan(sc, params, why)
+        result = plan(sc, params, why, max_memory=limit)
     else:
         from recorder.record import record_plan
 
@@ -171,6 +182,7 @@ def plan_cmd(
             force=force,
             progress=sys.stderr.isatty(),
             observers=(why,),
+            max_memory=limit,
         )
     if json_out:
         typer.echo(json.dumps(result_to_json(result), indent=2))
