@@ -241,7 +241,12 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
         & (boxes[:, None, 1] < boxes[None, :, 3])
         & (boxes[None, :, 1] < boxes[:, None, 3])
     )
-    for a_i, b_i in zip(*np.nonzero(np.triu(hit, k=1)), strict=True):
+    pairs = list(zip(*np.nonzero(np.triu(hit, k=1)), strict=True))
+    for k, (a_i, b_i) in enumerate(pairs):
+        if len(ck.problems) > MAX_PROBLEMS:
+            # enough to fix first; the exact distance of thousands of pairs would take minutes
+            ck.add("objects", f"({len(pairs) - k} more pairs of overlapping boxes not checked)")
+            break
         a, b = objects[int(a_i)], objects[int(b_i)]
         if generalized_distance(list(a.parts), list(b.parts)).distance < -1e-9:
             ck.add(f"objects[{index[b.id]}]", f"overlaps object {a.id!r}")

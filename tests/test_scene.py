@@ -244,3 +244,19 @@ def test_at_most_fifty_problems_are_listed() -> None:
     ]
     found = problems_of(doc)
     assert len(found) == 51 and found[-1] == "(and 30 more problems)"
+
+
+def test_thousands_of_overlapping_copies_end_quickly() -> None:
+    """2,001 copies of one object: a capped list, in seconds, not 2 million lines."""
+    import time
+
+    doc = copy.deepcopy(GOOD)
+    doc["objects"] = [
+        {"id": f"o{i}", "weight": 1.0, "parts": [[[1, 1], [2, 1], [2, 2], [1, 2]]]}
+        for i in range(2001)
+    ]
+    t0 = time.monotonic()
+    found = problems_of(doc)
+    assert time.monotonic() - t0 < 30
+    assert len(found) <= 52
+    assert any("overlaps object" in p for p in found)
