@@ -257,3 +257,23 @@ def test_a_grid_too_large_is_refused_before_allocating(args: tuple[str, ...]) ->
     line = one_line(movplan("plan", *args))
     assert "needs about" in line and "GiB" in line and "--max-memory" in line
     assert time.monotonic() - t0 < 30
+
+
+def test_a_full_disk_while_rendering_leaves_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """render writes through the atomic writer: a full disk at the write call is one error,
+    exit 2, and neither the SVG nor its temporary file is left."""
+    from movplan.cli import main
+
+    real_open = AtomicFile.open
+    monkeypatch.setattr(
+        AtomicFile, "open", lambda self, mode="wb": _Full(real_open(self, mode), 100)
+    )
+    out = tmp_path / "run.svg"
+    golden = str(ROOT / "tests" / "golden" / "fig2.mcap")
+    monkeypatch.setattr(sys, "argv", ["movplan", "render", golden, "-o", str(out)])
+    with pytest.raises(SystemExit) as stop:
+        main()
+    assert stop.value.code == 2
+    assert not out.exists() and not list(tmp_path.glob(".*partial*"))
