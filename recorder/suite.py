@@ -184,17 +184,30 @@ def run_suite(
                 futures = {
                     pool.submit(run_one, p, s, str(out_dir), force): (p, s) for p, s in tasks
                 }
+                collected: set[cf.Future[dict[str, Any]]] = set()
+
+                def collect(fut: cf.Future[dict[str, Any]]) -> None:
+                    collected.add(fut)
+                    path, seed = futures[fut]
+                    try:
+                        finish(path, fut.result())
+                    except Exception as exc:  # a run that failed, or a worker that died
+                        reason = str(exc) if isinstance(exc, MovplanError) else repr(exc)
+                        finish(path, _failed(loaded[path].name, seed, reason))
+
                 try:
                     for fut in cf.as_completed(futures):
-                        path, seed = futures[fut]
-                        try:
-                            finish(path, fut.result())
-                        except Exception as exc:  # a run that failed, or a worker that died
-                            reason = str(exc) if isinstance(exc, MovplanError) else repr(exc)
-                            finish(path, _failed(loaded[path].name, seed, reason))
+                        collect(fut)
                 except KeyboardInterrupt:
+                    # the runs not started are dropped; those running finish, and every log
+                    # that finished is in the summary
                     for f in futures:
                         f.cancel()
+                    cf.wait([f for f in futures if not f.cancelled()])
+                    for fut in futures:
+                        finished = fut.done() and not fut.cancelled()
+                        if fut not in collected and finished and fut.exception() is None:
+                            collect(fut)
                     raise
     except KeyboardInterrupt:
         complete = False

@@ -277,3 +277,39 @@ def test_a_full_disk_while_rendering_leaves_nothing(
         main()
     assert stop.value.code == 2
     assert not out.exists() and not list(tmp_path.glob(".*partial*"))
+
+
+def test_sigterm_to_a_suite_with_workers_keeps_every_finished_log(tmp_path: Path) -> None:
+    """What a CI timeout sends, to a suite of two workers: exit 130, a summary marked
+    incomplete that holds every log on disk, and no worker left behind."""
+    out = tmp_path / "s"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "movplan",
+            "suite",
+            str(SCENES / "bench"),
+            "--seeds",
+            "0..40",
+            "--workers",
+            "2",
+            "--out",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 120
+    while len(list(out.glob("*.mcap"))) < 4 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    proc.communicate(timeout=120)
+    assert proc.returncode == 130
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["complete"] is False
+    logged = {r["log"] for r in summary["runs"]}
+    assert {p.name for p in out.glob("*.mcap")} <= logged
+    children = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True)
+    assert children.stdout.strip() == ""

@@ -7,6 +7,7 @@ import io
 import json
 import math
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -46,6 +47,12 @@ def suite_cmd(
 
     if workers < 1:
         fail(f"--workers must be >= 1, got {workers}")
+
+    def on_term(signum: int, frame: object) -> None:
+        # what a CI timeout sends: handled as Ctrl-C, so the summary is written
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, on_term)
     try:
         seed_list = parse_seeds(seeds)
         paths = list(iter_scene_files(scenes))
@@ -67,6 +74,8 @@ def suite_cmd(
     except RecorderError as exc:
         fail(str(exc))
         return
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     typer.echo(json.dumps(rows, indent=2) if json_out else format_suite(rows, complete))
     raise typer.Exit(0 if complete else 130)
 
