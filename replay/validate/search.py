@@ -196,23 +196,40 @@ class GraphCheck:
                 self.ck.add(s, f"subgoal {n.node} at {n.position} is not in its cell {n.cell}")
         del lo
 
-    def _node_costs(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _node_costs(
+        self, pos: np.ndarray, per_cell: int | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """f at each robot position and whether the robot may stand there, from the scene
-        with the exact distance."""
+        with the exact distance. With ``per_cell``, the positions are the grid's samples,
+        that many per cell in row-major order: each object is then asked about the samples
+        of the cells its box reaches only."""
         if self.world is None:
             self.world = World(self.scene)
         world = self.world
         f = np.zeros(len(pos))
         ok = world.robot_border_penetration(pos) <= 1e-9
         r = world.radius
+        g = self.grid
         for k in range(world.n):
             x0, y0, x1, y1 = world.base_bounds[k]
-            near = np.nonzero(
-                (pos[:, 0] >= x0 - r)
-                & (pos[:, 0] <= x1 + r)
-                & (pos[:, 1] >= y0 - r)
-                & (pos[:, 1] <= y1 + r)
+            cand: np.ndarray | None = None
+            if per_cell is not None and g is not None:
+                i0, j0 = (np.floor((np.array([x0, y0]) - r - g.origin) / g.cell_size)).astype(int)
+                i1, j1 = (np.floor((np.array([x1, y1]) + r - g.origin) / g.cell_size)).astype(int)
+                i0, i1 = max(i0, 0), min(i1, g.nx - 1)
+                j0, j1 = max(j0, 0), min(j1, g.ny - 1)
+                if i0 > i1 or j0 > j1:
+                    continue
+                cells = (np.arange(j0, j1 + 1)[:, None] * g.nx + np.arange(i0, i1 + 1)).ravel()
+                cand = (cells[:, None] * per_cell + np.arange(per_cell)).ravel()
+            sub = pos if cand is None else pos[cand]
+            hit = np.nonzero(
+                (sub[:, 0] >= x0 - r)
+                & (sub[:, 0] <= x1 + r)
+                & (sub[:, 1] >= y0 - r)
+                & (sub[:, 1] <= y1 + r)
             )[0]
+            near = hit if cand is None else cand[hit]
             if not len(near):
                 continue
             pads = world.pads[k]
@@ -252,32 +269,46 @@ class GraphCheck:
         k = prm.samples_per_cell
         u = np.random.default_rng(prm.seed).random((len(cells), k, 2))
         pts = cell_lo[:, None, :] + u * (cell_hi - cell_lo)[:, None, :]
-        f, ok = self._node_costs(pts.reshape(-1, 2))
+        f, ok = self._node_costs(pts.reshape(-1, 2), per_cell=k)
         f, ok = f.reshape(-1, k), ok.reshape(-1, k)
-        logged = {tuple(n.cell): (s, n) for s, n in self.nodes[2:]}
-        for c, (i, j) in enumerate(cells.tolist()):
-            got = logged.get((i, j))
-            if not ok[c].any():
-                if got is not None:
-                    self.ck.add(got[0], f"cell ({i}, {j}) has a subgoal but no admissible sample")
-                continue
-            if got is None:
-                self.ck.add(0, f"cell ({i}, {j}) has admissible samples but no subgoal")
-                continue
-            s, n = got
-            best = float(np.where(ok[c], f[c], np.inf).min())
-            # equal costs computed by two kernels differ in their last bits, so any sample
-            # within 1e-9 of the least is the planner's to choose
-            ties = np.nonzero(ok[c] & (f[c] <= best + 1e-9))[0]
-            gap = np.abs(pts[c, ties] - np.asarray(n.position)).max(axis=1)
-            if not (gap <= 1e-9).any():
-                self.ck.add(s, f"subgoal {n.node} is not its cell's sample of least node cost")
-            if n.admissible_samples != int(ok[c].sum()):
-                self.ck.add(
-                    s,
-                    f"subgoal {n.node}: {n.admissible_samples} admissible samples logged, "
-                    f"the scene gives {int(ok[c].sum())}",
-                )
+        # all cells at once; only the cells with a problem are looked at one by one
+        index = {(int(i), int(j)): c for c, (i, j) in enumerate(cells.tolist())}
+        has = np.zeros(len(cells), dtype=bool)
+        where = np.zeros((len(cells), 2))
+        logged_count = np.zeros(len(cells), dtype=np.int64)
+        seq_of: dict[int, tuple[int, SubgoalSampled]] = {}
+        for s_, n in self.nodes[2:]:
+            c = index.get((int(n.cell[0]), int(n.cell[1])))
+            if c is None:
+                continue  # outside the grid: reported by _cells
+            has[c] = True
+            where[c] = n.position
+            logged_count[c] = n.admissible_samples
+            seq_of[c] = (s_, n)
+        any_ok = ok.any(axis=1)
+        count = ok.sum(axis=1)
+        best = np.where(ok, f, np.inf).min(axis=1)
+        # equal costs computed by two kernels differ in their last bits, so any sample
+        # within 1e-9 of the least is the planner's to choose
+        ties = ok & (f <= best[:, None] + 1e-9)
+        at = (np.abs(pts - where[:, None, :]).max(axis=2) <= 1e-9) & ties
+        for c in np.nonzero(has & ~any_ok)[0].tolist():
+            s_, n = seq_of[c]
+            self.ck.add(s_, f"cell {tuple(n.cell)} has a subgoal but no admissible sample")
+        for c in np.nonzero(~has & any_ok)[0].tolist():
+            i, j = cells[c].tolist()
+            self.ck.add(0, f"cell ({i}, {j}) has admissible samples but no subgoal")
+        judged = has & any_ok
+        for c in np.nonzero(judged & ~at.any(axis=1))[0].tolist():
+            s_, n = seq_of[c]
+            self.ck.add(s_, f"subgoal {n.node} is not its cell's sample of least node cost")
+        for c in np.nonzero(judged & (logged_count != count))[0].tolist():
+            s_, n = seq_of[c]
+            self.ck.add(
+                s_,
+                f"subgoal {n.node}: {n.admissible_samples} admissible samples logged, "
+                f"the scene gives {int(count[c])}",
+            )
 
     def _edges(self, seq: int, nodes: list[SubgoalSampled], ev: EdgesAdded) -> None:
         by_cell: dict[tuple[int, int], list[int]] = {}

@@ -55,7 +55,7 @@ def check_structure(log: Log, ck: Checker) -> None:
             continue
         v = validators.get(m.schema)
         if v is None:
-            v = jsonschema.Draft202012Validator(json.loads(log.schemas[m.schema]))
+            v = jsonschema.Draft202012Validator(inline_refs(json.loads(log.schemas[m.schema])))
             validators[m.schema] = v
         doc = json.loads(m.data)
         if isinstance(m.event, RunResult) and log.schemas[m.schema] == schema_bytes("RunResult"):
@@ -92,3 +92,24 @@ def thin_paths(doc: Any) -> Any:
             motion = {**motion, "path": path[:1]}
         thin.append(motion)
     return {**doc, "plan": thin}
+
+
+def inline_refs(schema: Any) -> Any:
+    """The schema with its local ``#/$defs/...`` references replaced by what they name: the
+    same constraints, without a reference lookup per point of a large scene (most of its
+    validation time). A reference that would recurse is left as it is."""
+    defs = schema.get("$defs", {}) if isinstance(schema, dict) else {}
+
+    def walk(node: Any, seen: frozenset[str]) -> Any:
+        if isinstance(node, dict):
+            ref = node.get("$ref")
+            if isinstance(ref, str) and ref.startswith("#/$defs/") and len(node) == 1:
+                name = ref.removeprefix("#/$defs/")
+                if name in defs and name not in seen:
+                    return walk(defs[name], seen | {name})
+            return {k: walk(v, seen) for k, v in node.items()}
+        if isinstance(node, list):
+            return [walk(v, seen) for v in node]
+        return node
+
+    return walk(schema, frozenset())
