@@ -13,7 +13,6 @@ border is linear along each piece, so its largest value is at a point.
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Sequence
 
@@ -33,18 +32,6 @@ Path = Sequence[Sequence[float]]
 
 def path_length(path: Path) -> float:
     return math.fsum(map(math.dist, path[:-1], path[1:]))
-
-
-def densify(path: Path | Array, step: float) -> Array:
-    """The path's points with each segment cut into pieces no longer than ``step``: the
-    i-th of a segment's n samples lies i/n of the way along it."""
-    pts = [(float(x), float(y)) for x, y in path]
-    out = pts[:1]
-    for (ax, ay), (bx, by) in itertools.pairwise(pts):
-        dx, dy = bx - ax, by - ay
-        n = max(1, math.ceil(math.hypot(dx, dy) / step))
-        out.extend((ax + dx * (i / n), ay + dy * (i / n)) for i in range(1, n + 1))
-    return np.array(out, dtype=np.float64).reshape(-1, 2)
 
 
 class MotionChecker:

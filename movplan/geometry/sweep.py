@@ -175,18 +175,6 @@ def swept_union_depth(
     return bound, worst[1]
 
 
-def swept_depth(p: Array, q: Array, pieces: Padded, radius: float, tol: float) -> float:
-    """The deepest penetration of a disk of ``radius`` (0: a point) moving from ``p`` to
-    ``q`` into the union of ``pieces``: exact for one piece; for several, decided against
-    ``tol`` as ``swept_union_depth`` says."""
-    if len(pieces.count) == 1:
-        seg = segment_signed_distances(
-            np.asarray(p, dtype=np.float64)[None], np.asarray(q, dtype=np.float64)[None], pieces
-        )
-        return float(radius - seg[0, 0])
-    return swept_union_depth(p, q, pieces, radius, tol)[0]
-
-
 def swept_depths(
     p: Array,
     q: Array,
@@ -196,12 +184,13 @@ def swept_depths(
     *,
     may_start_deeper: bool = False,
 ) -> tuple[NDArray[np.bool_], Array]:
-    """``swept_depth`` of many segments ``p[i] -> q[i]`` against one union, each decided
-    against its own ``floor[i]``: whether the sweep goes deeper, and a depth it reaches
-    (when it does) or a bound it stays within (when not). With ``may_start_deeper`` a
-    segment may start deeper than its floor (a step out of an overlap) and is held to its
-    start's depth instead. The cheap proofs run on all the
-    segments at once; only the segments they leave open are bisected one by one."""
+    """The deepest penetration of a disk of ``radius`` (0: a point) moving along each of
+    many segments ``p[i] -> q[i]`` into one union of ``pieces``, each decided against its
+    own ``floor[i]``: whether the sweep goes deeper, and a depth it reaches (when it does)
+    or a bound it stays within (when not): exact for one piece. With ``may_start_deeper``
+    a segment may start deeper than its floor (a step out of an overlap) and is held to
+    its start's depth instead. The cheap proofs run on all the segments at once; only the
+    segments they leave open are bisected one by one (``swept_union_depth``)."""
     p = np.asarray(p, dtype=np.float64).reshape(-1, 2)
     q = np.asarray(q, dtype=np.float64).reshape(-1, 2)
     n = len(p)
