@@ -31,6 +31,7 @@ from movplan.events import ObjectMoved, RunManifest, SceneLoaded, ShoveAsideCall
 from movplan.params import PlanParams
 from movplan.run_state import RunState
 from movplan.scene import parse_scene
+from movplan.world import World
 
 from ..reader import Log
 from .calls import DriverCheck, GeometryCheck
@@ -106,7 +107,14 @@ def remote_pushes(log: Log) -> list[Violation] | None:
         params = PlanParams(**manifest.params)
     except (MovplanError, TypeError):
         return None
-    drivers = DriverCheck(scene, params, params.contact_tolerance, Checker(), physical=False)
+    drivers = DriverCheck(
+        World(scene),
+        params,
+        params.contact_tolerance,
+        Checker(),
+        physical=False,
+        model_rules=False,
+    )
     state = RunState()
     for m in log.messages:
         ev = m.event

@@ -22,6 +22,11 @@ from .report import Checker, Violation, close
 REFUSALS = SHOVE_REFUSALS
 
 
+def offsets_array(ids: Sequence[str], offsets: dict[str, Any]) -> np.ndarray:
+    """A log's offsets by id as the (n, 2) array in scene order the checkers take."""
+    return np.array([offsets[i] for i in ids], dtype=np.float64).reshape(-1, 2)
+
+
 class GeometryCheck:
     """Each motion of a call re-checked by the shared motion checker (``movplan.motion_check``:
     the exact public distance only), its problems reported against the event."""
@@ -34,7 +39,7 @@ class GeometryCheck:
         self.ck = ck
 
     def _offsets(self, offsets: dict[str, Any]) -> np.ndarray:
-        return np.array([offsets[i] for i in self.ids], dtype=np.float64).reshape(-1, 2)
+        return offsets_array(self.ids, offsets)
 
     def robot_motion(self, seq: int, offsets: dict[str, Any], path: Sequence[Any]) -> None:
         for problem in self.motions.robot(self._offsets(offsets), path):
@@ -110,12 +115,23 @@ class DriverCheck:
     robot can push, so a motion whose object, where it starts, is not in contact with the
     robot (within the tolerance) is a remote push: the rectangle W moved it from afar, which
     the paper's model allows and a real robot cannot do.
+
+    ``world`` is the scene's (shared with the other checkers: each sets the offsets it asks
+    about); with ``model_rules`` off only the remote pushes are judged.
     """
 
     def __init__(
-        self, scene: Scene, params: PlanParams, tol: float, ck: Checker, *, physical: bool
+        self,
+        world: World,
+        params: PlanParams,
+        tol: float,
+        ck: Checker,
+        *,
+        physical: bool,
+        model_rules: bool = True,
     ) -> None:
-        self.world = World(scene)
+        self.world = world
+        self.model_rules = model_rules
         self.ids = self.world.ids
         self.params = params
         self.tol = tol
@@ -135,7 +151,8 @@ class DriverCheck:
         offsets: dict[str, Any],
         robot: tuple[float, float],
     ) -> None:
-        self._steps(seq, path, self.params.shove_step, f"{oid!r}")
+        if self.model_rules:
+            self._steps(seq, path, self.params.shove_step, f"{oid!r}")
         self.pending.setdefault(oid, []).append(PendingMotion(seq, path, dict(offsets), robot))
 
     def _steps(self, seq: int, path: Sequence[Sequence[float]], limit: float, what: str) -> None:
@@ -147,7 +164,7 @@ class DriverCheck:
         motions = self.pending.pop(ev.object_id, [])
         if ev.object_id not in self.ids:
             return
-        if ev.outcome in REFUSALS and motions:
+        if self.model_rules and ev.outcome in REFUSALS and motions:
             self.ck.add(motions[0].seq, f"{ev.object_id!r} moves in a call that refused it")
         k = self.ids.index(ev.object_id)
         for j, m in enumerate(motions):
@@ -159,7 +176,7 @@ class DriverCheck:
                 and len(motions[j - 1].path) >= 2
                 and m.path[1] == motions[j - 1].path[-2]
             )
-            if not back:
+            if not back and self.model_rules:
                 self._in_contact_set(k, ev, m)
             if ev.depth == 0 and not back:
                 self._pushed_by_robot(k, m)
@@ -171,7 +188,7 @@ class DriverCheck:
         self.pending = {}
 
     def _offsets(self, offsets: dict[str, Any]) -> np.ndarray:
-        return np.array([offsets[i] for i in self.ids], dtype=np.float64).reshape(-1, 2)
+        return offsets_array(self.ids, offsets)
 
     def _in_contact_set(self, k: int, ev: ShoveAsideCall, m: PendingMotion) -> None:
         w = self.world

@@ -149,12 +149,15 @@ class GraphCheck:
     f recomputed, and the edges exactly the pairs of the same or 8-adjacent cells with their
     Euclidean lengths. Checked when the edges arrive (the graph is complete then)."""
 
-    def __init__(self, scene: Scene, params: PlanParams, ck: Checker) -> None:
+    def __init__(
+        self, scene: Scene, params: PlanParams, ck: Checker, world: World | None = None
+    ) -> None:
         self.scene = scene
         self.params = params
         self.ck = ck
         self.grid: GridBuilt | None = None
-        self.world: World | None = None
+        #: the scene's world; only its geometry is asked, never its offsets
+        self.world = world if world is not None else World(scene)
         self.nodes: list[tuple[int, SubgoalSampled]] = []
 
     def grid_built(self, ev: GridBuilt) -> None:
@@ -179,7 +182,7 @@ class GraphCheck:
     def _cells(self, nodes: list[SubgoalSampled]) -> None:
         g = self.grid
         assert g is not None
-        lo, hi = np.array(self.scene.workspace.min), np.array(self.scene.workspace.max)
+        hi = np.array(self.scene.workspace.max)
         last: tuple[int, int] | None = None
         for s, n in self.nodes[2:]:
             i, j = n.cell
@@ -194,7 +197,6 @@ class GraphCheck:
             p = np.array(n.position)
             if (p < c_lo - 1e-9).any() or (p > c_hi + 1e-9).any():
                 self.ck.add(s, f"subgoal {n.node} at {n.position} is not in its cell {n.cell}")
-        del lo
 
     def _node_costs(
         self, pos: np.ndarray, per_cell: int | None = None
@@ -203,8 +205,6 @@ class GraphCheck:
         with the exact distance. With ``per_cell``, the positions are the grid's samples,
         that many per cell in row-major order: each object is then asked about the samples
         of the cells its box reaches only."""
-        if self.world is None:
-            self.world = World(self.scene)
         world = self.world
         f = np.zeros(len(pos))
         ok = world.robot_border_penetration(pos) <= 1e-9

@@ -72,8 +72,10 @@ def check_events(
     """Apply every rule family in one walk; return the warnings (remote pushes)."""
     rec = Reconstruction()
     geo = GeometryCheck(scene, params, ck, tolerance)
-    drivers = DriverCheck(scene, params, geo.motions.tol, ck, physical=physical)
-    graph = GraphCheck(scene, params, ck)
+    # one World of the scene for every checker: building it pads every object
+    world = geo.motions.world
+    drivers = DriverCheck(world, params, geo.motions.tol, ck, physical=physical)
+    graph = GraphCheck(scene, params, ck, world)
     deepest = 0
     weights = {o.id: o.weight for o in scene.objects}
     candidate: list[int] = []
