@@ -12,9 +12,14 @@ The same drawing code serves the live sink and the replay of a log (``replay`` p
 
 from __future__ import annotations
 
+import os
+import socket
+import sys
+import time
 import uuid
 from pathlib import Path
 from typing import Any
+from urllib.parse import urlsplit
 
 import rerun as rr
 
@@ -33,9 +38,55 @@ def recording_id(digest: str, seed: int) -> str:
     return str(uuid.uuid5(uuid.NAMESPACE_URL, f"movplan:{digest}:{seed}"))
 
 
+DEFAULT_PORT = 9876
+# how long a spawned viewer may take to listen before the run is refused
+SPAWN_WAIT_S = 20.0
+
+
+def viewer_address(url: str) -> tuple[str, int]:
+    """Host and port of a rerun gRPC URL (``rerun+http://127.0.0.1:9876/proxy``), or a
+    ``WriterError`` saying what is wrong with it."""
+    parts = urlsplit(url)
+    if parts.scheme not in ("rerun", "rerun+http", "rerun+https", "http", "https"):
+        raise WriterError(
+            f"--connect {url!r}: not a rerun gRPC URL "
+            "(expected e.g. rerun+http://127.0.0.1:9876/proxy)"
+        )
+    try:
+        port = parts.port or DEFAULT_PORT
+    except ValueError:
+        raise WriterError(f"--connect {url!r}: the port is not a number in 0..65535") from None
+    if not parts.hostname:
+        raise WriterError(f"--connect {url!r}: no host")
+    return parts.hostname, port
+
+
+def listening(host: str, port: int, timeout: float = 2.0) -> bool:
+    """Whether something accepts TCP connections at ``host:port``."""
+    try:
+        with socket.create_connection((host, port), timeout=timeout):
+            return True
+    except OSError:
+        return False
+
+
+def has_display() -> bool:
+    """Whether a local viewer window could open (always on macOS and Windows)."""
+    if not sys.platform.startswith("linux"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
 class RerunSink:
     """A planner sink drawing into rerun. ``target`` is ``("file", path)``,
-    ``("spawn", None)``, ``("connect", url)`` or ``("memory", None)`` (for tests)."""
+    ``("spawn", None)``, ``("connect", url)`` or ``("memory", None)`` (for tests).
+
+    Where the data could not arrive the sink refuses before the run, not after: a viewer that
+    is not listening, a malformed URL, ``spawn`` without a display. A file is written by this
+    process from rerun's in-memory stream (not by rerun's own file sink, which reports a full
+    disk only in its log and leaves a truncated file), so a write error is a ``WriterError``
+    and nothing is put at the name.
+    """
 
     def __init__(self, target: tuple[str, str | None], *, force: bool = False) -> None:
         self.kind, self.where = target
@@ -44,9 +95,22 @@ class RerunSink:
         self.drawer: RerunDrawer | None = None
         self._out: AtomicFile | None = None
         self._memory: Any = None
+        self._stream: Any = None
         if self.kind == "file":
             with writer_errors():
                 self._out = AtomicFile(Path(str(self.where)), force=force)
+        elif self.kind == "connect":
+            host, port = viewer_address(str(self.where))
+            if not listening(host, port):
+                raise WriterError(
+                    f"--connect {self.where}: no rerun viewer is listening at {host}:{port} "
+                    "(start one with `rerun`, or write a file with --rrd)"
+                )
+        elif self.kind == "spawn" and not has_display():
+            raise WriterError(
+                "--spawn: no display (DISPLAY and WAYLAND_DISPLAY are unset), so no viewer "
+                "could show the run; write a file with --rrd FILE instead"
+            )
 
     def _open(self, rid: str) -> None:
         # a file has no one watching live: let the batcher gather more before it wakes
@@ -61,10 +125,19 @@ class RerunSink:
         rr.set_log_time_enabled(False, recording=rec)
         bp = blueprint()
         if self.kind == "file":
-            assert self._out is not None
-            rec.save(self._out.tmp, default_blueprint=bp)
+            self._stream = rr.binary_stream(recording=rec)
+            rec.send_blueprint(bp)
         elif self.kind == "spawn":
             rec.spawn(default_blueprint=bp)
+            deadline = time.monotonic() + SPAWN_WAIT_S
+            while not listening("127.0.0.1", DEFAULT_PORT, timeout=0.5):
+                if time.monotonic() > deadline:
+                    rec.disconnect()
+                    raise WriterError(
+                        f"--spawn: the rerun viewer did not start within {SPAWN_WAIT_S:.0f} s; "
+                        "write a file with --rrd FILE instead"
+                    )
+                time.sleep(0.2)
         elif self.kind == "connect":
             rec.connect_grpc(str(self.where), default_blueprint=bp)
         elif self.kind == "memory":
@@ -88,11 +161,16 @@ class RerunSink:
             return
         if self.drawer is not None:
             self.drawer.flush_series()
-        # disconnecting flushes and writes the footer
+        data = None
+        if self._stream is not None:
+            # one read holds the whole recording with its footer; reads taken part way are
+            # separate recordings that concatenated do not verify
+            data = self._stream.read(flush=True) or b""
         self.rec.disconnect()
         self.rec = None
         if self._out is not None:
             with writer_errors():
+                self._out.write(data or b"")
                 self._out.commit()
 
     def abort(self) -> None:

@@ -313,3 +313,66 @@ def test_sigterm_to_a_suite_with_workers_keeps_every_finished_log(tmp_path: Path
     assert {p.name for p in out.glob("*.mcap")} <= logged
     children = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True)
     assert children.stdout.strip() == ""
+
+
+def test_a_full_disk_under_an_rrd_is_an_error_not_a_truncated_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from replay.view import replay_to_rerun
+
+    rrd = tmp_path / "run.rrd"
+    real_open = AtomicFile.open
+    monkeypatch.setattr(
+        AtomicFile, "open", lambda self, mode="wb": _Full(real_open(self, mode), 4096)
+    )
+    scene = load_scene(FIG2)
+    with pytest.raises(WriterError, match=r"(?i)no space left"):
+        record_plan(scene, resolve_params(scene.planner), None, ("file", str(rrd)))
+    assert not rrd.exists()
+    log = read_log(ROOT / "tests" / "golden" / "fig2.mcap")
+    with pytest.raises(WriterError, match=r"(?i)no space left"):
+        replay_to_rerun(log, ("file", str(rrd)))
+    assert not rrd.exists()
+    assert not list(tmp_path.glob(".*partial*"))
+
+
+def test_an_rrd_holds_the_whole_recording(tmp_path: Path) -> None:
+    import rerun.chunk
+
+    rrd = tmp_path / "run.rrd"
+    scene = load_scene(FIG2)
+    record_plan(scene, resolve_params(scene.planner), None, ("file", str(rrd)))
+    reader = rerun.chunk.RrdReader(str(rrd))
+    entities = {c.entity_path for c in reader.stream()}
+    assert {"/world/robot", "/world/plan", "/stats", "/log"} <= entities
+
+
+@pytest.mark.parametrize(
+    ("flag", "needle"),
+    [
+        (("--connect", "foo"), "not a rerun gRPC URL"),
+        (("--connect", "rerun+http://127.0.0.1:70000/proxy"), "port"),
+        (("--connect", "rerun+http://127.0.0.1:{port}/proxy"), "no rerun viewer is listening"),
+        (("--spawn",), "no display"),
+    ],
+)
+def test_a_stream_nobody_receives_is_refused_before_the_run(
+    tmp_path: Path, flag: tuple[str, ...], needle: str
+) -> None:
+    import socket
+
+    with socket.socket() as s:
+        # a port that was free a moment ago: nothing listens there
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env_free = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    args = [a.format(port=port) for a in flag]
+    r = subprocess.run(
+        [sys.executable, "-m", "movplan", "plan", FIG2, "--out", str(tmp_path / "x.mcap"), *args],
+        capture_output=True,
+        text=True,
+        env=env_free,
+        check=False,
+    )
+    assert needle in one_line(r)
+    assert not list(tmp_path.iterdir())
