@@ -4,7 +4,8 @@ The reader trusts nothing: it checks the MCAP magic, the header's ``movplan`` pr
 chunk CRC, the data-section CRC and the summary CRC (so a flipped byte anywhere is found),
 that every schema is a ``movplan.<Event>`` it knows on the topic that event uses, and that
 every message decodes strictly to its event type. Any failure is a :class:`ReaderError` that
-names the byte offset; ``recover=True`` keeps the messages before the damage instead.
+names the byte offset; ``recover=True`` keeps the messages before the damage instead (and
+reads past a damaged header or summary section, which carry no data of the run).
 """
 
 from __future__ import annotations
@@ -62,6 +63,12 @@ class Log:
     library: str = ""
     #: the JSON Schema each schema name carries in the file
     schemas: dict[str, bytes] = field(default_factory=dict)
+    #: parts whose CRC field is zero, so MCAP's rule leaves them unchecked
+    unchecked: list[str] = field(default_factory=list)
+
+    def note_damage(self, what: str) -> None:
+        self.partial = True
+        self.damage = what if self.damage is None else f"{self.damage}; {what}"
 
     @property
     def events(self) -> list[Event]:
@@ -73,7 +80,7 @@ class Log:
         return ev if isinstance(ev, RunManifest) else None
 
 
-def _check_summary_crc(data: bytes, source: str) -> None:
+def _check_summary_crc(data: bytes, source: str, log: Log | None = None) -> None:
     """The footer's CRC covers the summary section; the stream reader does not check it."""
     if len(data) < 8 + 29 + 8:
         raise ReaderError(source, "file too short for an MCAP footer", len(data))
@@ -85,6 +92,8 @@ def _check_summary_crc(data: bytes, source: str) -> None:
         raise ReaderError(source, "no MCAP footer where one must be", footer_at)
     summary_start, _offset_start, crc = struct.unpack_from("<QQI", data, footer_at + 9)
     if crc == 0:
+        if log is not None:
+            log.unchecked.append("the summary section")
         return
     begin = summary_start if summary_start else footer_at
     if begin > footer_at:
@@ -116,15 +125,85 @@ def parse_log(data: bytes, source: str = "<bytes>", *, recover: bool = False) ->
         raise ReaderError(source, "not an MCAP file (bad magic)", 0)
     log = Log(source)
     try:
-        for msg in _iter_messages(data, source, log):
+        for msg in _iter_messages(data, source, log, recover):
             log.messages.append(msg)
-        _check_summary_crc(data, source)
+        _check_summary_crc(data, source, log)
     except ReaderError as exc:
         if not recover or exc.foreign:
             raise
-        log.partial = True
-        log.damage = str(exc)
+        log.note_damage(str(exc))
+    if recover and log.damage and not any(n.startswith(SCHEMA_PREFIX) for n in log.schemas):
+        # a damaged header was read past on the promise of movplan schemas that never came
+        raise ReaderError(source, f"not a movplan log ({log.damage})", 0, foreign=True)
     return log
+
+
+def _flipped(profile: str, ours: str) -> bool:
+    """Whether ``profile`` reads as ours with one or two bytes damaged (a different tool's
+    profile differs in length or in most bytes, and stays foreign)."""
+    if len(profile) != len(ours):
+        return False
+    return sum(a != b for a, b in zip(profile, ours, strict=True)) <= 2
+
+
+def _read_header_or_resync(data: bytes, source: str, log: Log) -> int | None:
+    """In recovery: ``None`` when the first record reads as a header (the loop reads it),
+    else the offset of the first record of ours after it, the damage noted."""
+    at = len(MAGIC)
+    problem = None
+    if at + 9 > len(data) or data[at] != OP_HEADER:
+        problem = "no header record"
+    else:
+        (length,) = _U64.unpack_from(data, at + 1)
+        end = at + 9 + length
+        try:
+            if end > len(data) or length > RECORD_SIZE_LIMIT:
+                raise ReaderError(source, "implausible header length", at)
+            _p, a = _string(data, at + 9, end, source, at)
+            _lib, b = _string(data, a, end, source, at)
+            if b != end:
+                # the header holds two strings and nothing else: a length that disagrees
+                # with them was damaged
+                raise ReaderError(source, "header length disagrees with its strings", at)
+        except ReaderError as exc:
+            problem = exc.reason
+    if problem is None:
+        return None
+    resync = _resync_after_header(data, at + 1)
+    if resync is None:
+        return None
+    log.note_damage(f"damaged MCAP header at byte {at}: {problem} (read past it)")
+    return resync
+
+
+def _resync_after_header(data: bytes, start: int) -> int | None:
+    """The offset of the first record after a damaged header that proves itself ours: a
+    schema named ``movplan.*`` or a chunk that decompresses to its declared size and CRC.
+    Found by trying each offset; the header is short, so the search is too."""
+    for p in range(start, min(len(data) - 9, start + 4096)):
+        if data[p] not in (OP_SCHEMA, OP_CHUNK):
+            continue
+        (length,) = _U64.unpack_from(data, p + 1)
+        body, end = p + 9, p + 9 + length
+        if length > RECORD_SIZE_LIMIT or end > len(data):
+            continue
+        try:
+            if data[p] == OP_SCHEMA:
+                rec = Schema.read(ReadDataStream(io.BytesIO(data[body:end])))
+                if rec.name.startswith(SCHEMA_PREFIX):
+                    return p
+                continue
+            _start, _stop, size, crc = _CHUNK_HEAD.unpack_from(data, body)
+            compression, at = _string(data, body + _CHUNK_HEAD.size, end, "", p)
+            (records_len,) = _U64.unpack_from(data, at)
+            if at + 8 + records_len > end:
+                continue
+            raw = decompress_chunk(compression, data[at + 8 : at + 8 + records_len], size, "", p)
+        except Exception:  # any parse failure means this offset is not a record start
+            continue
+        if crc != 0 and zlib.crc32(raw) == crc:
+            return p
+    return None
 
 
 _U32 = struct.Struct("<I")
@@ -175,16 +254,27 @@ def _string(data: bytes, at: int, end: int, source: str, where: int) -> tuple[st
         raise ReaderError(source, "damaged MCAP: corrupt text in a record", where) from None
 
 
-def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
+def _iter_messages(
+    data: bytes, source: str, log: Log, recover: bool = False
+) -> Iterator[LogMessage]:
     """The file's records, parsed here with struct: the ones that matter (header, schemas,
     channels, chunks, the data end with its CRC over everything before it) are read, the
-    indexes are stepped over. The summary section is covered by its own CRC, checked later."""
+    indexes are stepped over. The summary section is covered by its own CRC, checked later;
+    its copies of the schemas and channels are never read over the data section's.
+
+    ``recover`` reads past a damaged header (a flipped profile byte, a broken length) when
+    the schemas that follow are ours: the header carries no data of the run."""
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     seen_header = False
     seen_end = False
     off, n = len(MAGIC), len(data)
     while off < n:
+        if recover and not seen_header and off == len(MAGIC):
+            resynced = _read_header_or_resync(data, source, log)
+            if resynced is not None:
+                seen_header, off = True, resynced
+                continue
         if off + 9 > n:
             raise ReaderError(
                 source, "damaged MCAP: truncated (the file ends inside a record)", off
@@ -197,23 +287,27 @@ def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
             raise ReaderError(
                 source, "damaged MCAP: truncated (the file ends inside a record)", off
             )
-        if opcode == OP_HEADER:
+        if opcode == OP_HEADER and not seen_header:
             profile, at = _string(data, body, end, source, off)
             library, _ = _string(data, at, end, source, off)
             seen_header = True
             if profile != PROFILE:
-                raise ReaderError(
-                    source, f"MCAP from another tool (profile {profile!r})", off, foreign=True
-                )
+                if not (recover and _flipped(profile, PROFILE)):
+                    raise ReaderError(
+                        source, f"MCAP from another tool (profile {profile!r})", off, foreign=True
+                    )
+                log.note_damage(f"header profile {profile!r} is not {PROFILE!r} at byte {off}")
             log.library = library
         elif not seen_header:
             raise ReaderError(source, "MCAP without a header", off)
-        elif opcode in (OP_SCHEMA, OP_CHANNEL):
+        elif opcode in (OP_SCHEMA, OP_CHANNEL) and not seen_end:
             _schema_or_channel(opcode, data[body:end], schemas, channels, log, source, off)
         elif opcode == OP_CHUNK and not seen_end:
             if body + _CHUNK_HEAD.size > end:
                 raise ReaderError(source, "damaged MCAP: short chunk record", off)
             _start, _stop, size, crc = _CHUNK_HEAD.unpack_from(data, body)
+            if crc == 0:
+                log.unchecked.append(f"the chunk at byte {off}")
             compression, at = _string(data, body + _CHUNK_HEAD.size, end, source, off)
             if at + 8 > end:
                 raise ReaderError(source, "damaged MCAP: short chunk record", off)
@@ -250,6 +344,8 @@ def _iter_messages(data: bytes, source: str, log: Log) -> Iterator[LogMessage]:
             if length < 4:
                 raise ReaderError(source, "damaged MCAP: short data-end record", off)
             (crc,) = _U32.unpack_from(data, body)
+            if crc == 0:
+                log.unchecked.append("the data section")
             if crc != 0 and crc != zlib.crc32(data[:off]):
                 raise ReaderError(
                     source, "damaged MCAP: CRC mismatch (the bytes were altered)", off

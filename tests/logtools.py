@@ -50,9 +50,17 @@ def renumber(msgs: list[Raw]) -> list[Raw]:
     return msgs
 
 
-def write_raw(msgs: list[Raw], path: Path | None = None, profile: str = "movplan") -> bytes:
+def write_raw(
+    msgs: list[Raw], path: Path | None = None, profile: str = "movplan", *, crcs: bool = True
+) -> bytes:
     buf = io.BytesIO()
-    w = Writer(buf, compression=CompressionType.ZSTD, chunk_size=1 << 14, enable_data_crcs=True)
+    w = Writer(
+        buf,
+        compression=CompressionType.ZSTD,
+        chunk_size=1 << 14,
+        enable_crcs=crcs,
+        enable_data_crcs=crcs,
+    )
     w.start(profile=profile, library="tests")
     channels: dict[str, int] = {}
     for m in msgs:

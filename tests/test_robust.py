@@ -376,3 +376,70 @@ def test_a_stream_nobody_receives_is_refused_before_the_run(
     )
     assert needle in one_line(r)
     assert not list(tmp_path.iterdir())
+
+
+GOLDEN_FIG2 = ROOT / "tests" / "golden" / "fig2.mcap"
+
+
+def _summary_span(data: bytes) -> tuple[int, int]:
+    import struct
+
+    footer_at = len(data) - 8 - 29
+    (summary_start,) = struct.unpack_from("<Q", data, footer_at + 9)
+    return summary_start, footer_at
+
+
+def test_recovery_trusts_the_data_section_over_a_damaged_summary() -> None:
+    from replay.reader import parse_log
+    from replay.validate import validate
+
+    good = GOLDEN_FIG2.read_bytes()
+    whole = parse_log(good)
+    begin, end = _summary_span(good)
+    # every fourth byte of the summary, each flipped alone: schema and channel copies included
+    for pos in range(begin, end, 4):
+        bad = bytearray(good)
+        bad[pos] ^= 0x10
+        log = parse_log(bytes(bad), recover=True)
+        assert len(log.messages) == len(whole.messages), pos
+        assert log.schemas == whole.schemas, pos
+        assert log.partial and log.damage, pos
+        validate(log)  # a verdict, never an exception
+
+
+@pytest.mark.parametrize("pos", [9, 10, 12, 16, 20, 22, 26])
+def test_recovery_reads_past_a_damaged_header(tmp_path: Path, pos: int) -> None:
+    bad = bytearray(GOLDEN_FIG2.read_bytes())
+    bad[pos] ^= 0x04
+    path = tmp_path / "bad.mcap"
+    path.write_bytes(bytes(bad))
+    one_line(movplan("validate", str(path)))
+    r = movplan("validate", str(path), "--recover")
+    assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
+    n = len(read_log(GOLDEN_FIG2).messages)
+    assert f"PARTIAL: {path}: 0 violation(s) in the {n} messages salvaged" in r.stdout
+
+
+def test_a_damaged_header_over_another_tools_data_stays_foreign(tmp_path: Path) -> None:
+    from .logtools import raw_messages, write_raw
+
+    msgs = raw_messages(GOLDEN_FIG2)
+    foreign = [dict(m, schema="ros.Thing") for m in msgs]
+    data = write_raw(foreign, profile="movplen")
+    path = tmp_path / "foreign.mcap"
+    path.write_bytes(data)
+    assert "no movplan schema" in one_line(movplan("validate", str(path), "--recover"))
+
+
+def test_a_log_without_crcs_says_so(tmp_path: Path) -> None:
+    from .logtools import raw_messages, write_raw
+
+    path = tmp_path / "nocrc.mcap"
+    write_raw(raw_messages(GOLDEN_FIG2), path, crcs=False)
+    r = movplan("validate", str(path))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "CRCs absent" in r.stdout and "chunk(s)" in r.stdout
+    ok = movplan("validate", str(GOLDEN_FIG2))
+    assert ok.returncode == 0 and "CRCs absent" not in ok.stdout
+    js = json.loads(movplan("validate", str(path), "--json").stdout)
+    assert "the data section" in js["crcs_absent"]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -55,6 +55,7 @@ def validate_cmd(
                     "violations": [{"seq": v.seq, "message": v.message} for v in report.violations],
                     "warnings": [{"seq": v.seq, "message": v.message} for v in report.warnings],
                     "remote_pushes": len(report.remote_pushes),
+                    "crcs_absent": data.unchecked,
                     "tolerance": report.tolerance,
                     "tolerance_from": report.tolerance_source,
                 },
@@ -66,11 +67,13 @@ def validate_cmd(
             typer.echo(str(v))
         for v in report.warnings:
             typer.echo(f"warning: {v}")
+        if data.unchecked:
+            typer.echo(f"note: CRCs absent, so these bytes were not checked: {crcs_absent(data)}")
         n = len(report.violations)
         if report.partial:
             typer.echo(
                 f"PARTIAL: {log}: {n} violation(s) in the {report.messages} messages "
-                f"before the damage ({data.damage})"
+                f"salvaged (damage: {data.damage})"
             )
         else:
             verdict = "OK" if report.ok else f"{n} violation(s)"
@@ -81,6 +84,13 @@ def validate_cmd(
                 f"{report.tolerance:g} from {report.tolerance_source}{extra})"
             )
     raise typer.Exit(0 if report.ok else 1)
+
+
+def crcs_absent(data: Any) -> str:
+    chunks = [u for u in data.unchecked if u.startswith("the chunk")]
+    rest = [u for u in data.unchecked if not u.startswith("the chunk")]
+    parts = ([f"{len(chunks)} chunk(s)"] if chunks else []) + rest
+    return ", ".join(parts)
 
 
 def info_cmd(
