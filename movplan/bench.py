@@ -10,11 +10,11 @@ import math
 import statistics
 import time
 from collections.abc import Callable
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from .bundled import scenes_root
 from .dijkstra import SubgoalGraph
 from .geometry import (
     Disk,
@@ -97,8 +97,7 @@ def bench_distance(repeats: int, quick: bool) -> None:
 
 
 def paper_scenes() -> list[Path]:
-    root = Path(str(resources.files("movplan"))).parent / "scenes" / "paper"
-    return sorted(root.glob("fig*.json"))
+    return sorted((scenes_root() / "paper").glob("fig*.json"))
 
 
 def bench_planning(repeats: int, quick: bool) -> None:

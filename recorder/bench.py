@@ -71,7 +71,7 @@ def bench_suite(quick: bool) -> None:
         try:
             from distributed import LocalCluster
         except ImportError:
-            print("  (Dask not installed: pip install 'movplan[cluster]' for the cluster figure)")
+            print("  (Dask not installed: pip install -e '.[cluster]' for the cluster figure)")
         else:
             with LocalCluster(
                 n_workers=2,

@@ -206,7 +206,9 @@ def bench_cmd(
     from ..bench import run_all
 
     if validation_sweep is not None:
-        root = Path(__file__).resolve().parent.parent.parent / "scenes"
+        from ..bundled import scenes_root
+
+        root = scenes_root()
         paths = sorted(p for d in ("paper", "examples", "bench") for p in (root / d).glob("*.json"))
         t0 = time.perf_counter()
         runs, rejected = sweep(paths, parse_seeds(validation_sweep), progress=progress_bar)
