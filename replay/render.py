@@ -131,7 +131,8 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
     frames.append(
         Frame(
             f"step {events[-1].step}: {status}"
-            + (f", cost {result.cost['total']:.2f}" if result is not None else ""),
+            # a run without a plan has no cost: its zero would read as a free plan
+            + (f", cost {result.cost['total']:.2f}" if result and status == "success" else ""),
             state,
             # without a plan the robot never left s
             robot=path[-1] if path else (float(start[0]), float(start[1])),
@@ -141,16 +142,87 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
     return scene, frames
 
 
+#: legend rows before the legend says less: one entry per weight, then only the range
+LEGEND_ROWS = 3
+_ROW_H = 18
+
+
+def _entry_width(label: str) -> float:
+    # 11 px Helvetica averages about 6.2 px a character; the swatch and gap take 26
+    return 26 + 6.2 * len(label)
+
+
+def legend_layout(
+    entries: list[tuple[str, float]], left: float, right: float
+) -> list[tuple[float, int]]:
+    """Where each legend entry goes: left to right, wrapping before the right edge."""
+    spots: list[tuple[float, int]] = []
+    x, y = left, 30
+    for label, _w in entries:
+        w = _entry_width(label)
+        if x > left and x + w > right:
+            x, y = left, y + _ROW_H
+        spots.append((x, y))
+        x += w
+    return spots
+
+
+def legend_entries(objects: list[dict[str, Any]], room: float) -> list[tuple[str, float]]:
+    """The legend, heaviest first, as detailed as fits in ``LEGEND_ROWS`` rows of ``room``
+    pixels: every object by name; else one entry per weight with its count; else the
+    immovable count and the lightest and heaviest weights."""
+
+    def fits(entries: list[tuple[str, float]]) -> bool:
+        spots = legend_layout(entries, 0.0, room)
+        return not spots or spots[-1][1] < 30 + LEGEND_ROWS * _ROW_H
+
+    def weight(o: dict[str, Any]) -> float:
+        return float(o["weight"]) if o.get("movable", True) else math.inf
+
+    ordered = sorted(objects, key=lambda o: -weight(o))
+    each = [
+        (
+            f"{o['id']} ({'immovable' if not math.isfinite(weight(o)) else f'w {weight(o):g}'})",
+            weight(o),
+        )
+        for o in ordered
+    ]
+    if fits(each):
+        return each
+    counts: dict[float, int] = {}
+    for o in ordered:
+        counts[weight(o)] = counts.get(weight(o), 0) + 1
+    grouped = [
+        (f"{'immovable' if not math.isfinite(w) else f'w {w:g}'} x{n}", w)
+        for w, n in counts.items()
+    ]
+    if fits(grouped):
+        return grouped
+    finite = [w for w in counts if math.isfinite(w)]
+    brief = [(f"immovable x{counts[math.inf]}", math.inf)] if math.inf in counts else []
+    if finite:
+        n = sum(counts[w] for w in finite)
+        brief += [
+            (f"heaviest w {max(finite):g}", max(finite)),
+            (f"lightest w {min(finite):g}", min(finite)),
+        ]
+        brief.append((f"({n} movable)", min(finite)))
+    return brief
+
+
 def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
     scene, frames = frames_of(log)
     lo, hi = scene["workspace"]["min"], scene["workspace"]["max"]
     span_x, span_y = hi[0] - lo[0], hi[1] - lo[1]
     scale = frame_px / max(span_x, span_y)
     fw, fh = span_x * scale, span_y * scale
-    pad, cap, legend_h = 14, 34, 72
+    pad, cap = 14, 34
     cols = max(1, min(columns, len(frames)))
     rows = math.ceil(len(frames) / cols)
     width = cols * (fw + pad) + pad
+    entries = legend_entries(scene["objects"], width - 2 * pad)
+    spots = legend_layout(entries, pad, width - pad)
+    legend_h = (max(y for _, y in spots) if spots else 30) + 14 + 28
     height = legend_h + rows * (fh + cap + pad) + pad
     movable = [o for o in scene["objects"] if o.get("movable", True)]
     w_max = max((o["weight"] for o in movable), default=1.0)
@@ -162,26 +234,18 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
 
     out = [
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" height="{height:.0f}" '
-        f'viewBox="0 0 {width:.0f} {height:.0f}" font-family="Helvetica, Arial, sans-serif">',
+        f'viewBox="0 0 {width:.0f} {height:.0f}" '
+        'font-family="Helvetica, Arial, DejaVu Sans, sans-serif">',
         f"<title>{escape(scene['name'])}: {len(frames)} frames</title>",
         f'<rect width="{width:.0f}" height="{height:.0f}" fill="#ffffff"/>',
         f'<text x="{pad}" y="20" font-size="15" font-weight="bold">{escape(scene["name"])}</text>',
     ]
-    # legend: every object's shade and weight, heaviest first
-    x = float(pad)
-    items = sorted(
-        scene["objects"],
-        key=lambda o: -(o.get("weight", math.inf) if o.get("movable", True) else math.inf),
-    )
-    for o in items:
-        w = o["weight"] if o.get("movable", True) else math.inf
-        label = f"{o['id']} ({'immovable' if not math.isfinite(w) else f'w {w:g}'})"
+    for (lx, ly), (label, w) in zip(spots, entries, strict=True):
         out.append(
-            f'<rect x="{x}" y="30" width="14" height="14" fill="{weight_hex(w, w_min, w_max)}" '
-            f'stroke="#000" stroke-width="0.5"/>'
+            f'<rect x="{lx:.1f}" y="{ly}" width="14" height="14" '
+            f'fill="{weight_hex(w, w_min, w_max)}" stroke="#000" stroke-width="0.5"/>'
         )
-        out.append(f'<text x="{x + 18}" y="42" font-size="11">{escape(label)}</text>')
-        x += 26 + 6.2 * len(label)
+        out.append(f'<text x="{lx + 18:.1f}" y="{ly + 12}" font-size="11">{escape(label)}</text>')
     out.append(
         f'<text x="{pad}" y="{legend_h - 12}" font-size="10" fill="#555">darker is heavier; '
         "dashed: before shove_aside; orange: W; blue: robot; red dots: chosen subgoals</text>"
@@ -248,56 +312,21 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
     return "\n".join(out) + "\n"
 
 
-def rasteriser() -> str | None:
-    """The SVG rasteriser this machine has (``rsvg-convert`` or Chromium), or None: asked
-    before anything is written, so a missing tool leaves no half-done output."""
-    import shutil
-
-    for tool in ("rsvg-convert", "chromium", "chromium-browser"):
-        if shutil.which(tool):
-            return tool
-    return None
+#: the SVG names Helvetica and Arial first; where neither is installed (most Linux machines)
+#: the PNG falls back to DejaVu Sans, then to whatever sans-serif the system has
+FALLBACK_SANS = "DejaVu Sans"
 
 
-def rasterise(svg_path: str, png_path: str) -> str:
-    """SVG to PNG with whichever rasteriser this machine has; returns the tool's name."""
-    import shutil
-    import subprocess
-    import tempfile
+def rasterise(svg: str) -> bytes:
+    """The SVG as PNG bytes, by resvg (through ``resvg-py``): no system tool needed. Text
+    needs a font on the system; without one the labels are left out, the drawing is whole."""
+    import resvg_py
 
-    rsvg = shutil.which("rsvg-convert")
-    if rsvg:
-        subprocess.run([rsvg, "-o", png_path, svg_path], check=True, capture_output=True)
-        return "rsvg-convert"
-    browser = shutil.which("chromium") or shutil.which("chromium-browser")
-    if browser:
-        import re
-        from pathlib import Path
-
-        head = Path(svg_path).read_text()[:400]
-        m = re.search(r'width="(\d+)" height="(\d+)"', head)
-        size = f"{m.group(1)},{m.group(2)}" if m else "1200,900"
-        with tempfile.TemporaryDirectory() as profile:
-            subprocess.run(
-                [
-                    browser,
-                    "--headless",
-                    "--no-sandbox",
-                    "--disable-gpu",
-                    "--disable-quic",
-                    "--no-first-run",
-                    "--disable-background-networking",
-                    "--disable-sync",
-                    "--disable-component-update",
-                    f"--user-data-dir={profile}",
-                    "--hide-scrollbars",
-                    f"--window-size={size}",
-                    f"--screenshot={Path(png_path).resolve()}",
-                    Path(svg_path).resolve().as_uri(),
-                ],
-                check=True,
-                capture_output=True,
-                timeout=120,
+    try:
+        return bytes(
+            resvg_py.svg_to_bytes(
+                svg_string=svg, background="#ffffff", sans_serif_family=FALLBACK_SANS
             )
-        return "chromium"
-    raise ReplayError("no rasteriser found for --png (install librsvg2-bin or chromium)")
+        )
+    except ValueError as exc:
+        raise ReplayError(f"the SVG does not rasterise: {exc}") from None

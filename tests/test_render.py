@@ -3,12 +3,15 @@ and the last, built from the log alone."""
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from movplan.events import RunResult
 from replay.reader import read_log
@@ -70,3 +73,37 @@ def test_cli_render(tmp_path: Path) -> None:
         timeout=300,
     )
     assert r.returncode == 2 and "exists" in r.stderr
+
+
+@given(
+    st.lists(
+        st.tuples(
+            st.text(alphabet="abcdefghij-0123456789", min_size=1, max_size=30),
+            st.one_of(st.floats(0.1, 100), st.just(math.inf)),
+            st.booleans(),
+        ),
+        min_size=1,
+        max_size=400,
+    ),
+    st.integers(200, 1500),
+)
+def test_the_legend_stays_on_the_canvas_and_within_its_rows(
+    objs: list[tuple[str, float, bool]], room: int
+) -> None:
+    from replay.render import _ROW_H, LEGEND_ROWS, _entry_width, legend_entries, legend_layout
+
+    objects = [
+        {
+            "id": f"{name}{i}",
+            "weight": w if math.isfinite(w) else 1.0,
+            "movable": mov and math.isfinite(w),
+        }
+        for i, (name, w, mov) in enumerate(objs)
+    ]
+    entries = legend_entries(objects, room)
+    spots = legend_layout(entries, 0.0, room)
+    for (x, _y), (label, _w) in zip(spots, entries, strict=True):
+        # one entry wider than the whole row is the only one allowed past the edge
+        assert x + _entry_width(label) <= room or x == 0.0
+    # at most LEGEND_ROWS rows, unless even the four-entry summary needs more (a narrow canvas)
+    assert not spots or spots[-1][1] < 30 + LEGEND_ROWS * _ROW_H or len(entries) <= 4

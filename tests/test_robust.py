@@ -28,6 +28,7 @@ from .conftest import ROOT, SCENES
 
 FIG2 = str(SCENES / "paper" / "fig2.json")
 FIG5 = str(SCENES / "paper" / "fig5.json")
+GOLDEN_FIG2 = ROOT / "tests" / "golden" / "fig2.mcap"
 
 
 def movplan(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
@@ -220,27 +221,38 @@ def test_a_decompression_bomb_is_refused_unopened(tmp_path: Path) -> None:
     assert "implausible chunk size" in line and time.monotonic() - t0 < 20
 
 
-def test_render_png_without_a_rasteriser_writes_nothing(tmp_path: Path) -> None:
-    """Checked first: no SVG is left behind that a retry would then need --force for."""
+def test_render_png_needs_no_system_tool(tmp_path: Path) -> None:
     env = {**os.environ, "PATH": str(tmp_path)}  # no rsvg-convert, no chromium
     out = tmp_path / "run.svg"
     r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "movplan",
-            "render",
-            str(ROOT / "tests" / "golden" / "fig2.mcap"),
-            "-o",
-            str(out),
-            "--png",
-        ],
+        [sys.executable, "-m", "movplan", "render", str(GOLDEN_FIG2), "-o", str(out), "--png"],
         capture_output=True,
         text=True,
         env=env,
         check=False,
     )
-    assert "rasteriser" in one_line(r)
+    assert r.returncode == 0, r.stderr
+    png = out.with_suffix(".png").read_bytes()
+    assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 10_000
+    assert not list(tmp_path.glob(".*partial*"))
+
+
+def test_a_png_that_cannot_be_written_leaves_no_svg_either(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import replay.render
+
+    def broken(svg: str) -> bytes:
+        raise replay.render.ReplayError("the SVG does not rasterise: test")
+
+    monkeypatch.setattr(replay.render, "rasterise", broken)
+    from typer.testing import CliRunner
+
+    from movplan.cli.main import app
+
+    out = tmp_path / "run.svg"
+    r = CliRunner().invoke(app, ["render", str(GOLDEN_FIG2), "-o", str(out), "--png"])
+    assert r.exit_code == 2 and "does not rasterise" in r.output
     assert not out.exists() and not list(tmp_path.glob(".*partial*"))
 
 
@@ -376,9 +388,6 @@ def test_a_stream_nobody_receives_is_refused_before_the_run(
     )
     assert needle in one_line(r)
     assert not list(tmp_path.iterdir())
-
-
-GOLDEN_FIG2 = ROOT / "tests" / "golden" / "fig2.mcap"
 
 
 def _summary_span(data: bytes) -> tuple[int, int]:

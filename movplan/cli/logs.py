@@ -143,12 +143,10 @@ def render_cmd(
 ) -> None:
     """A filmstrip of the run in the style of the paper's figures, from the log alone."""
     from replay.errors import ReplayError
-    from replay.render import rasterise, rasteriser, render_svg
+    from replay.render import rasterise, render_svg
 
     if columns < 1:
         fail(f"--columns must be >= 1, got {columns}")
-    if png and rasteriser() is None:
-        fail("--png needs a rasteriser: install librsvg2-bin (rsvg-convert) or chromium")
     targets = [out] + ([out.with_suffix(".png")] if png else [])
     for t in targets:
         if t.exists() and not force:
@@ -156,10 +154,12 @@ def render_cmd(
     data = read_log_or_fail(log)
     try:
         svg = render_svg(data, columns=columns)
+        # rasterised before anything is written: a failure leaves neither file
+        picture = rasterise(svg) if png else None
         write_atomic(out, svg, force=force)
-        if png:
-            tool = rasterise(str(out), str(out.with_suffix(".png")))
-            typer.echo(f"wrote {out.with_suffix('.png')} ({tool})")
+        if picture is not None:
+            write_atomic(out.with_suffix(".png"), picture, force=force)
+            typer.echo(f"wrote {out.with_suffix('.png')}")
     except ReplayError as exc:
         fail(str(exc))
     except OSError as exc:
