@@ -241,8 +241,15 @@ def bench_runs(repeats: int, quick: bool) -> None:
         )
 
 
-def compare_global_planners(paths: list[Path], seeds: list[int], repeats: int) -> str:
-    """A markdown table: the grid and Voronoi global planners on each scene and seed."""
+def compare_global_planners(
+    paths: list[Path],
+    seeds: list[int],
+    repeats: int,
+    progress: Callable[[int, int], None] | None = None,
+) -> str:
+    """A markdown table: the grid and Voronoi global planners on each scene and seed;
+    ``progress(done, total)`` is told after each planner's cell."""
+    total, done = 2 * len(paths) * len(seeds), 0
     rows = [
         "| scene | seed | grid: status | cost | ms | L calls | voronoi: status | cost | ms "
         "| L calls |",
@@ -261,6 +268,9 @@ def compare_global_planners(paths: list[Path], seeds: list[int], repeats: int) -
                 agg[which].append((res.status, res.cost.total, t, calls))
                 cost = f"{res.cost.total:.2f}" if res.status == "success" else "-"
                 cells.append(f"{res.status} | {cost} | {t * 1000:.0f} | {calls}")
+                done += 1
+                if progress is not None:
+                    progress(done, total)
             rows.append(f"| {sc.name} | {seed} | {cells[0]} | {cells[1]} |")
     rows += [
         "",

@@ -285,10 +285,10 @@ def _failed(scene: str, seed: int, reason: str) -> dict[str, Any]:
     }
 
 
-def progress_bar(done: int, total: int) -> None:
+def progress_bar(done: int, total: int, label: str = "suite") -> None:
     width = 30
     filled = int(width * done / max(1, total))
-    sys.stderr.write(f"\rsuite [{'#' * filled}{'.' * (width - filled)}] {done}/{total} runs")
+    sys.stderr.write(f"\r{label} [{'#' * filled}{'.' * (width - filled)}] {done}/{total} runs")
     if done == total:
         sys.stderr.write("\n")
     sys.stderr.flush()

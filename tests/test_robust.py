@@ -452,3 +452,11 @@ def test_a_log_without_crcs_says_so(tmp_path: Path) -> None:
     assert ok.returncode == 0 and "CRCs absent" not in ok.stdout
     js = json.loads(movplan("validate", str(path), "--json").stdout)
     assert "the data section" in js["crcs_absent"]
+
+
+def test_compare_shows_progress_and_refuses_zero_repeats() -> None:
+    r = movplan("compare", FIG2, "--repeats", "1")
+    assert r.returncode == 0, r.stderr
+    assert "compare [" in r.stderr and "2/2 runs" in r.stderr
+    assert "| grid |" in r.stdout
+    assert "--repeats" in one_line(movplan("compare", FIG2, "--repeats", "0"))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import json
 import math
@@ -166,14 +167,19 @@ def compare_cmd(
     """The grid and Voronoi global planners side by side: a markdown table of status, cost,
     time and calls of L per scene and seed, and their success rates."""
     from recorder.errors import RecorderError
-    from recorder.suite import parse_seeds
+    from recorder.suite import parse_seeds, progress_bar
 
     from ..bench import compare_global_planners
 
     try:
         seed_list = parse_seeds(seeds)
         paths = list(iter_scene_files(scenes))
-        typer.echo(compare_global_planners(paths, seed_list, max(1, repeats)))
+        if repeats < 1:
+            fail(f"--repeats must be >= 1, got {repeats}")
+        table = compare_global_planners(
+            paths, seed_list, repeats, functools.partial(progress_bar, label="compare")
+        )
+        typer.echo(table)
     except SceneError as exc:
         fail(f"{exc.source}: {exc.problems[0]}")
     except RecorderError as exc:
