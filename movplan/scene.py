@@ -233,15 +233,7 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
             x0, y0, x1, y1 = obj.bounds()
             if x0 < wmin[0] or y0 < wmin[1] or x1 > wmax[0] or y1 > wmax[1]:
                 ck.add(f"objects[{index[obj.id]}].parts", "extends outside the workspace")
-    # boxes first, all pairs at once: only boxes that overlap need the exact distance
-    boxes = np.array([o.bounds() for o in objects]).reshape(-1, 4)
-    hit = (
-        (boxes[:, None, 0] < boxes[None, :, 2])
-        & (boxes[None, :, 0] < boxes[:, None, 2])
-        & (boxes[:, None, 1] < boxes[None, :, 3])
-        & (boxes[None, :, 1] < boxes[:, None, 3])
-    )
-    pairs = list(zip(*np.nonzero(np.triu(hit, k=1)), strict=True))
+    pairs = overlapping_boxes(np.array([o.bounds() for o in objects]).reshape(-1, 4))
     for k, (a_i, b_i) in enumerate(pairs):
         if len(ck.problems) > MAX_PROBLEMS:
             # enough to fix first; the exact distance of thousands of pairs would take minutes
@@ -290,6 +282,30 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
         planner=dict(planner),
         document=data,
     )
+
+
+def overlapping_boxes(boxes: Array) -> list[tuple[int, int]]:
+    """Pairs ``(i, j)``, ``i < j``, of boxes ``[x0, y0, x1, y1]`` whose interiors overlap, in
+    row-major order: through an STR tree, so 10,000 objects cost their near pairs, not the
+    10^8 of all pairs."""
+    if len(boxes) < 2:
+        return []
+    import shapely
+
+    geoms = shapely.box(boxes[:, 0], boxes[:, 1], boxes[:, 2], boxes[:, 3])
+    left, right = shapely.STRtree(geoms).query(geoms, predicate="intersects")
+    keep = left < right
+    i, j = left[keep], right[keep]
+    # intersects counts boxes that only touch; their interiors do not overlap
+    strict = (
+        (boxes[i, 0] < boxes[j, 2])
+        & (boxes[j, 0] < boxes[i, 2])
+        & (boxes[i, 1] < boxes[j, 3])
+        & (boxes[j, 1] < boxes[i, 3])
+    )
+    i, j = i[strict], j[strict]
+    order = np.lexsort((j, i))
+    return [(int(a), int(b)) for a, b in zip(i[order], j[order], strict=True)]
 
 
 def load_scene(path: str | Path) -> Scene:

@@ -13,6 +13,8 @@ from typing import Any
 import jsonschema
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from movplan import SceneError, load_scene, parse_scene
 
@@ -260,3 +262,28 @@ def test_thousands_of_overlapping_copies_end_quickly() -> None:
     assert time.monotonic() - t0 < 30
     assert len(found) <= 52
     assert any("overlaps object" in p for p in found)
+
+
+@given(
+    st.lists(
+        st.tuples(st.integers(0, 20), st.integers(0, 20), st.integers(0, 6), st.integers(0, 6)),
+        max_size=40,
+    )
+)
+def test_overlapping_boxes_are_the_pairs_whose_interiors_meet(
+    raw: list[tuple[int, int, int, int]],
+) -> None:
+    from movplan.scene import overlapping_boxes
+
+    # integer corners make touching boxes common: they must not count
+    boxes = np.array([[x, y, x + w, y + h] for x, y, w, h in raw], dtype=float).reshape(-1, 4)
+    want = [
+        (i, j)
+        for i in range(len(boxes))
+        for j in range(i + 1, len(boxes))
+        if boxes[i, 0] < boxes[j, 2]
+        and boxes[j, 0] < boxes[i, 2]
+        and boxes[i, 1] < boxes[j, 3]
+        and boxes[j, 1] < boxes[i, 3]
+    ]
+    assert overlapping_boxes(boxes) == want
