@@ -18,13 +18,16 @@ import numpy as np
 from .errors import ParamsError, SceneError
 from .geometry import Array, Disk, generalized_distance
 from .params import KNOBS, PARAM_NAMES, resolve_params
-from .scene_checks import MAX_PROBLEMS, Checker, capped, check_polygon, check_values, parse_json
-
-FORMAT = "movplan.scene/1"
-
-
-FORMAT_PREFIX = "movplan.scene/"
-
+from .scene_checks import (
+    FORMAT,
+    FORMAT_PREFIX,
+    MAX_PROBLEMS,
+    Checker,
+    capped,
+    check_polygon,
+    check_values,
+    parse_json,
+)
 
 #: planner keys a scene may carry; their meaning and ranges live in :mod:`movplan.params`
 PLANNER_KEYS = PARAM_NAMES
@@ -309,8 +312,22 @@ def overlapping_boxes(boxes: Array) -> list[tuple[int, int]]:
 
 
 def load_scene(path: str | Path) -> Scene:
-    """Read and check a scene file; every failure is a :class:`SceneError` naming the file."""
+    """Read and check a scene file; every failure is a :class:`SceneError` naming the file.
+    A ``.svg`` file is a namosim scenario, imported with the default rules
+    (:mod:`movplan.namosim`)."""
     p = Path(path)
+    if p.suffix.lower() == ".svg":
+        from .namosim import explain, import_svg
+
+        try:
+            data = p.read_bytes()
+        except OSError as exc:
+            raise SceneError(str(p), [f"(file): cannot read: {exc.strerror}"]) from None
+        doc = import_svg(data, str(p))
+        try:
+            return parse_scene(doc, str(p))
+        except SceneError as exc:
+            raise SceneError(str(p), explain(exc.problems, doc)) from None
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -318,10 +335,15 @@ def load_scene(path: str | Path) -> Scene:
     return parse_scene(parse_json(text, str(p)), str(p))
 
 
+#: what a folder given as scenes holds: scene files and namosim scenarios
+SCENE_SUFFIXES = (".json", ".svg")
+
+
 def iter_scene_files(paths: list[Path]) -> Iterator[Path]:
-    """Files as given, directories expanded to their ``*.json`` files in sorted order."""
+    """Files as given, directories expanded to their scene files (``*.json``, ``*.svg``) in
+    sorted order."""
     for p in paths:
         if p.is_dir():
-            yield from sorted(p.rglob("*.json"))
+            yield from sorted(f for f in p.rglob("*") if f.suffix.lower() in SCENE_SUFFIXES)
         else:
             yield p

@@ -136,6 +136,8 @@ INT_LIMIT = 2**63 - 1
 
 
 #: at most this many problems are listed; the count of the rest is given
+FORMAT = "movplan.scene/1"
+FORMAT_PREFIX = "movplan.scene/"
 MAX_PROBLEMS = 50
 
 

@@ -19,6 +19,10 @@ app = typer.Typer(
 scene_app = typer.Typer(help="Work with scene files.", no_args_is_help=True)
 
 
+import_app = typer.Typer(help="Import scenes from other tools' formats.", no_args_is_help=True)
+export_app = typer.Typer(help="Export scenes to other tools' formats.", no_args_is_help=True)
+scene_app.add_typer(import_app, name="import")
+scene_app.add_typer(export_app, name="export")
 app.add_typer(scene_app, name="scene")
 
 

@@ -9,10 +9,12 @@ import typer
 
 from ..errors import MovplanError
 from . import logs, planning, scenes, suites
-from .app import app, scene_app
+from .app import app, export_app, import_app, scene_app
 
 # registered here, in the order --help lists them
 scene_app.command("check")(scenes.scene_check)
+import_app.command("namosim")(scenes.import_namosim)
+export_app.command("namosim")(scenes.export_namosim)
 app.command("plan")(planning.plan_cmd)
 app.command("validate")(logs.validate_cmd)
 app.command("info")(logs.info_cmd)
