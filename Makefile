@@ -36,6 +36,7 @@ golden: $(STAMP)
 
 bench-scenes: $(STAMP)
 	$(BIN)/python scenes/bench/make_bench.py
+	$(BIN)/python scenes/bench/import_namosim.py
 
 figures: $(STAMP)
 	$(BIN)/python docs/figures/make_figures.py

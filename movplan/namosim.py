@@ -29,6 +29,10 @@ What the import does with them, each rule recorded in the scene's ``description`
   ``1_robot_2_goals`` has no path on seeds 0..2; with the radius every corpus scenario is
   solved on seeds 0..2).
 
+``export_svg`` also writes a ``<movplan_scene>`` element (the name, the planner settings and
+the push capacity, which namosim has no place for and ignores); the import reads it back, so
+``import_svg(export_svg(s))`` is ``s`` up to the flattening tolerance.
+
 Anything else is refused with the element's id: an image, an unknown ``type``, a path that
 is neither an obstacle nor a listed robot or goal, an outline that encloses no area.
 """
@@ -36,6 +40,7 @@ is neither an obstacle nor a listed robot or goal, an outline that encloses no a
 from __future__ import annotations
 
 import io
+import json
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -228,12 +233,15 @@ def import_svg(
     sy = math.hypot(m.c, m.d)
     inv = ~m
     k = opt.metres_per_unit
-    top = float(vb.y) + float(vb.height)
+    # y mirrored about the viewBox's middle, so the viewBox maps onto itself: namosim's
+    # [0, W] x [0, H] stays [0, W] x [0, H] metres, and an exported scene comes back where
+    # it was
+    mirror = 2 * float(vb.y) + float(vb.height)
 
     def metres(p: tuple[float, float]) -> tuple[float, float]:
         ux = inv.a * p[0] + inv.c * p[1] + inv.e
         uy = inv.b * p[0] + inv.d * p[1] + inv.f
-        return ((ux - float(vb.x)) * k, (top - uy) * k)
+        return (ux * k, (mirror - uy) * k)
 
     tol_px = opt.tolerance / k * min(sx, sy)
     walls: list[tuple[str, Any]] = []
@@ -288,12 +296,15 @@ def import_svg(
     merged_walls: dict[str, list[str]] = {}
     if walls:
         union = shapely.unary_union([g for _, g in walls])
+        grouped = []
         for piece in _polygons(union):
-            members = [
-                wid for wid, g in walls if g.intersects(piece) and g.intersection(piece).area > 0
-            ]
-            oid = members[0] if len(members) == 1 else f"{members[0]}+{len(members) - 1}"
-            merged_walls[oid] = members
+            members = [n for n, (_, g) in enumerate(walls) if g.intersection(piece).area > 0]
+            grouped.append((members, piece))
+        # in the order the file draws them, whatever order the union returns
+        for members, piece in sorted(grouped, key=lambda mp: mp[0]):
+            ids = [walls[n][0] for n in members]
+            oid = ids[0] if len(ids) == 1 else f"{ids[0]}+{len(ids) - 1}"
+            merged_walls[oid] = ids
             objects.append({"id": oid, "movable": False, "parts": _parts(convex_parts(piece))})
     for mid, geom, attr in movables:
         pieces = _polygons(geom)
@@ -322,13 +333,13 @@ def import_svg(
             {
                 "id": mid,
                 "movable": True,
-                "weight": round(weight, 9),
+                "weight": weight if opt.weight_rule == "attr" else round(weight, 9),
                 "parts": _parts(convex_parts(pieces[0])),
             }
         )
 
-    lo = [0.0, 0.0]
-    hi = [float(vb.width) * k, float(vb.height) * k]
+    lo = [float(vb.x) * k, float(vb.y) * k]
+    hi = [(float(vb.x) + float(vb.width)) * k, (float(vb.y) + float(vb.height)) * k]
     for o in objects:
         for part in o["parts"]:
             for x, y in part:
@@ -354,6 +365,20 @@ def import_svg(
         f"weights {weight_text}; robot {robot_id!r} as a disk of its circumscribed radius, "
         f"goal {goal_id!r}." + "".join(f" {s[0].upper()}{s[1:]}." for s in notes)
     )
+    ours = next((e for e in root if _local(e.tag) == "movplan_scene"), None)
+    planner: dict[str, Any] = {"cell_size": round(radius * CELLS_PER_RADIUS, 9)}
+    capacity = None
+    if ours is not None:
+        # written by export_svg: what namosim has no place for comes back as it was
+        try:
+            extra = json.loads(ours.get("scene", "{}"))
+        except ValueError:
+            raise SceneError(source, ["<movplan_scene>: its scene attribute is not JSON"]) from None
+        if not isinstance(extra, dict):
+            raise SceneError(source, ["<movplan_scene>: its scene attribute is not an object"])
+        name = str(extra.get("name", name))
+        planner = extra.get("planner", planner)
+        capacity = extra.get("push_capacity")
     return {
         "format": FORMAT,
         "name": name,
@@ -363,10 +388,10 @@ def import_svg(
             "radius": round(radius, 9),
             "start": [round(v, 9) for v in start],
             "goal": [round(v, 9) for v in goal],
-            "push_capacity": None,
+            "push_capacity": capacity,
         },
         "objects": objects,
-        "planner": {"cell_size": round(radius * CELLS_PER_RADIUS, 9)},
+        "planner": planner,
         "x-namosim-import": {
             "source": Path(source).name,
             "metres_per_unit": k,
@@ -415,7 +440,8 @@ def export_svg(scene: Any, metres_per_unit: float = METRES_PER_UNIT) -> str:
     w, h = (x1 - x0) / k, (y1 - y0) / k
 
     def u(x: float, y: float) -> str:
-        return f"{(x - x0) / k:.6f},{(y1 - y) / k:.6f}"
+        # the import's mirror about the viewBox's middle, undone
+        return f"{x / k:.9g},{(y0 + y1 - y) / k:.9g}"
 
     def path_d(geom: Any) -> str:
         out = []
@@ -428,13 +454,22 @@ def export_svg(scene: Any, metres_per_unit: float = METRES_PER_UNIT) -> str:
     def circle_d(c: tuple[float, float], r: float) -> str:
         ru = r / k
         a, b = u(c[0] + r, c[1]), u(c[0] - r, c[1])
-        return f"M {a} A {ru:.6f} {ru:.6f} 0 1 0 {b} A {ru:.6f} {ru:.6f} 0 1 0 {a} Z"
+        return f"M {a} A {ru:.9g} {ru:.9g} 0 1 0 {b} A {ru:.9g} {ru:.9g} 0 1 0 {a} Z"
+
+    from xml.sax.saxutils import quoteattr
 
     cell = scene.planner.get("cell_size", 2 * scene.robot.radius)
+    capacity = scene.robot.push_capacity
+    extra = {
+        "name": scene.name,
+        "planner": scene.planner,
+        "push_capacity": capacity if math.isfinite(capacity) else None,
+    }
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" viewBox="0 0 {w:.6f} {h:.6f}" '
-        f'width="{w:.6f}cm" height="{h:.6f}cm">',
+        f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" '
+        f'viewBox="{x0 / k:.9g} {y0 / k:.9g} {w:.9g} {h:.9g}" '
+        f'width="{w:.9g}cm" height="{h:.9g}cm">',
         f"  <title>{_xml(scene.name)} (exported by movplan {__version__})</title>",
         f'  <namo_config cell_size_cm="{cell / k:.6g}">',
         '    <agent agent_id="robot_0">',
@@ -442,6 +477,7 @@ def export_svg(scene: Any, metres_per_unit: float = METRES_PER_UNIT) -> str:
         '      <behavior type="stilman_2005_behavior"/>',
         "    </agent>",
         "  </namo_config>",
+        f"  <movplan_scene scene={quoteattr(json.dumps(extra))}/>",
     ]
     for obj in scene.objects:
         geom = shapely.unary_union([shapely.Polygon(np.asarray(p)) for p in obj.parts])

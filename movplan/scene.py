@@ -335,6 +335,16 @@ def load_scene(path: str | Path) -> Scene:
     return parse_scene(parse_json(text, str(p)), str(p))
 
 
+def with_planner(scene: Scene, overrides: dict[str, Any]) -> Scene:
+    """The scene with planner settings overridden (a suite's ``-p NAME=VALUE``): its document
+    says what was run, so a log of it records the settings and digests them."""
+    if not overrides:
+        return scene
+    doc = dict(scene.document)
+    doc["planner"] = {**doc.get("planner", {}), **overrides}
+    return parse_scene(doc, scene.name)
+
+
 #: what a folder given as scenes holds: scene files and namosim scenarios
 SCENE_SUFFIXES = (".json", ".svg")
 

@@ -21,7 +21,7 @@ from movplan.errors import MovplanError
 from movplan.files import remove_stale_partials, write_atomic
 from movplan.params import resolve_params
 from movplan.run import PlanResult
-from movplan.scene import Scene, load_scene
+from movplan.scene import Scene, load_scene, with_planner
 
 from .errors import RecorderError
 from .mcap_sink import McapSink
@@ -60,9 +60,11 @@ def run_remote(document: dict[str, Any], seed: int) -> tuple[dict[str, Any], byt
     return _row(scene.name, seed, result, log_name(scene.name, seed)), data
 
 
-def run_one(scene_path: str, seed: int, out_dir: str, force: bool) -> dict[str, Any]:
+def run_one(
+    scene_path: str, seed: int, out_dir: str, force: bool, overrides: dict[str, Any] | None = None
+) -> dict[str, Any]:
     """One run, in whichever process: plan with the seed, record the log, return the row."""
-    scene = load_scene(scene_path)
+    scene = with_planner(load_scene(scene_path), overrides or {})
     log = Path(out_dir) / log_name(scene.name, seed)
     return _row(scene.name, seed, _record(scene, seed, log, force), log.name)
 
@@ -112,6 +114,7 @@ def run_suite(
     progress: Callable[[int, int], None] | None = None,
     scheduler: str | None = None,
     retries: int = 2,
+    overrides: dict[str, Any] | None = None,
 ) -> tuple[list[dict[str, Any]], bool]:
     """Run the suite; return its rows and whether it completed.
 
@@ -121,7 +124,8 @@ def run_suite(
     again. A second suite into the same folder must not overwrite a good summary with
     failures.
     """
-    loaded = {str(p): load_scene(p) for p in scenes}  # bad scenes fail here, before any run
+    # bad scenes and bad overrides fail here, before any run
+    loaded = {str(p): with_planner(load_scene(p), overrides or {}) for p in scenes}
     names = [log_name(s.name, 0) for s in loaded.values()]
     if len(set(names)) != len(names):
         raise RecorderError(
@@ -178,11 +182,12 @@ def run_suite(
             _run_on_cluster(scheduler, loaded, tasks, out_dir, force, retries, finish)
         elif workers <= 1:
             for path, seed in tasks:
-                finish(path, run_one(path, seed, str(out_dir), force))
+                finish(path, run_one(path, seed, str(out_dir), force, overrides))
         else:
             with cf.ProcessPoolExecutor(max_workers=workers) as pool:
                 futures = {
-                    pool.submit(run_one, p, s, str(out_dir), force): (p, s) for p, s in tasks
+                    pool.submit(run_one, p, s, str(out_dir), force, overrides): (p, s)
+                    for p, s in tasks
                 }
                 collected: set[cf.Future[dict[str, Any]]] = set()
 

@@ -38,8 +38,10 @@ def test_the_wheel_ships_the_scenes_and_schemas(tmp_path: Path) -> None:
     (wheel,) = tmp_path.glob("movplan-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     for folder in ("paper", "examples", "bench"):
-        for scene in (ROOT / "scenes" / folder).glob("*.json"):
-            assert f"movplan/scenes/{folder}/{scene.name}" in names
+        for scene in (ROOT / "scenes" / folder).rglob("*.json"):
+            assert f"movplan/scenes/{scene.relative_to(ROOT / 'scenes').as_posix()}" in names
+    for svg in (ROOT / "scenes" / "sources").rglob("*.svg"):
+        assert f"movplan/scenes/{svg.relative_to(ROOT / 'scenes').as_posix()}" in names
     for schema in (ROOT / "movplan" / "schemas").rglob("*.json"):
         assert f"movplan/{schema.relative_to(ROOT / 'movplan').as_posix()}" in names
     assert not any(n.startswith("tests/") for n in names)

@@ -460,3 +460,20 @@ def test_compare_shows_progress_and_refuses_zero_repeats() -> None:
     assert "compare [" in r.stderr and "2/2 runs" in r.stderr
     assert "| grid |" in r.stdout
     assert "--repeats" in one_line(movplan("compare", FIG2, "--repeats", "0"))
+
+
+def test_suite_params_apply_to_every_run_and_bad_ones_are_refused(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    r = movplan("suite", FIG2, "--seeds", "0..1", "--out", str(out), "-p", "global_planner=voronoi")
+    assert r.returncode == 0, r.stderr
+    for seed in (0, 1):
+        log = read_log(out / f"fig2-s{seed}.mcap")
+        assert log.manifest is not None and log.manifest.params["global_planner"] == "voronoi"
+        assert log.manifest.seed == seed
+    assert "global_planner" in one_line(
+        movplan("suite", FIG2, "--out", str(tmp_path / "t"), "-p", "global_planner=astar")
+    )
+    assert "nosuch" in one_line(
+        movplan("suite", FIG2, "--out", str(tmp_path / "u"), "-p", "nosuch=1")
+    )
+    assert not (tmp_path / "t").exists() and not (tmp_path / "u").exists()

@@ -16,7 +16,8 @@ from typing import Annotated
 
 import typer
 
-from ..errors import SceneError
+from ..errors import ParamsError, SceneError
+from ..params import parse_param
 from ..scene import iter_scene_files
 from .app import fail, read_log_or_fail
 
@@ -36,6 +37,15 @@ def suite_cmd(
     resume: Annotated[
         bool, typer.Option(help="Finish a suite: keep the logs that exist and validate.")
     ] = False,
+    param: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--param",
+            "-p",
+            help="A planner parameter for every scene as NAME=VALUE (repeatable), e.g. "
+            "-p global_planner=voronoi.",
+        ),
+    ] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print the rows as JSON.")] = False,
 ) -> None:
     """Run every scene with every seed: one log per run, summary.csv and summary.json."""
@@ -68,9 +78,13 @@ def suite_cmd(
             resume=finished_row if resume else None,
             progress=progress_bar if sys.stderr.isatty() else None,
             scheduler=scheduler,
+            overrides=dict(parse_param(t) for t in param or ()),
         )
     except SceneError as exc:
         fail(f"{exc.source}: {exc.problems[0]}")
+        return
+    except ParamsError as exc:
+        fail(str(exc))
         return
     except RecorderError as exc:
         fail(str(exc))
