@@ -309,8 +309,10 @@ def format_suite(rows: list[dict[str, Any]], complete: bool) -> str:
     for r in rows:
         lb = r.get("lower_bound")
         cb = r.get("cost_over_bound")
+        # a run without a plan has no cost: its zero would read as a free plan
+        cost = f"{r['cost_total']:9.3f}" if r["status"] == "success" else f"{'-':>9}"
         lines.append(
-            f"{r['scene']:<28} {r['seed']:>4}  {r['status']:<16} {r['cost_total']:9.3f} "
+            f"{r['scene']:<28} {r['seed']:>4}  {r['status']:<16} {cost} "
             f"{lb if lb is None else round(lb, 3)!s:>8} "
             f"{'-' if cb is None else f'{cb:.3f}':>10} {r['time_s'] * 1000:8.1f}"
         )

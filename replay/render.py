@@ -72,10 +72,13 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
     chain: list[int] = []
     on_chain: set[tuple[int, int]] = set()
     result = next((e for e in reversed(events) if isinstance(e, RunResult)), None)
+    what = "the chosen subgoals"
     if result is not None and result.subgoals:
         chain = list(result.subgoals)
     elif candidates := [e for e in events if isinstance(e, CandidateSequence)]:
+        # no plan: the last sequence tried, which after repairs may start past s
         chain = list(candidates[-1].nodes)
+        what = "the last candidate sequence"
     on_chain = set(itertools.pairwise(chain))
     shoves: list[Frame] = []
     pending: list[Frame] = []
@@ -114,7 +117,7 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
     start = scene["robot"]["start"]
     frames = [
         Frame(
-            f"step {events[0].step}: s, t and the chosen subgoals ({len(chain)})",
+            f"step {events[0].step}: s, t and {what} ({len(chain)})",
             dict(st.initial),
             robot=(float(start[0]), float(start[1])),
             sequence=[st.positions[n] for n in chain if n in st.positions],

@@ -34,7 +34,8 @@ def test_one_frame_per_shove_plus_first_and_last(name: str, tmp_path: Path) -> N
     shoves = result.counters["shove_aside_calls"] if result.status == "success" else 0
     assert len(frames) == shoves + 2
     captions = ["".join(t.itertext()) for g in frames for t in g.iter(f"{SVG}text")]
-    assert "s, t and the chosen subgoals" in captions[0]
+    first = "the chosen subgoals" if result.status == "success" else "the last candidate sequence"
+    assert f"s, t and {first}" in captions[0]
     assert result.status in captions[-1]
     assert all("shove_aside" in c for c in captions[1:-1])
 
