@@ -110,6 +110,9 @@ def import_namosim(
             typer.echo(f"movplan: {exc}", err=True)
             continue
         typer.echo(f"wrote {target} ({scene.name}: {len(scene.objects)} objects)")
+        left_out = doc["x-namosim-import"]["not_imported"]
+        if left_out:
+            typer.echo(f"  note: not imported: {', '.join(left_out)} (one robot, one goal)")
     raise typer.Exit(2 if bad else 0)
 
 
