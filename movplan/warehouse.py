@@ -18,6 +18,24 @@ def _box(cx: float, cy: float, w: float, h: float, angle: float) -> list[list[fl
     return [[round(cx + c * x - s * y, 4), round(cy + s * x + c * y, 4)] for x, y in pts]
 
 
+def _overlaps(
+    parts: list[list[list[float]]], slot: tuple[int, int], shapes: dict[tuple[int, int], Any]
+) -> bool:
+    """Whether the crate ``parts`` overlaps a crate of a slot next to ``slot``; if not, it
+    is recorded there."""
+    import shapely
+
+    crate = shapely.unary_union([shapely.Polygon(p) for p in parts])
+    i, j = slot
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            other = shapes.get((i + di, j + dj))
+            if other is not None and crate.intersection(other).area > 1e-12:
+                return True
+    shapes[slot] = crate
+    return False
+
+
 def make_warehouse(size: float = 50.0, movable: int = 200, seed: int = 0) -> dict[str, Any]:
     """A ``movplan.scene/1`` document: a ``size`` x ``size`` warehouse with ``movable`` crates."""
     rng = np.random.default_rng(seed)
@@ -52,6 +70,10 @@ def make_warehouse(size: float = 50.0, movable: int = 200, seed: int = 0) -> dic
     order = rng.permutation(len(slots))
     start, goal = (1.0, 1.0), (size - 1.0, size - 1.0)
     placed = 0
+    per_row = int(size / slot)
+    # the crates placed so far by slot: the jitter and the rotation can reach a neighbour's
+    # slot, so each new crate is checked against the crates of the slots around its own
+    shapes: dict[tuple[int, int], Any] = {}
     for idx in order:
         if placed >= movable:
             break
@@ -92,6 +114,10 @@ def make_warehouse(size: float = 50.0, movable: int = 200, seed: int = 0) -> dic
                 [[x0, y0 + b], [x0 + b, y0 + b], [x0 + b, y0 + a], [x0, y0 + a]],
             ]
             parts = [[[round(p, 4) for p in v] for v in part] for part in parts]
+        here = divmod(int(idx), per_row)
+        if _overlaps(parts, here, shapes):
+            # every random draw of this slot is made, so the crates after it do not change
+            continue
         objects.append(
             {
                 "id": f"crate-{placed}",
