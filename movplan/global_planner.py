@@ -56,21 +56,38 @@ def node_costs(
     With ``exact`` off, f is exact except where the robot overlaps a multi-part object;
     there it is a lower bound.
     """
-    d = world.robot_overlaps(centers, exact=exact)
-    mov = world.movable
-    f = -np.minimum(0.0, d[:, mov] * world.weight[mov]).sum(axis=1)
-    known = np.ones(len(f), dtype=bool) if exact else ~((d < 0) & world.multi_part).any(axis=1)
-    ok = world.robot_border_penetration(centers) <= 0.0
-    if (~mov).any():
-        ok &= (d[:, ~mov] >= 0.0).all(axis=1)  # overlaps only: d < 0 means inside
+    pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
+    n = len(pts)
+    rows, cols, depth = world.robot_overlap_entries(pts, exact=exact)
+    mov = world.movable[cols]
+    work = depth[mov] * world.weight[cols[mov]]
+    f: Array = -np.bincount(rows[mov], weights=work, minlength=n).astype(np.float64, copy=False)
+    # a sum of one or two terms is the same in any order; three or more are summed as the
+    # dense row of the movable objects always was, so f is bit for bit what it was
+    per_row = np.bincount(rows[mov], minlength=n)
+    many = np.nonzero(per_row >= 3)[0]
+    if len(many):
+        at = np.full(n, -1)
+        at[many] = np.arange(len(many))
+        col_of = np.cumsum(world.movable) - 1
+        dense = np.zeros((len(many), int(world.movable.sum())))
+        sel = at[rows[mov]] >= 0
+        dense[at[rows[mov]][sel], col_of[cols[mov]][sel]] = work[sel]
+        f[many] = -np.minimum(0.0, dense).sum(axis=1)
+    known: NDArray[np.bool_] = np.ones(n, dtype=bool)
+    if not exact:
+        known[rows[world.multi_part[cols]]] = False
+    ok = world.robot_border_penetration(pts) <= 0.0
+    ok[rows[~mov]] = False  # overlaps only: an immovable object's d < 0 means inside
     return f, ok, known
 
 
-#: bytes per sample while subgoals are drawn (its position, random numbers, node cost and
-#: flags), per sample and object (its distance, and the masks taken of it), and per cell
-#: (its subgoal, and its edges to the 8 cells around it)
-BYTES_PER_SAMPLE = 96
-BYTES_PER_SAMPLE_OBJECT = 24
+#: bytes per sample while subgoals are drawn (its position, random numbers, node cost,
+#: flags, and its few overlaps as sparse entries), per object (its padded parts and boxes,
+#: with room for many vertices) and per cell (its subgoal, and its edges to the 8 cells
+#: around it)
+BYTES_PER_SAMPLE = 96 + 4 * 24
+BYTES_PER_OBJECT = 4096
 BYTES_PER_CELL = 9 * 3 * 8 + 256
 
 
@@ -81,8 +98,8 @@ def grid_memory(scene: Scene, params: PlanParams) -> tuple[int, int, int]:
     nx = max(1, math.ceil((hi[0] - lo[0]) / size - 1e-9))
     ny = max(1, math.ceil((hi[1] - lo[1]) / size - 1e-9))
     cells = nx * ny
-    per_sample = BYTES_PER_SAMPLE + BYTES_PER_SAMPLE_OBJECT * len(scene.objects)
-    return nx, ny, cells * (params.samples_per_cell * per_sample + BYTES_PER_CELL)
+    per_cell = params.samples_per_cell * BYTES_PER_SAMPLE + BYTES_PER_CELL
+    return nx, ny, cells * per_cell + BYTES_PER_OBJECT * len(scene.objects)
 
 
 def default_memory_limit() -> int:

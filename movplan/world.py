@@ -194,18 +194,31 @@ class World:
         return distances
 
     def robot_overlaps(self, centers: Array, block: float = 4.0, exact: bool = True) -> Array:
-        """d(R, object) clipped at 0 from above, (N, n): only overlaps are computed.
-
-        Robot positions are bucketed into square blocks; each block meets only the parts
-        whose boxes reach it, so a large scene costs what its neighbourhoods cost. Exact:
-        entries left at 0 are parts the disk cannot reach. With ``exact`` off, an overlap
-        with a multi-part object is its deepest part's, a bound the union's depth can only
-        exceed (the sign is exact either way).
-        """
+        """d(R, object) clipped at 0 from above, (N, n): ``robot_overlap_entries`` dense."""
         pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
         out = np.zeros((len(pts), self.n))
+        rows, cols, vals = self.robot_overlap_entries(pts, block, exact)
+        out[rows, cols] = vals
+        return out
+
+    def robot_overlap_entries(
+        self, centers: Array, block: float = 4.0, exact: bool = True
+    ) -> tuple[NDArray[np.intp], NDArray[np.intp], Array]:
+        """The overlaps of the robot at each centre with each object, as ``(rows, cols,
+        depths)``: d(R at centre ``rows[k]``, object ``cols[k]``) = ``depths[k]`` < 0, every
+        other pair disjoint. Sparse, because a sample overlaps a handful of a large scene's
+        thousands of objects: a dense (samples x objects) array was most of a warehouse's
+        planning memory and time.
+
+        Robot positions are bucketed into square blocks; each block meets only the parts
+        whose boxes reach it, so a large scene costs what its neighbourhoods cost. With
+        ``exact`` off, an overlap with a multi-part object is its deepest part's, a bound the
+        union's depth can only exceed (the sign is exact either way).
+        """
+        pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
+        empty = (np.zeros(0, np.intp), np.zeros(0, np.intp), np.zeros(0))
         if not self.n or not len(pts):
-            return out
+            return empty
         assert self._padded is not None
         r = self.radius
         starts = self._padded.start + self.offsets[self.part_owner][:, None, :]
@@ -215,6 +228,7 @@ class World:
         order = np.lexsort((key[:, 1], key[:, 0]))
         keys = key[order]
         cut = np.nonzero(np.any(np.diff(keys, axis=0) != 0, axis=1))[0] + 1
+        found_rows, found_cols, found_vals = [], [], []
         for rows in np.split(order, cut):
             bp = pts[rows]
             lo, hi = bp.min(axis=0), bp.max(axis=0)
@@ -228,8 +242,17 @@ class World:
                 continue
             objs = np.unique(self.part_owner[mask])
             d = self.robot_distances(bp, objs, -np.inf if exact else 0.0)
-            out[np.ix_(rows, objs)] = np.minimum(d, 0.0)
-        return out
+            ri, ci = np.nonzero(d < 0.0)
+            found_rows.append(rows[ri])
+            found_cols.append(objs[ci])
+            found_vals.append(d[ri, ci])
+        if not found_rows:
+            return empty
+        return (
+            np.concatenate(found_rows).astype(np.intp),
+            np.concatenate(found_cols).astype(np.intp),
+            np.concatenate(found_vals),
+        )
 
     def border_penetration(self, lo: Array, hi: Array) -> float:
         """How far the box [lo, hi] reaches past the workspace border (0 when inside)."""
