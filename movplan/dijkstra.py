@@ -152,15 +152,21 @@ def shortest_path(
     *,
     banned_nodes: Container[int] = frozenset(),
     banned_edges: Container[tuple[int, int]] = frozenset(),
+    heuristic: Callable[[int], float] | None = None,
 ) -> tuple[float, list[int]] | None:
     """The shortest path from ``s`` to ``t`` (edge costs only) and its length, ``None`` when
     there is none: the one plain Dijkstra of the planner side, used by the Voronoi planner's
-    k shortest paths and by the cost's lower bound. ``neighbours(x)`` gives (y, cost) pairs."""
+    k shortest paths and by the cost's lower bound. ``neighbours(x)`` gives (y, cost) pairs.
+
+    ``heuristic(x)``, a consistent lower bound on the cost from x to t (the straight-line
+    distance, for edges at least as long as their chords), makes it A*: the same length,
+    found after settling the nodes towards t only."""
     dist = {s: 0.0}
     prev: dict[int, int] = {}
-    heap = [(0.0, s)]
+    h = heuristic if heuristic is not None else (lambda _x: 0.0)
+    heap = [(h(s), 0.0, s)]
     while heap:
-        d, x = heapq.heappop(heap)
+        _f, d, x = heapq.heappop(heap)
         if x == t:
             path = [t]
             while path[-1] != s:
@@ -175,5 +181,5 @@ def shortest_path(
             if nd < dist.get(y, math.inf):
                 dist[y] = nd
                 prev[y] = x
-                heapq.heappush(heap, (nd, y))
+                heapq.heappush(heap, (nd + h(y), nd, y))
     return None

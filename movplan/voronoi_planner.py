@@ -196,27 +196,37 @@ def _with_ends(
     return Diagram(nodes, adj, d.objects)
 
 
-def _dijkstra(
+def k_shortest_paths(
     adj: list[dict[int, tuple[float, list[tuple[float, float]]]]],
     s: int,
     t: int,
-    banned_nodes: set[int],
-    banned_edges: set[tuple[int, int]],
-) -> tuple[float, list[int]] | None:
-    return shortest_path(
-        lambda x: ((y, g) for y, (g, _line) in adj[x].items()),
-        s,
-        t,
-        banned_nodes=banned_nodes,
-        banned_edges=banned_edges,
-    )
-
-
-def k_shortest_paths(
-    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]], s: int, t: int, k: int
+    k: int,
+    positions: Array | None = None,
 ) -> list[tuple[float, list[int]]]:
-    """Yen's algorithm: the ``k`` shortest simple paths from s to t, shortest first."""
-    first = _dijkstra(adj, s, t, set(), set())
+    """Yen's algorithm: the ``k`` shortest simple paths from s to t, shortest first. With the
+    nodes' ``positions`` each search is A* towards t (an edge is a polyline between its
+    nodes, never shorter than the straight line): on a diagram of thousands of nodes it
+    settles the nodes towards t, not the whole diagram."""
+    # neighbour lists built once: the searches ask for them millions of times
+    nbrs = [[(y, g) for y, (g, _line) in a.items()] for a in adj]
+    heuristic = None
+    if positions is not None:
+        to_t = np.hypot(*(np.asarray(positions) - np.asarray(positions)[t]).T).tolist()
+        heuristic = to_t.__getitem__
+
+    def search(
+        src: int, banned_nodes: set[int], banned_edges: set[tuple[int, int]]
+    ) -> tuple[float, list[int]] | None:
+        return shortest_path(
+            nbrs.__getitem__,
+            src,
+            t,
+            banned_nodes=banned_nodes,
+            banned_edges=banned_edges,
+            heuristic=heuristic,
+        )
+
+    first = search(s, set(), set())
     if first is None:
         return []
     found = [first]
@@ -230,7 +240,7 @@ def k_shortest_paths(
                 (p[i], p[i + 1]) for _, p in found if len(p) > i + 1 and p[: i + 1] == root
             }
             banned_edges |= {(b, a) for a, b in banned_edges}
-            rest = _dijkstra(adj, spur, t, set(root[:-1]), banned_edges)
+            rest = search(spur, set(root[:-1]), banned_edges)
             if rest is None:
                 continue
             cand = (root_len + rest[0], root[:-1] + rest[1])
@@ -339,7 +349,7 @@ def plan_voronoi(
             )
         )
         for rank, (length, path) in enumerate(
-            k_shortest_paths(diagram.adj, START, GOAL, prm.voronoi_paths)
+            k_shortest_paths(diagram.adj, START, GOAL, prm.voronoi_paths, diagram.nodes)
         ):
             points = _waypoints(diagram, path, prm.cell_size)
             ids = [START] + list(range(next_node, next_node + len(points) - 2)) + [GOAL]

@@ -56,6 +56,30 @@ def test_yen_gives_the_k_shortest_simple_paths(n: int, seed: int, k: int) -> Non
         assert math.isclose(length, sum(adj[a][b][0] for a, b in itertools.pairwise(nodes)))
 
 
+@settings(max_examples=150, deadline=None)
+@given(st.integers(3, 8), st.integers(0, 2**31), st.integers(1, 6))
+def test_yen_with_a_star_towards_t_gives_the_same_lengths(n: int, seed: int, k: int) -> None:
+    """Edges at least as long as the straight line between their nodes, as a diagram's are:
+    the A* searches find the k shortest paths plain Dijkstra does."""
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform(0, 10, (n, 2))
+    adj: list[dict[int, tuple[float, list]]] = [{} for _ in range(n)]
+    for a, b in itertools.combinations(range(n), 2):
+        if rng.random() < 0.6:
+            g = float(np.hypot(*(pos[a] - pos[b])) * rng.choice([1.0, rng.uniform(1, 2)]))
+            adj[a][b] = (g, [])
+            adj[b][a] = (g, [])
+    with_a_star = k_shortest_paths(adj, 0, 1, k, pos)
+    plain = k_shortest_paths(adj, 0, 1, k)
+    assert len(with_a_star) == len(plain)
+    for (la, _), (lp, _) in zip(with_a_star, plain, strict=True):
+        assert math.isclose(la, lp, rel_tol=1e-12)
+    expected = all_simple_paths(adj, 0, 1)[:k]
+    assert all(
+        math.isclose(a, b, rel_tol=1e-12) for (a, _), b in zip(with_a_star, expected, strict=True)
+    )
+
+
 def run(path: Path, **overrides: object):  # type: ignore[no-untyped-def]
     scene = load_scene(path)
     params = resolve_params(scene.planner, global_planner="voronoi", **overrides)
