@@ -216,6 +216,17 @@ def bench_cmd(
             "planners, validate every log, and count the genuine logs rejected."
         ),
     ] = None,
+    scale: Annotated[
+        bool,
+        typer.Option(
+            help="Instead: the scale series (warehouses of growing side at a fixed density, "
+            "each in a fresh process: time, peak memory, fitted exponents, the targets) and "
+            "the Moghaddam worlds' times."
+        ),
+    ] = False,
+    planner: Annotated[
+        str, typer.Option(help="The global planner for --scale: grid or voronoi.")
+    ] = "grid",
 ) -> None:
     """Benchmarks: generalized distance throughput, planning times, Dijkstra repair."""
     from recorder.bench import bench_sinks, bench_suite
@@ -225,6 +236,16 @@ def bench_cmd(
 
     from ..bench import run_all
 
+    if repeats < 1:
+        fail(f"--repeats must be >= 1, got {repeats}")
+    if scale:
+        from ..scale import run_scale, run_worlds
+
+        if planner not in ("grid", "voronoi"):
+            fail(f"--planner must be grid or voronoi, got {planner!r}")
+        run_scale(repeats, quick, planner, echo=typer.echo)
+        run_worlds(range(2 if quick else 5), planner, echo=typer.echo)
+        raise typer.Exit(0)
     if validation_sweep is not None:
         from ..bundled import scenes_root
 
