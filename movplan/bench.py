@@ -205,7 +205,8 @@ def bench_paper_mode(repeats: int, quick: bool) -> None:
             prm = resolve_params(sc.planner, shove_headings=headings)
             res = plan(sc, prm)
             t = _median_time(lambda s=sc, p=prm: plan(s, p), max(1, repeats // 2))  # type: ignore[misc]
-            cells.append(f"{res.status:<9} cost {res.cost.total:7.2f} {t * 1000:7.1f} ms")
+            cost = f"{res.cost.total:7.2f}" if res.status == "success" else f"{'-':>7}"
+            cells.append(f"{res.status:<9} cost {cost} {t * 1000:7.1f} ms")
         print(f"  {sc.name:<20} paper: {cells[0]}   default: {cells[1]}")
 
 

@@ -12,7 +12,7 @@ import typer
 
 from ..errors import ParamsError, SceneError
 from ..events import Event, LocalMoveAttempt, LocalMoveStarted, ShoveAsideCall
-from ..params import parse_param, resolve_params
+from ..params import PlanParams, parse_param, resolve_params
 from ..planner import plan
 from ..run import PlanResult, motion_to_json
 from ..scene import load_scene
@@ -86,27 +86,70 @@ def summary(result: PlanResult, scene_name: str, why: str = "") -> str:
     return "\n".join(lines)
 
 
+#: the built-in defaults the help quotes
+_D = PlanParams()
+
+
 def plan_cmd(
-    scene: Annotated[Path, typer.Argument(help="Scene file (movplan.scene/1 JSON).")],
-    seed: Annotated[int | None, typer.Option(help="Seed of the run's random generator.")] = None,
-    cell_size: Annotated[float | None, typer.Option(help="Side of the grid cells.")] = None,
+    scene: Annotated[
+        Path,
+        typer.Argument(help="Scene file (movplan.scene/1 JSON, or a namosim .svg scenario)."),
+    ],
+    seed: Annotated[
+        int | None,
+        typer.Option(
+            help=f"Seed of the run's random generator (default: the scene's, else {_D.seed})."
+        ),
+    ] = None,
+    cell_size: Annotated[
+        float | None,
+        typer.Option(help=f"Side of the grid cells (default: the scene's, else {_D.cell_size})."),
+    ] = None,
     samples_per_cell: Annotated[
-        int | None, typer.Option(help="Random samples per cell for its subgoal.")
+        int | None,
+        typer.Option(
+            help=f"Random samples per cell for its subgoal "
+            f"(default: the scene's, else {_D.samples_per_cell})."
+        ),
     ] = None,
     max_local_calls: Annotated[
-        int | None, typer.Option(help="Budget: calls of the local planner.")
+        int | None,
+        typer.Option(
+            help=f"Budget: calls of the local planner "
+            f"(default: the scene's, else {_D.max_local_calls})."
+        ),
     ] = None,
-    step: Annotated[float | None, typer.Option(help="slide's step length.")] = None,
+    step: Annotated[
+        float | None,
+        typer.Option(help=f"slide's step length (default: the scene's, else {_D.step})."),
+    ] = None,
     contact_tolerance: Annotated[
-        float | None, typer.Option(help="Largest penetration allowed in contact.")
+        float | None,
+        typer.Option(
+            help=f"Largest penetration allowed in contact "
+            f"(default: the scene's, else {_D.contact_tolerance})."
+        ),
     ] = None,
-    shove_step: Annotated[float | None, typer.Option(help="shove_aside's step length.")] = None,
+    shove_step: Annotated[
+        float | None,
+        typer.Option(
+            help=f"shove_aside's step length (default: the scene's, else {_D.shove_step})."
+        ),
+    ] = None,
     shove_headings: Annotated[
-        int | None, typer.Option(help="shove_aside headings per step (1: the paper's gradient).")
+        int | None,
+        typer.Option(
+            help=f"shove_aside headings per step (1: the paper's gradient) "
+            f"(default: the scene's, else {_D.shove_headings})."
+        ),
     ] = None,
     global_planner: Annotated[
         str | None,
-        typer.Option("--global", help="Global planner: grid (Section 3.1) or voronoi (3.3)."),
+        typer.Option(
+            "--global",
+            help="Global planner: grid (Section 3.1) or voronoi (3.3). "
+            "(default: the scene's, else grid)",
+        ),
     ] = None,
     param: Annotated[
         list[str] | None,
