@@ -45,7 +45,9 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
-def run_remote(document: dict[str, Any], seed: int) -> tuple[dict[str, Any], bytes]:
+def run_remote(
+    document: dict[str, Any], seed: int, timing_repeats: int = 1
+) -> tuple[dict[str, Any], bytes]:
     """One run for a cluster worker: no shared disk, so the scene comes as its document and
     the finished log goes back as bytes with the row; the client writes both."""
     import tempfile
@@ -57,16 +59,38 @@ def run_remote(document: dict[str, Any], seed: int) -> tuple[dict[str, Any], byt
         log = Path(tmp) / "run.mcap"
         result = _record(scene, seed, log, force=False)
         data = log.read_bytes()
-    return _row(scene.name, seed, result, log_name(scene.name, seed)), data
+    row = _row(scene.name, seed, result, log_name(scene.name, seed))
+    return _retime(row, scene, seed, timing_repeats), data
 
 
 def run_one(
-    scene_path: str, seed: int, out_dir: str, force: bool, overrides: dict[str, Any] | None = None
+    scene_path: str,
+    seed: int,
+    out_dir: str,
+    force: bool,
+    overrides: dict[str, Any] | None = None,
+    timing_repeats: int = 1,
 ) -> dict[str, Any]:
     """One run, in whichever process: plan with the seed, record the log, return the row."""
     scene = with_planner(load_scene(scene_path), overrides or {})
     log = Path(out_dir) / log_name(scene.name, seed)
-    return _row(scene.name, seed, _record(scene, seed, log, force), log.name)
+    row = _row(scene.name, seed, _record(scene, seed, log, force), log.name)
+    return _retime(row, scene, seed, timing_repeats)
+
+
+def _retime(row: dict[str, Any], scene: Scene, seed: int, repeats: int) -> dict[str, Any]:
+    """The row's planning time as the least of ``repeats`` runs (the recorded one and
+    ``repeats - 1`` unrecorded ones, which plan the same): on a shared machine the least is
+    the run the noise disturbed least, so two suites' times compare."""
+    if repeats <= 1:
+        return row
+    from movplan.planner import plan
+
+    prm = resolve_params(scene.planner, seed=seed)
+    times = [row["time_s"]]
+    for _ in range(repeats - 1):
+        times.append(plan(scene, prm).planning_time_s)
+    return dict(row, time_s=min(times), timing=f"min of {repeats}")
 
 
 def slug(name: str) -> str:
@@ -115,6 +139,7 @@ def run_suite(
     scheduler: str | None = None,
     retries: int = 2,
     overrides: dict[str, Any] | None = None,
+    timing_repeats: int = 1,
 ) -> tuple[list[dict[str, Any]], bool]:
     """Run the suite; return its rows and whether it completed.
 
@@ -179,14 +204,19 @@ def run_suite(
     force = force or resume is not None
     try:
         if scheduler is not None:
-            _run_on_cluster(scheduler, loaded, tasks, out_dir, force, retries, finish)
+            _run_on_cluster(
+                scheduler, loaded, tasks, out_dir, force, retries, finish, timing_repeats
+            )
         elif workers <= 1:
             for path, seed in tasks:
-                finish(path, run_one(path, seed, str(out_dir), force, overrides))
+                finish(path, run_one(path, seed, str(out_dir), force, overrides, timing_repeats))
         else:
             with cf.ProcessPoolExecutor(max_workers=workers) as pool:
                 futures = {
-                    pool.submit(run_one, p, s, str(out_dir), force, overrides): (p, s)
+                    pool.submit(run_one, p, s, str(out_dir), force, overrides, timing_repeats): (
+                        p,
+                        s,
+                    )
                     for p, s in tasks
                 }
                 collected: set[cf.Future[dict[str, Any]]] = set()
@@ -229,6 +259,7 @@ def _run_on_cluster(
     force: bool,
     retries: int,
     finish: Callable[[str, dict[str, Any]], None],
+    timing_repeats: int = 1,
 ) -> None:
     """Submit every run to a Dask cluster; write each finished log here, as it arrives."""
     try:
@@ -252,6 +283,7 @@ def _run_on_cluster(
                 run_remote,
                 loaded[path].document,
                 seed,
+                timing_repeats,
                 retries=retries,
                 pure=False,
                 key=f"movplan-{loaded[path].name}-s{seed}",

@@ -477,3 +477,17 @@ def test_suite_params_apply_to_every_run_and_bad_ones_are_refused(tmp_path: Path
         movplan("suite", FIG2, "--out", str(tmp_path / "u"), "-p", "nosuch=1")
     )
     assert not (tmp_path / "t").exists() and not (tmp_path / "u").exists()
+
+
+def test_suite_timing_repeats_keep_the_least_time(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    r = movplan("suite", FIG2, "--out", str(out), "--timing-repeats", "3", "--json")
+    assert r.returncode == 0, r.stderr
+    (row,) = json.loads(r.stdout)
+    assert row["timing"] == "min of 3"
+    recorded = read_log(out / "fig2-s0.mcap").events[-1]
+    # the least of three, the recorded run among them
+    assert row["time_s"] <= recorded.planning_time_s  # type: ignore[attr-defined]
+    assert "--timing-repeats" in one_line(
+        movplan("suite", FIG2, "--out", str(tmp_path / "t"), "--timing-repeats", "0")
+    )

@@ -46,6 +46,13 @@ def suite_cmd(
             "-p global_planner=voronoi.",
         ),
     ] = None,
+    timing_repeats: Annotated[
+        int,
+        typer.Option(
+            help="Plan each run this many times and report the least planning time (the "
+            "log records the first): what a time gate between two suites should compare."
+        ),
+    ] = 1,
     json_out: Annotated[bool, typer.Option("--json", help="Print the rows as JSON.")] = False,
 ) -> None:
     """Run every scene with every seed: one log per run, summary.csv and summary.json."""
@@ -58,6 +65,8 @@ def suite_cmd(
 
     if workers < 1:
         fail(f"--workers must be >= 1, got {workers}")
+    if timing_repeats < 1:
+        fail(f"--timing-repeats must be >= 1, got {timing_repeats}")
 
     def on_term(signum: int, frame: object) -> None:
         # what a CI timeout sends: handled as Ctrl-C, so the summary is written
@@ -79,6 +88,7 @@ def suite_cmd(
             progress=progress_bar if sys.stderr.isatty() else None,
             scheduler=scheduler,
             overrides=dict(parse_param(t) for t in param or ()),
+            timing_repeats=timing_repeats,
         )
     except SceneError as exc:
         fail(f"{exc.source}: {exc.problems[0]}")
