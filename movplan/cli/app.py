@@ -24,6 +24,10 @@ export_app = typer.Typer(help="Export scenes to other tools' formats.", no_args_
 scene_app.add_typer(import_app, name="import")
 scene_app.add_typer(export_app, name="export")
 app.add_typer(scene_app, name="scene")
+view_export_app = typer.Typer(
+    help="Export a run's log as a view other tools draw.", no_args_is_help=True
+)
+app.add_typer(view_export_app, name="export")
 
 
 def _version(value: bool) -> None:

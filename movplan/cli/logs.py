@@ -166,3 +166,25 @@ def render_cmd(
         fail(f"{out}: cannot write: {exc.strerror}")
     frames = svg.count('class="frame"')
     typer.echo(f"wrote {out} ({frames} frames)")
+
+
+def export_foxglove_cmd(
+    log: Annotated[Path, typer.Argument(help="A movplan MCAP log.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="The Foxglove view (MCAP) to write.")],
+    force: Annotated[bool, typer.Option(help="Overwrite an existing file.")] = False,
+) -> None:
+    """The run as a Foxglove view: foxglove.SceneUpdate and foxglove.Log messages that
+    Foxglove's 3D and Log panels draw (docs/foxglove.md), from the log alone."""
+    from replay.errors import ReplayError
+    from replay.foxglove import export_foxglove
+
+    data = read_log_or_fail(log)
+    try:
+        n = export_foxglove(data, out, force=force)
+    except ReplayError as exc:
+        fail(str(exc))
+        return
+    except OSError as exc:
+        fail(str(exc))
+        return
+    typer.echo(f"wrote {out} ({n} Foxglove messages from {len(data.messages)} events)")

@@ -9,7 +9,7 @@ import typer
 
 from ..errors import MovplanError
 from . import logs, planning, scenes, suites
-from .app import app, export_app, import_app, scene_app
+from .app import app, export_app, import_app, scene_app, view_export_app
 
 # registered here, in the order --help lists them
 scene_app.command("check")(scenes.scene_check)
@@ -24,6 +24,7 @@ app.command("diff")(suites.diff_cmd)
 app.command("render")(logs.render_cmd)
 app.command("compare")(suites.compare_cmd)
 app.command("bench")(suites.bench_cmd)
+view_export_app.command("foxglove")(logs.export_foxglove_cmd)
 
 
 def _is_click_error(exc: BaseException) -> bool:
