@@ -238,9 +238,12 @@ def parse_scene(data: object, source: str = "<scene>") -> Scene:
                 ck.add(f"objects[{index[obj.id]}].parts", "extends outside the workspace")
     pairs = overlapping_boxes(np.array([o.bounds() for o in objects]).reshape(-1, 4))
     for k, (a_i, b_i) in enumerate(pairs):
-        if len(ck.problems) > MAX_PROBLEMS:
+        if len(ck.problems) >= MAX_PROBLEMS:
             # enough to fix first; the exact distance of thousands of pairs would take minutes
-            ck.add("objects", f"({len(pairs) - k} more pairs of overlapping boxes not checked)")
+            ck.add(
+                "objects",
+                f"{len(pairs) - k} more pairs of objects whose boxes overlap, not checked",
+            )
             break
         a, b = objects[int(a_i)], objects[int(b_i)]
         if generalized_distance(list(a.parts), list(b.parts)).distance < -1e-9:

@@ -181,7 +181,8 @@ def check_values(ck: Checker, v: object, path: str, free: bool = False) -> None:
 
 
 def capped(problems: list[str]) -> list[str]:
-    if len(problems) <= MAX_PROBLEMS:
+    if len(problems) <= MAX_PROBLEMS + 1:
+        # the cap's own note (pairs not checked) rides along with the problems it follows
         return problems
     return [*problems[:MAX_PROBLEMS], f"(and {len(problems) - MAX_PROBLEMS} more problems)"]
 

@@ -287,3 +287,21 @@ def test_overlapping_boxes_are_the_pairs_whose_interiors_meet(
         and boxes[j, 1] < boxes[i, 3]
     ]
     assert overlapping_boxes(boxes) == want
+
+
+def test_thousands_of_overlapping_copies_are_reported_briefly() -> None:
+    box = [[4, 4], [6, 4], [6, 6], [4, 6]]
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "copies",
+        "workspace": {"min": [0, 0], "max": [10, 10]},
+        "robot": {"radius": 0.2, "start": [0.5, 0.5], "goal": [9.5, 9.5]},
+        "objects": [{"id": f"o{i}", "weight": 1.0, "parts": [box]} for i in range(2001)],
+    }
+    with pytest.raises(SceneError) as exc:
+        parse_scene(doc)
+    problems = exc.value.problems
+    assert len(problems) == 51
+    assert all("overlaps object" in p for p in problems[:50])
+    left = 2001 * 2000 // 2 - 50  # every pair overlaps; 50 of them were checked
+    assert problems[-1] == f"objects: {left} more pairs of objects whose boxes overlap, not checked"
