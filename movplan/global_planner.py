@@ -91,12 +91,23 @@ BYTES_PER_OBJECT = 4096
 BYTES_PER_CELL = 9 * 3 * 8 + 256
 
 
+#: more cells than this along one side is refused before anything is computed
+MAX_CELLS_ACROSS = 1e12
+
+
 def grid_memory(scene: Scene, params: PlanParams) -> tuple[int, int, int]:
     """The grid's cells across and up, and an estimate of the bytes planning it needs."""
     lo, hi = scene.workspace.min, scene.workspace.max
     size = params.cell_size
-    nx = max(1, math.ceil((hi[0] - lo[0]) / size - 1e-9))
-    ny = max(1, math.ceil((hi[1] - lo[1]) / size - 1e-9))
+    across, up = (hi[0] - lo[0]) / size, (hi[1] - lo[1]) / size
+    if not (across < MAX_CELLS_ACROSS and up < MAX_CELLS_ACROSS):
+        # a cell size so small the count of cells is no longer a number a grid can have
+        raise ResourceError(
+            f"cell_size {size:g} makes a grid of more than {MAX_CELLS_ACROSS:.0e} cells "
+            "across; choose a larger cell_size"
+        )
+    nx = max(1, math.ceil(across - 1e-9))
+    ny = max(1, math.ceil(up - 1e-9))
     cells = nx * ny
     per_cell = params.samples_per_cell * BYTES_PER_SAMPLE + BYTES_PER_CELL
     return nx, ny, cells * per_cell + BYTES_PER_OBJECT * len(scene.objects)

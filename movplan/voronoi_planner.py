@@ -32,6 +32,7 @@ import shapely
 from scipy.spatial import Voronoi
 
 from .dijkstra import shortest_path
+from .errors import ResourceError
 from .events import (
     Sink,
     SubgoalPromoted,
@@ -252,6 +253,10 @@ def k_shortest_paths(
     return found
 
 
+#: subgoals one Voronoi path may be cut into (each is a call of L)
+MAX_WAYPOINTS = 100_000
+
+
 def _waypoints(d: Diagram, path: list[int], spacing: float) -> list[tuple[float, float]]:
     """The path's polyline resampled every ``spacing`` at most: subgoals close enough for L."""
     line: list[tuple[float, float]] = []
@@ -263,7 +268,13 @@ def _waypoints(d: Diagram, path: list[int], spacing: float) -> list[tuple[float,
     seg = np.hypot(*np.diff(pts, axis=0).T)
     arc = np.concatenate([[0.0], np.cumsum(seg)])
     total = float(arc[-1])
-    n = max(1, math.ceil(total / spacing - 1e-9))
+    pieces = total / spacing
+    if not pieces < MAX_WAYPOINTS:
+        raise ResourceError(
+            f"cell_size {spacing:g} cuts a Voronoi path of {total:.3g} into more than "
+            f"{MAX_WAYPOINTS:,} subgoals; choose a larger cell_size"
+        )
+    n = max(1, math.ceil(pieces - 1e-9))
     at = np.linspace(0.0, total, n + 1)
     xs = np.interp(at, arc, pts[:, 0])
     ys = np.interp(at, arc, pts[:, 1])

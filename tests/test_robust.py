@@ -271,6 +271,24 @@ def test_a_grid_too_large_is_refused_before_allocating(args: tuple[str, ...]) ->
     assert time.monotonic() - t0 < 30
 
 
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (("--cell-size", "1e-300"), "cells across"),
+        (("--cell-size", "1e-320"), "cells across"),
+        (("--global", "voronoi", "--cell-size", "1e-300"), "subgoals"),
+        (("--global", "voronoi", "--cell-size", "1e-6"), "subgoals"),
+    ],
+)
+def test_a_vanishing_cell_size_is_refused(
+    tmp_path: Path, args: tuple[str, ...], needle: str
+) -> None:
+    out = tmp_path / "run.mcap"
+    line = one_line(movplan("plan", FIG2, *args, "--out", str(out)))
+    assert needle in line and "larger cell_size" in line
+    assert not out.exists() and not list(tmp_path.glob(".*partial*"))
+
+
 def test_a_full_disk_while_rendering_leaves_nothing(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
