@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean golden bench-scenes figures sweep
+.PHONY: demo test lint bench clean golden bench-scenes figures sweep report-check
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -43,3 +43,8 @@ figures: $(STAMP)
 
 sweep: $(STAMP)
 	$(BIN)/movplan bench --validation-sweep 0..30
+
+# the suite report opened in a real browser (needs Debian's chromium): the test that
+# otherwise skips for want of one
+report-check: $(STAMP)
+	$(BIN)/python -m pytest tests/test_report.py -k browser -rs

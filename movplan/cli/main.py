@@ -23,6 +23,7 @@ app.command("suite")(suites.suite_cmd)
 app.command("diff")(suites.diff_cmd)
 app.command("render")(logs.render_cmd)
 app.command("compare")(suites.compare_cmd)
+app.command("report")(suites.report_cmd)
 app.command("bench")(suites.bench_cmd)
 view_export_app.command("foxglove")(logs.export_foxglove_cmd)
 

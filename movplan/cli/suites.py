@@ -102,6 +102,8 @@ def suite_cmd(
     finally:
         signal.signal(signal.SIGTERM, previous)
     typer.echo(json.dumps(rows, indent=2) if json_out else format_suite(rows, complete))
+    if not json_out:
+        typer.echo(f"report         movplan report {out} -o {out / 'report.html'}")
     raise typer.Exit(0 if complete else 130)
 
 
@@ -260,7 +262,9 @@ def bench_cmd(
         from ..bundled import scenes_root
 
         root = scenes_root()
-        paths = sorted(p for d in ("paper", "examples", "bench") for p in (root / d).glob("*.json"))
+        paths = sorted(
+            p for d in ("paper", "examples", "bench") for p in (root / d).rglob("*.json")
+        )
         t0 = time.perf_counter()
         runs, rejected = sweep(paths, parse_seeds(validation_sweep), progress=progress_bar)
         for line in rejected:
@@ -297,3 +301,38 @@ def bench_cmd(
             "by 10-20 % between runs.\n\n```text\n"
         )
         write_atomic(doc, head + captured.getvalue().strip("\n") + "\n```\n", force=True)
+
+
+def report_cmd(
+    suites: Annotated[
+        list[Path], typer.Argument(help="A suite folder, or two (A then B) to compare.")
+    ],
+    out: Annotated[Path, typer.Option("--out", "-o", help="The HTML file to write.")],
+    render: Annotated[
+        bool, typer.Option(help="Render each failure's filmstrip beside the report and link it.")
+    ] = True,
+    force: Annotated[bool, typer.Option(help="Overwrite an existing report.")] = False,
+) -> None:
+    """One self-contained HTML page of plots from a suite's folder (or two, side by side):
+    success per planner and family, cost over the bound, planning time, calls of L, failures."""
+    from movplan.files import write_atomic
+    from replay.errors import ReplayError
+    from replay.report import load_suite, render_failures, report_html
+
+    if len(suites) not in (1, 2):
+        fail(f"give one suite folder or two, got {len(suites)}")
+    if out.exists() and not force:
+        fail(f"{out}: exists; pass --force to overwrite it")
+    try:
+        loaded = [
+            load_suite(folder, label)
+            for folder, label in zip(
+                suites, ("A", "B") if len(suites) == 2 else ("suite",), strict=True
+            )
+        ]
+        links = render_failures(loaded, out) if render else {}
+        write_atomic(out, report_html(loaded, filmstrips=links), force=force)
+    except ReplayError as exc:
+        fail(str(exc))
+        return
+    typer.echo(f"wrote {out} ({sum(len(s.rows) for s in loaded)} runs, {len(links)} filmstrips)")
