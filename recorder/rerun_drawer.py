@@ -48,18 +48,23 @@ FILE_BATCH = 4096
 
 
 def to_view(p: Point | list[float]) -> list[float]:
-    """World to view: the view is y-down, the paper's figures y-up."""
-    return [float(p[0]), -float(p[1])]
+    """A point as logged: the scene's own coordinates (y up comes from the view, see
+    ``Y_UP``), so hovering shows the scene's numbers."""
+    return [float(p[0]), float(p[1])]
 
 
-#: world to view for arrays of points: the view is y-down
-_FLIP = np.array([1.0, -1.0])
+#: rerun's 2D views grow y downward; the paper's figures and the scenes y upward. The
+#: transform of ``/world`` mirrors y once, in the view, and every entity keeps the scene's
+#: coordinates.
+Y_UP = rr.Transform3D(mat3x3=[[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+#: the robot's trail keeps at most this many points a row (evenly thinned beyond)
+TRAIL_POINTS = 2000
 
 
 def _view(points: Any) -> np.ndarray:
     """``to_view`` for a whole array of points at once (rerun converts arrays far faster than
     nested lists)."""
-    out: np.ndarray = np.asarray(points, dtype=np.float64).reshape(-1, 2) * _FLIP
+    out: np.ndarray = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     return out
 
 
@@ -73,11 +78,15 @@ def blueprint() -> rrb.Blueprint:
     # a white page, as in the paper's figures, so black means immovable
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial2DView(origin="/world", name="workspace", background=[255, 255, 255]),
+            # the view's frame is the root, so the transform of /world (Y_UP) applies
+            rrb.Spatial2DView(
+                origin="/", contents="/world/**", name="workspace", background=[255, 255, 255]
+            ),
             rrb.Vertical(
-                rrb.TimeSeriesView(origin="/stats", name="cost and counters"),
+                rrb.TimeSeriesView(origin="/stats/lengths", name="robot path and work"),
+                rrb.TimeSeriesView(origin="/stats/counts", name="counters"),
                 rrb.TextLogView(origin="/log", name="stages"),
-                row_shares=[1, 1],
+                row_shares=[1, 1, 1],
             ),
             column_shares=[3, 2],
         ),
@@ -107,6 +116,7 @@ class RerunDrawer:
         self._slides: list[tuple[int, Point, tuple[Point, ...]]] = []
         self._reached: list[tuple[int, list[int]]] = []
         self._moved: set[str] = set()
+        self._trail: list[Point] = []
 
     def log(self, path: str, *args: Any, static: bool = False) -> None:
         # most events draw nothing: move the timeline only for those that do
@@ -134,20 +144,31 @@ class RerunDrawer:
         self.flush_robot()
         if self._rows:
             steps, values = zip(*self._rows, strict=True)
-            self.rec.send_columns(
-                "/stats",
-                indexes=[rr.TimeColumn("step", sequence=list(steps))],
-                # each row holds one value per series
-                columns=rr.Scalars.columns(scalars=np.array(values).ravel()).partition(
-                    [len(values[0])] * len(values)
-                ),
-            )
+            table = np.array(values)
+            # lengths and counts apart: a count of 40 would flatten a length of 3
+            for path, cols in (("/stats/lengths", table[:, :2]), ("/stats/counts", table[:, 2:])):
+                self.rec.send_columns(
+                    path,
+                    indexes=[rr.TimeColumn("step", sequence=list(steps))],
+                    # each row holds one value per series
+                    columns=rr.Scalars.columns(scalars=cols.ravel()).partition(
+                        [cols.shape[1]] * len(cols)
+                    ),
+                )
             self._rows = []
 
     def flush_robot(self) -> None:
         """Send the buffered slides (the robot's disk and trail) and reached subgoals."""
         if self._slides:
             steps, ends, paths = zip(*self._slides, strict=True)
+            trails = []
+            for path in paths:
+                # the trail so far: every slide's path, joined
+                self._trail.extend(path if not self._trail else path[1:])
+                pts = _view(self._trail)
+                if len(pts) > TRAIL_POINTS:
+                    pts = pts[np.linspace(0, len(pts) - 1, TRAIL_POINTS).astype(int)]
+                trails.append(pts)
             self.rec.send_columns(
                 "/world/robot",
                 indexes=[rr.TimeColumn("step", sequence=list(steps))],
@@ -155,7 +176,7 @@ class RerunDrawer:
                     *rr.Ellipses2D.columns(
                         centers=_view(ends), half_sizes=np.full((len(ends), 2), self.radius)
                     ),
-                    *rr.LineStrips2D.columns(strips=[_view(p) for p in paths]),
+                    *rr.LineStrips2D.columns(strips=trails),
                 ],
             )
             self._slides = []
@@ -189,6 +210,7 @@ class RerunDrawer:
         doc = ev.document
         lo, hi = doc["workspace"]["min"], doc["workspace"]["max"]
         border = [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]
+        self.log("/world", Y_UP, static=True)
         self.log(
             "/world/border",
             rr.LineStrips2D([_closed(border)], colors=[[0, 0, 0, 255]], radii=0.06),
@@ -246,7 +268,7 @@ class RerunDrawer:
     def _strips(self, edges: Any) -> np.ndarray:
         """Edges (u, v, ...) as two-point strips in view coordinates."""
         ends = np.array([(e[0], e[1]) for e in edges], dtype=np.intp).reshape(-1, 2)
-        out: np.ndarray = self._where[ends] * _FLIP
+        out: np.ndarray = self._where[ends]
         return out
 
     def on_EdgesAdded(self, ev: EdgesAdded) -> None:
@@ -260,7 +282,7 @@ class RerunDrawer:
         self.log(
             "/world/graph/subgoals",
             rr.Points2D(
-                self._where[nodes] * _FLIP,
+                self._where[nodes],
                 radii=0.06,
                 colors=np.array([cost_colour(costs[n], f_max) for n in nodes], np.uint8),
             ),
@@ -313,7 +335,7 @@ class RerunDrawer:
     def on_ObjectMoved(self, ev: ObjectMoved) -> None:
         self._moved.add(ev.object_id)
         dx, dy = ev.path[-1]
-        self.log(f"/world/objects/{ev.object_id}", rr.Transform3D(translation=[dx, -dy, 0.0]))
+        self.log(f"/world/objects/{ev.object_id}", rr.Transform3D(translation=[dx, dy, 0.0]))
 
     def on_LocalMoveAttempt(self, ev: LocalMoveAttempt) -> None:
         if self._w_shown:
@@ -344,8 +366,8 @@ class RerunDrawer:
         # one row per series group: rerun's per-call cost, not the data, is what adds up
         counts = self.run.counts
         if not self._named:
-            names = ["robot_length", "work", *STAT_COUNTS]
-            self.log("/stats", rr.SeriesLines(names=names), static=True)
+            self.log("/stats/lengths", rr.SeriesLines(names=["robot_length", "work"]), static=True)
+            self.log("/stats/counts", rr.SeriesLines(names=list(STAT_COUNTS)), static=True)
             self._named = True
         values = [self.run.robot_length, self.run.work, *(float(counts[k]) for k in STAT_COUNTS)]
         self._rows.append((self._step, values))
@@ -359,7 +381,7 @@ class RerunDrawer:
         for oid, (dx, dy) in ev.final_offsets.items():
             # an object never moved is still where the scene put it
             if oid in self._moved or dx or dy:
-                self.log(f"/world/objects/{oid}", rr.Transform3D(translation=[dx, -dy, 0.0]))
+                self.log(f"/world/objects/{oid}", rr.Transform3D(translation=[dx, dy, 0.0]))
         self._stats()
         self.text(
             f"result: {ev.status}, cost {ev.cost['total']:.3f} (robot {ev.cost['robot_length']:.3f}"
@@ -369,11 +391,12 @@ class RerunDrawer:
         self.flush_series()
 
     def on_VoronoiBuilt(self, ev: VoronoiBuilt) -> None:
-        nodes = np.asarray(ev.nodes, dtype=np.float64).reshape(-1, 2) * _FLIP
+        nodes = np.asarray(ev.nodes, dtype=np.float64).reshape(-1, 2)
         ends = np.array([(u, v) for u, v, _ in ev.edges], dtype=np.intp).reshape(-1, 2)
+        strips: Any = nodes[ends]
         self.log(
             "/world/voronoi/diagram",
-            rr.LineStrips2D(nodes[ends], colors=[style.VORONOI], radii=0.015),
+            rr.LineStrips2D(strips, colors=[style.VORONOI], radii=0.015),
         )
         self.text(
             f"Voronoi diagram {ev.level} around {len(ev.objects)} objects: "

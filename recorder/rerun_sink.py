@@ -1,11 +1,13 @@
 """The rerun sink: a planner run as a rerun recording, on a ``step`` timeline.
 
-What it shows, under ``/world`` (y up as in the paper: the view's y is the world's -y):
+What it shows, under ``/world``, in the scene's own coordinates (hovering shows the scene's
+numbers; the one transform of ``/world`` mirrors y so the view is y up, as in the paper):
 the border; objects outlined and shaded by weight (immovable black, darker is heavier) and
 moved by transforms as they are shoved; start and goal; the subgoals coloured by node cost f
 (green cheap, red dear); the graph's edges, deleted ones in red; the current candidate
-sequence; the swept rectangle W while shove_aside runs; the robot disk and its trail. Cost and
-counters are time series under ``/stats``; stage events a text log under ``/log``.
+sequence; the swept rectangle W while shove_aside runs; the robot disk and its whole trail so
+far. Lengths (robot path, work) and counters are two time series, ``/stats/lengths`` and
+``/stats/counts``; stage events a text log under ``/log``.
 
 The same drawing code serves the live sink and the replay of a log (``replay`` package).
 """

@@ -233,12 +233,37 @@ def test_cli_info_and_replay(logs: dict[str, Path], tmp_path: Path) -> None:
     assert rrd.stat().st_size > 1000
 
 
-def test_the_view_is_y_up_like_the_paper() -> None:
-    from recorder.rerun_drawer import to_view
+def test_the_view_is_y_up_like_the_paper_in_the_scenes_own_numbers(tmp_path: Path) -> None:
+    """Positions are logged as the scene has them (hovering shows the scene's numbers); the
+    transform of /world mirrors y, so the 2D view (y down) shows the world y up."""
+    import pyarrow as pa
+    import rerun.chunk
 
-    low, high = to_view((1.0, 0.0)), to_view((1.0, 5.0))
-    assert low[0] == high[0] == 1.0
-    assert high[1] < low[1]  # rerun's 2D views grow y downward: higher in the world is up
+    from movplan import load_scene, resolve_params
+    from recorder.record import record_plan
+
+    scene = load_scene(SCENES / "paper" / "fig2.json")
+    rrd = tmp_path / "run.rrd"
+    record_plan(scene, resolve_params(scene.planner), None, ("file", str(rrd)))
+    found: dict[str, list[object]] = {}
+    for chunk in rerun.chunk.RrdReader(str(rrd)).stream():
+        batch = chunk.to_record_batch()
+        for name in batch.schema.names:
+            if name.endswith((":positions", ":mat3x3", ":centers")):
+                col = batch.column(name)
+                found.setdefault(f"{chunk.entity_path} {name.split(':')[-1]}", []).extend(
+                    pa.array(col).to_pylist()
+                )
+    (start, goal) = found["/world/start_goal positions"][0]
+    assert start == pytest.approx(list(scene.robot.start))
+    assert goal == pytest.approx(list(scene.robot.goal))
+    (mat,) = found["/world mat3x3"][0]
+    assert mat == pytest.approx([1, 0, 0, 0, -1, 0, 0, 0, 1])
+    # the robot's disks run from s to t, in the scene's numbers (none mirrored)
+    centres = [c for row in found["/world/robot centers"] for c in row]
+    assert any(c == pytest.approx(list(scene.robot.goal), abs=1e-6) for c in centres)
+    lo, hi = scene.workspace.min, scene.workspace.max
+    assert all(lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1] for x, y in centres)
 
 
 def test_replay_draws_the_same_as_the_live_sink(logs: dict[str, Path], tmp_path: Path) -> None:

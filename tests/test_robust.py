@@ -374,7 +374,7 @@ def test_an_rrd_holds_the_whole_recording(tmp_path: Path) -> None:
     record_plan(scene, resolve_params(scene.planner), None, ("file", str(rrd)))
     reader = rerun.chunk.RrdReader(str(rrd))
     entities = {c.entity_path for c in reader.stream()}
-    assert {"/world/robot", "/world/plan", "/stats", "/log"} <= entities
+    assert {"/world/robot", "/world/plan", "/stats/lengths", "/stats/counts", "/log"} <= entities
 
 
 @pytest.mark.parametrize(
