@@ -11,6 +11,7 @@ import statistics
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -247,9 +248,13 @@ def compare_global_planners(
     seeds: list[int],
     repeats: int,
     progress: Callable[[int, int], None] | None = None,
+    rows_out: list[dict[str, Any]] | None = None,
 ) -> str:
     """A markdown table: the grid and Voronoi global planners on each scene and seed;
-    ``progress(done, total)`` is told after each planner's cell."""
+    ``progress(done, total)`` is told after each planner's cell. ``rows_out`` receives a
+    suite-summary row per run (with its ``planner``), for ``movplan report``."""
+    from .bounds import lower_bound_length
+
     total, done = 2 * len(paths) * len(seeds), 0
     rows = [
         "| scene | seed | grid: status | cost | ms | L calls | voronoi: status | cost | ms "
@@ -257,6 +262,7 @@ def compare_global_planners(
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     agg: dict[str, list[tuple[str, float, float, int]]] = {"grid": [], "voronoi": []}
+    bounds: dict[str, float] = {}
     for path in paths:
         sc = load_scene(path)
         for seed in seeds:
@@ -269,6 +275,22 @@ def compare_global_planners(
                 agg[which].append((res.status, res.cost.total, t, calls))
                 cost = f"{res.cost.total:.2f}" if res.status == "success" else "-"
                 cells.append(f"{res.status} | {cost} | {t * 1000:.0f} | {calls}")
+                if rows_out is not None:
+                    lb = bounds.setdefault(str(path), lower_bound_length(sc))
+                    bounded = res.status == "success" and math.isfinite(lb) and lb > 0
+                    rows_out.append(
+                        {
+                            "scene": sc.name,
+                            "seed": seed,
+                            "status": res.status,
+                            "cost_total": res.cost.total,
+                            "lower_bound": lb if math.isfinite(lb) else None,
+                            "cost_over_bound": res.cost.total / lb if bounded else None,
+                            "time_s": t,
+                            "counters": res.counters.to_dict(),
+                            "planner": which,
+                        }
+                    )
                 done += 1
                 if progress is not None:
                     progress(done, total)

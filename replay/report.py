@@ -54,6 +54,11 @@ def _planner(folder: Path, row: dict[str, Any]) -> str:
     return str(manifest.params.get("global_planner", "?")) if manifest else "?"
 
 
+def rows_suite(rows: list[dict[str, Any]], label: str) -> Suite:
+    """A suite from rows in memory (``movplan compare``'s runs, each with its planner)."""
+    return Suite(label, Path("movplan compare"), [dict(r, family=family(r["scene"])) for r in rows])
+
+
 def load_suite(folder: Path, label: str) -> Suite:
     try:
         runs = load_summary(folder)

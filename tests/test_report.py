@@ -123,3 +123,16 @@ def test_a_real_browser_renders_the_plots(suites: tuple[Path, Path], tmp_path: P
     assert r.stdout.count("<svg") == 4
     assert r.stdout.count('class="dot"') > 0 and r.stdout.count('class="bar"') == 2
     assert "Uncaught" not in r.stderr and "CONSOLE" not in r.stderr
+
+
+def test_compare_writes_the_same_report(tmp_path: Path) -> None:
+    out = tmp_path / "compare.html"
+    r = movplan("compare", FIG2, "--repeats", "1", "--report", str(out))
+    assert r.returncode == 0, r.stderr
+    page = _parse(out)
+    text = " ".join(page.text)
+    assert "grid / fig" in text and "voronoi / fig" in text
+    # success, then cost, time and calls per planner; Voronoi fails fig2 (seed 0), so its
+    # cost over the bound has no value to plot and says so
+    assert len([t for t, _ in page.tags if t == "svg"]) == 6
+    assert "Cost over the lower bound (voronoi): no values." in text

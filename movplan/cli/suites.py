@@ -12,7 +12,7 @@ import signal
 import sys
 import time
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -189,6 +189,9 @@ def compare_cmd(
     scenes: Annotated[list[Path], typer.Argument(help="Scene files or folders of them.")],
     seeds: Annotated[str, typer.Option(help="Seeds: N, N..M (inclusive) or N,M,...")] = "0",
     repeats: Annotated[int, typer.Option(help="Timed runs per cell; medians are quoted.")] = 3,
+    report: Annotated[
+        Path | None, typer.Option(help="Also write the runs as an HTML report (movplan report).")
+    ] = None,
 ) -> None:
     """The grid and Voronoi global planners side by side: a markdown table of status, cost,
     time and calls of L per scene and seed, and their success rates."""
@@ -202,10 +205,20 @@ def compare_cmd(
         paths = list(iter_scene_files(scenes))
         if repeats < 1:
             fail(f"--repeats must be >= 1, got {repeats}")
+        if report is not None and report.exists():
+            fail(f"{report}: exists; remove it or choose another name")
+        rows: list[dict[str, Any]] = []
         table = compare_global_planners(
-            paths, seed_list, repeats, functools.partial(progress_bar, label="compare")
+            paths, seed_list, repeats, functools.partial(progress_bar, label="compare"), rows
         )
         typer.echo(table)
+        if report is not None:
+            from replay.report import report_html, rows_suite
+
+            from ..files import write_atomic
+
+            write_atomic(report, report_html([rows_suite(rows, "compare")]))
+            typer.echo(f"wrote {report}")
     except SceneError as exc:
         fail(f"{exc.source}: {exc.problems[0]}")
     except RecorderError as exc:
