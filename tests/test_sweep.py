@@ -86,3 +86,61 @@ def test_the_penetration_decision_is_the_exact_depth_compared(
     hit = segments_penetrate(p, q, pieces, radius, np.full(len(p), lim))
     clear_of_bar = np.abs(depth - lim) > 1e-9
     assert (hit == (depth > lim))[clear_of_bar].all()
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    st.lists(
+        st.tuples(
+            st.floats(-1.5, 1.5), st.floats(-1.5, 1.5), st.floats(-0.3, 0.3), st.floats(-0.3, 0.3)
+        ),
+        min_size=2,
+        max_size=6,
+    ),
+    st.floats(0.0, 0.5),
+)
+def test_a_batch_decides_each_sweep_as_it_would_alone(
+    segs: list[tuple[float, float, float, float]], radius: float
+) -> None:
+    """Held to their starts' depths, sweeps that start inside and move along are decided the
+    same in any batch: a start is never judged deeper than itself by rounding."""
+    from movplan.geometry import pad
+    from movplan.geometry.sweep import swept_depths
+
+    square = pad([np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])])
+    p = np.array([[x, y] for x, y, _, _ in segs])
+    q = p + np.array([[dx, dy] for _, _, dx, dy in segs])
+    floor = np.full(len(p), 0.05)
+    both, _ = swept_depths(p, q, square, radius, floor, may_start_deeper=True)
+    for i in range(len(p)):
+        alone, _ = swept_depths(
+            p[i : i + 1], q[i : i + 1], square, radius, floor[i : i + 1], may_start_deeper=True
+        )
+        assert bool(alone[0]) == bool(both[i])
+
+
+def test_a_sweep_out_of_its_start_depth_is_the_same_alone_and_in_a_batch() -> None:
+    """Found by hypothesis in shove_aside's checks: the robot's contact set with a triangle,
+    two steps of a run moving out of an overlap deeper than the tolerance. Alone, the first
+    step was judged to exceed its own start's depth; in the batch, not (rounding)."""
+    from movplan.geometry import pad
+    from movplan.geometry.sweep import swept_depths
+
+    piece = pad([np.array([[0.72593, -0.21304], [0.0, -0.191653], [0.0, -1.191653]])])
+    p = np.array([[0.125, -0.2138], [0.2730644455180105, -0.19970957268819997]])
+    q = np.array(
+        [[0.2730644455180105, -0.19970957268819997], [0.421128891036021, -0.18561914537639995]]
+    )
+    floor = np.full(2, 0.300000001)
+    both, _ = swept_depths(p, q, piece, 0.3, floor, may_start_deeper=True)
+    alone = [
+        bool(
+            swept_depths(p[i : i + 1], q[i : i + 1], piece, 0.3, floor[:1], may_start_deeper=True)[
+                0
+            ][0]
+        )
+        for i in range(2)
+    ]
+    assert alone == both.tolist()
+    # both steps leave the overlap: neither goes deeper than where it starts
+    assert both.tolist() == [False, False]

@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 from .padded import Padded
 from .points import point_signed_distances
 from .shapes import Array
+from .tolerances import START_SLACK
 from .union import union_point_separations
 
 #: the bisection of a union sweep stops at intervals this short (its answer is then exact
@@ -199,7 +200,8 @@ def swept_depths(
         return np.zeros(0, dtype=bool), np.zeros(0)
     if len(pieces.count) == 1:
         if may_start_deeper:
-            lim = np.maximum(lim, radius - point_signed_distances(p, pieces)[:, 0])
+            start = radius - point_signed_distances(p, pieces)[:, 0]
+            lim = np.maximum(lim, start + START_SLACK * (1.0 + np.abs(start)))
         hits: NDArray[np.bool_] = segments_penetrate(p, q, pieces, radius, lim)[:, 0]
         depth = lim.copy()
         if hits.any():
@@ -228,7 +230,7 @@ def swept_depths(
     d, u = union_point_separations(ends, radius, pieces)
     da, db = -d[:n], -d[n:]
     if may_start_deeper:
-        lim = np.maximum(lim, da)
+        lim = np.maximum(lim, da + START_SLACK * (1.0 + np.abs(da)))
     depth = np.maximum(da, db)
     exceeds: NDArray[np.bool_] = depth > lim
     upper = (da + db + lengths) / 2
