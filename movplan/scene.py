@@ -314,23 +314,32 @@ def overlapping_boxes(boxes: Array) -> list[tuple[int, int]]:
     return [(int(a), int(b)) for a, b in zip(i[order], j[order], strict=True)]
 
 
+def import_namosim_scene(
+    data: bytes, source: str, options: Any = None
+) -> tuple[dict[str, Any], Scene]:
+    """A namosim SVG scenario imported (``movplan.namosim.import_svg``, with its
+    ``ImportOptions``) and checked as any scene: the document and the scene. Every refusal is
+    a :class:`SceneError`; a loader's problem names the import rule behind it."""
+    from .namosim import explain, import_svg
+
+    doc = import_svg(data, source, options)
+    try:
+        return doc, parse_scene(doc, source)
+    except SceneError as exc:
+        raise SceneError(source, explain(exc.problems, doc)) from None
+
+
 def load_scene(path: str | Path) -> Scene:
     """Read and check a scene file; every failure is a :class:`SceneError` naming the file.
     A ``.svg`` file is a namosim scenario, imported with the default rules
     (:mod:`movplan.namosim`)."""
     p = Path(path)
     if p.suffix.lower() == ".svg":
-        from .namosim import explain, import_svg
-
         try:
             data = p.read_bytes()
         except OSError as exc:
             raise SceneError(str(p), [f"(file): cannot read: {exc.strerror}"]) from None
-        doc = import_svg(data, str(p))
-        try:
-            return parse_scene(doc, str(p))
-        except SceneError as exc:
-            raise SceneError(str(p), explain(exc.problems, doc)) from None
+        return import_namosim_scene(data, str(p))[1]
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

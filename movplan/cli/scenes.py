@@ -71,8 +71,8 @@ def import_namosim(
     import json
 
     from ..files import FileError, write_atomic
-    from ..namosim import WEIGHT_RULES, ImportOptions, explain, import_svg
-    from ..scene import parse_scene
+    from ..namosim import WEIGHT_RULES, ImportOptions
+    from ..scene import import_namosim_scene
 
     if weight_rule not in WEIGHT_RULES:
         fail(f"--weight-rule must be one of {', '.join(WEIGHT_RULES)}, got {weight_rule!r}")
@@ -95,11 +95,7 @@ def import_namosim(
     for p in paths:
         target = out / f"{p.stem}.json" if several else out
         try:
-            doc = import_svg(p.read_bytes(), str(p), options)
-            try:
-                scene = parse_scene(doc, str(p))
-            except SceneError as exc:
-                raise SceneError(str(p), explain(exc.problems, doc)) from None
+            doc, scene = import_namosim_scene(p.read_bytes(), str(p), options)
             write_atomic(target, json.dumps(doc, indent=1) + "\n", force=force)
         except SceneError as exc:
             bad += 1

@@ -12,8 +12,7 @@ import json
 from pathlib import Path
 
 from movplan.errors import SceneError
-from movplan.namosim import explain, import_svg
-from movplan.scene import parse_scene
+from movplan.scene import import_namosim_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -25,11 +24,7 @@ def main() -> None:
         old.unlink()
     for svg in sorted((ROOT / "sources" / "namosim").glob("*.svg")):
         try:
-            doc = import_svg(svg.read_bytes(), svg.name)
-            try:
-                parse_scene(doc, svg.name)
-            except SceneError as exc:
-                raise SceneError(svg.name, explain(exc.problems, doc)) from None
+            doc, _scene = import_namosim_scene(svg.read_bytes(), svg.name)
         except SceneError as exc:
             print(f"refused {svg.name}: {exc.problems[0]}")
             continue
