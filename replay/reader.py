@@ -176,6 +176,23 @@ def _read_header_or_resync(data: bytes, source: str, log: Log) -> int | None:
     return resync
 
 
+def _chunk_fields(
+    data: bytes, body: int, end: int, source: str, off: int
+) -> tuple[int, int, str, bytes]:
+    """A chunk record's declared uncompressed size and CRC, its compression and its
+    (compressed) records, each bound checked against the record's end."""
+    if body + _CHUNK_HEAD.size > end:
+        raise ReaderError(source, "damaged MCAP: short chunk record", off)
+    _start, _stop, size, crc = _CHUNK_HEAD.unpack_from(data, body)
+    compression, at = _string(data, body + _CHUNK_HEAD.size, end, source, off)
+    if at + 8 > end:
+        raise ReaderError(source, "damaged MCAP: short chunk record", off)
+    (records_len,) = _U64.unpack_from(data, at)
+    if at + 8 + records_len > end:
+        raise ReaderError(source, "damaged MCAP: chunk records overrun the chunk", off)
+    return size, crc, compression, data[at + 8 : at + 8 + records_len]
+
+
 def _resync_after_header(data: bytes, start: int) -> int | None:
     """The offset of the first record after a damaged header that proves itself ours: a
     schema named ``movplan.*`` or a chunk that decompresses to its declared size and CRC.
@@ -193,12 +210,8 @@ def _resync_after_header(data: bytes, start: int) -> int | None:
                 if rec.name.startswith(SCHEMA_PREFIX):
                     return p
                 continue
-            _start, _stop, size, crc = _CHUNK_HEAD.unpack_from(data, body)
-            compression, at = _string(data, body + _CHUNK_HEAD.size, end, "", p)
-            (records_len,) = _U64.unpack_from(data, at)
-            if at + 8 + records_len > end:
-                continue
-            raw = decompress_chunk(compression, data[at + 8 : at + 8 + records_len], size, "", p)
+            size, crc, compression, records = _chunk_fields(data, body, end, "", p)
+            raw = decompress_chunk(compression, records, size, "", p)
         except Exception:  # any parse failure means this offset is not a record start
             continue
         if crc != 0 and zlib.crc32(raw) == crc:
@@ -303,20 +316,12 @@ def _iter_messages(
         elif opcode in (OP_SCHEMA, OP_CHANNEL) and not seen_end:
             _schema_or_channel(opcode, data[body:end], schemas, channels, log, source, off)
         elif opcode == OP_CHUNK and not seen_end:
-            if body + _CHUNK_HEAD.size > end:
-                raise ReaderError(source, "damaged MCAP: short chunk record", off)
-            _start, _stop, size, crc = _CHUNK_HEAD.unpack_from(data, body)
+            size, crc, compression, records = _chunk_fields(data, body, end, source, off)
             if crc == 0:
                 log.unchecked.append(f"the chunk at byte {off}")
-            compression, at = _string(data, body + _CHUNK_HEAD.size, end, source, off)
-            if at + 8 > end:
-                raise ReaderError(source, "damaged MCAP: short chunk record", off)
-            (records_len,) = _U64.unpack_from(data, at)
-            if at + 8 + records_len > end:
-                raise ReaderError(source, "damaged MCAP: chunk records overrun the chunk", off)
             yield from _chunk(
                 compression,
-                data[at + 8 : at + 8 + records_len],
+                records,
                 size,
                 crc,
                 schemas,
