@@ -80,10 +80,11 @@ def _schema_set(descriptor: Any) -> bytes:
     return bytes(out.SerializeToString())
 
 
-def _rgba(hex_colour: str, alpha: float = 1.0) -> dict[str, float]:
+def _paint(color: Any, hex_colour: str, alpha: float = 1.0) -> None:
+    """Set a foxglove.Color message from ``#rrggbb`` and an alpha."""
     h = hex_colour.lstrip("#")
-    r, g, b = (int(h[i : i + 2], 16) / 255 for i in (0, 2, 4))
-    return {"r": r, "g": g, "b": b, "a": alpha}
+    color.r, color.g, color.b = (int(h[i : i + 2], 16) / 255 for i in (0, 2, 4))
+    color.a = alpha
 
 
 class _View:
@@ -122,8 +123,7 @@ class _View:
         for x, y in pts:
             p = line.points.add()
             p.x, p.y, p.z = float(x), float(y), 0.01
-        c = _rgba(colour)
-        line.color.r, line.color.g, line.color.b, line.color.a = c["r"], c["g"], c["b"], c["a"]
+        _paint(line.color, colour)
         line.pose.orientation.w = 1.0
 
     def _object(self, update: Any, obj: dict[str, Any], offset: tuple[float, float]) -> None:
@@ -133,8 +133,7 @@ class _View:
         tri.pose.orientation.w = 1.0
         movable = obj.get("movable", True)
         w = obj["weight"] if movable else math.inf
-        c = _rgba(weight_hex(w, self.w_min, self.w_max), 0.9)
-        tri.color.r, tri.color.g, tri.color.b, tri.color.a = c["r"], c["g"], c["b"], c["a"]
+        _paint(tri.color, weight_hex(w, self.w_min, self.w_max), 0.9)
         for part in obj["parts"]:
             # a convex part as a fan of triangles
             for a, b in itertools.pairwise(part[1:]):
@@ -179,13 +178,7 @@ class _View:
                 sphere.pose.orientation.w = 1.0
                 sphere.size.x = sphere.size.y = 2 * self.radius
                 sphere.size.z = 0.02
-                c = _rgba(colour, 0.5)
-                sphere.color.r, sphere.color.g, sphere.color.b, sphere.color.a = (
-                    c["r"],
-                    c["g"],
-                    c["b"],
-                    c["a"],
-                )
+                _paint(sphere.color, colour, 0.5)
             self._robot(update, tuple(rb["start"]))
             out.append((LOG_TOPIC, self._log(f"scene {ev.document['name']}", name)))
         elif isinstance(ev, RunManifest):
@@ -249,8 +242,7 @@ class _View:
         cyl.size.x = cyl.size.y = 2 * self.radius
         cyl.size.z = 0.05
         cyl.bottom_scale = cyl.top_scale = 1.0
-        c = _rgba("#1f5fd6", 0.6)
-        cyl.color.r, cyl.color.g, cyl.color.b, cyl.color.a = c["r"], c["g"], c["b"], c["a"]
+        _paint(cyl.color, "#1f5fd6", 0.6)
         if len(self.trail) > 1:
             self._line(self._entity(update, "trail"), self.trail, 0, "#1f5fd6", 1.0)
 
@@ -261,7 +253,7 @@ class _View:
             s.pose.position.x, s.pose.position.y = float(x), float(y)
             s.pose.orientation.w = 1.0
             s.size.x = s.size.y = s.size.z = 0.15 * max(self.radius, 0.1)
-            s.color.r, s.color.g, s.color.b, s.color.a = 0.84, 0.15, 0.16, 0.8
+            _paint(s.color, "#d62728", 0.8)
 
     def _graph(self, update: Any) -> None:
         live = [e for e in self.edges if e not in self.deleted and e[::-1] not in self.deleted]
