@@ -383,11 +383,14 @@ class RerunDrawer:
             if oid in self._moved or dx or dy:
                 self.log(f"/world/objects/{oid}", rr.Transform3D(translation=[dx, dy, 0.0]))
         self._stats()
-        self.text(
-            f"result: {ev.status}, cost {ev.cost['total']:.3f} (robot {ev.cost['robot_length']:.3f}"
-            f" + work {ev.cost['work']:.3f})",
-            "INFO" if ev.status == "success" else "WARN",
+        # a run without a plan has no cost: its zero would read as a free plan
+        cost = (
+            f", cost {ev.cost['total']:.3f} (robot {ev.cost['robot_length']:.3f}"
+            f" + work {ev.cost['work']:.3f})"
+            if ev.status == "success"
+            else ""
         )
+        self.text(f"result: {ev.status}{cost}", "INFO" if ev.status == "success" else "WARN")
         self.flush_series()
 
     def on_VoronoiBuilt(self, ev: VoronoiBuilt) -> None:

@@ -299,6 +299,31 @@ def test_replay_draws_the_same_as_the_live_sink(logs: dict[str, Path], tmp_path:
     assert "/world/graph/subgoals" in calls_live
 
 
+def test_the_stage_log_gives_no_cost_for_a_run_without_a_plan() -> None:
+    from movplan import MemorySink
+    from recorder.rerun_sink import RerunDrawer
+
+    class Spy:
+        def log(self, path: str, *args: object, static: bool = False) -> None:
+            pass
+
+        def set_time(self, *a: object, **k: object) -> None:
+            pass
+
+        def send_columns(self, path: str, *a: object, **k: object) -> None:
+            pass
+
+    texts: list[str] = []
+    sink = MemorySink()
+    plan(load_scene(SCENES / "paper" / "fig5.json"), sink=sink)  # no_path, as in the paper
+    drawer = RerunDrawer(Spy())  # type: ignore[arg-type]
+    drawer.text = lambda msg, level="INFO": texts.append(msg)  # type: ignore[method-assign]
+    for e in sink.events:
+        drawer.draw(e)
+    (result,) = [t for t in texts if t.startswith("result:")]
+    assert result == "result: no_path"
+
+
 @pytest.mark.parametrize("bad", [[1.0], [1.0, True], [1.0, "2"], None])
 def test_fault_a_point_deep_in_the_result_plan(
     logs: dict[str, Path], tmp_path: Path, bad: object
