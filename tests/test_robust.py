@@ -130,14 +130,19 @@ class _Full:
         return getattr(self.real, name)
 
 
+def _fill_disk(monkeypatch: pytest.MonkeyPatch, room: int) -> None:
+    """Every file the atomic writer opens takes ``room`` bytes, then fails as a full disk."""
+    real_open = AtomicFile.open
+    monkeypatch.setattr(
+        AtomicFile, "open", lambda self, mode="wb": _Full(real_open(self, mode), room)
+    )
+
+
 def test_a_full_disk_while_logging_leaves_nothing_looking_complete(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     out = tmp_path / "run.mcap"
-    real_open = AtomicFile.open
-    monkeypatch.setattr(
-        AtomicFile, "open", lambda self, mode="wb": _Full(real_open(self, mode), 4096)
-    )
+    _fill_disk(monkeypatch, 4096)
     scene = load_scene(FIG2)
     with pytest.raises(WriterError, match=r"(?i)no space left"):
         record_plan(scene, resolve_params(scene.planner), out)
@@ -296,10 +301,7 @@ def test_a_full_disk_while_rendering_leaves_nothing(
     exit 2, and neither the SVG nor its temporary file is left."""
     from movplan.cli import main
 
-    real_open = AtomicFile.open
-    monkeypatch.setattr(
-        AtomicFile, "open", lambda self, mode="wb": _Full(real_open(self, mode), 100)
-    )
+    _fill_disk(monkeypatch, 100)
     out = tmp_path / "run.svg"
     golden = str(ROOT / "tests" / "golden" / "fig2.mcap")
     monkeypatch.setattr(sys, "argv", ["movplan", "render", golden, "-o", str(out)])
@@ -351,10 +353,7 @@ def test_a_full_disk_under_an_rrd_is_an_error_not_a_truncated_file(
     from replay.view import replay_to_rerun
 
     rrd = tmp_path / "run.rrd"
-    real_open = AtomicFile.open
-    monkeypatch.setattr(
-        AtomicFile, "open", lambda self, mode="wb": _Full(real_open(self, mode), 4096)
-    )
+    _fill_disk(monkeypatch, 4096)
     scene = load_scene(FIG2)
     with pytest.raises(WriterError, match=r"(?i)no space left"):
         record_plan(scene, resolve_params(scene.planner), None, ("file", str(rrd)))
