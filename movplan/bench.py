@@ -253,7 +253,7 @@ def compare_global_planners(
     """A markdown table: the grid and Voronoi global planners on each scene and seed;
     ``progress(done, total)`` is told after each planner's cell. ``rows_out`` receives a
     suite-summary row per run (with its ``planner``), for ``movplan report``."""
-    from .bounds import lower_bound_length
+    from .bounds import lower_bound_length, over_bound
 
     total, done = 2 * len(paths) * len(seeds), 0
     rows = [
@@ -276,16 +276,17 @@ def compare_global_planners(
                 cost = f"{res.cost.total:.2f}" if res.status == "success" else "-"
                 cells.append(f"{res.status} | {cost} | {t * 1000:.0f} | {calls}")
                 if rows_out is not None:
-                    lb = bounds.setdefault(str(path), lower_bound_length(sc))
-                    bounded = res.status == "success" and math.isfinite(lb) and lb > 0
+                    if str(path) not in bounds:
+                        bounds[str(path)] = lower_bound_length(sc)
+                    lb, ratio = over_bound(res.status, res.cost.total, bounds[str(path)])
                     rows_out.append(
                         {
                             "scene": sc.name,
                             "seed": seed,
                             "status": res.status,
                             "cost_total": res.cost.total,
-                            "lower_bound": lb if math.isfinite(lb) else None,
-                            "cost_over_bound": res.cost.total / lb if bounded else None,
+                            "lower_bound": lb,
+                            "cost_over_bound": ratio,
                             "time_s": t,
                             "counters": res.counters.to_dict(),
                             "planner": which,

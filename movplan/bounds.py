@@ -55,3 +55,12 @@ def lower_bound_length(scene: Scene) -> float:
         adj[int(b)].append((int(a), float(g)))
     found = shortest_path(adj.__getitem__, 0, 1)
     return math.inf if found is None else found[0]
+
+
+def over_bound(status: str, cost: float, bound: float) -> tuple[float | None, float | None]:
+    """A run's lower bound and its cost over it, as a suite row holds them: ``None`` for a
+    bound that is no number (no path among the immovables) and for the ratio of a run
+    without a plan or with a zero bound."""
+    finite = math.isfinite(bound)
+    ok = status == "success" and finite and bound > 0
+    return (bound if finite else None), (cost / bound if ok else None)

@@ -8,7 +8,6 @@ and renamed, and marked ``complete: false`` when the suite was interrupted.
 from __future__ import annotations
 
 import concurrent.futures as cf
-import math
 import re
 import sys
 import time
@@ -16,7 +15,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from movplan.bounds import lower_bound_length
+from movplan.bounds import lower_bound_length, over_bound
 from movplan.errors import MovplanError
 from movplan.files import remove_stale_partials, write_atomic
 from movplan.params import resolve_params
@@ -190,10 +189,9 @@ def run_suite(
                 kept.append((p, row))
 
     def finish(path: str, row: dict[str, Any]) -> None:
-        lb = bounds[path]
-        row["lower_bound"] = lb if math.isfinite(lb) else None
-        ok = row["status"] == "success" and math.isfinite(lb) and lb > 0
-        row["cost_over_bound"] = row["cost_total"] / lb if ok else None
+        row["lower_bound"], row["cost_over_bound"] = over_bound(
+            row["status"], row["cost_total"], bounds[path]
+        )
         rows.append(row)
         if progress:
             progress(len(rows), len(planned))
