@@ -10,7 +10,6 @@ cells and objects grow together; the fit is a least-squares line in log-log spac
 from __future__ import annotations
 
 import json
-import math
 import statistics
 import subprocess
 import sys
@@ -45,6 +44,7 @@ def peak_rss() -> int:
 def point(size: float, movable: int, seed: int, repeats: int, planner: str) -> dict[str, Any]:
     """One point, in this process: the warehouse planned ``repeats`` times; the median
     planning time, the cells and objects, the outcome and this process's peak RSS."""
+    from .global_planner import grid_memory
     from .params import resolve_params
     from .planner import plan
     from .scene import parse_scene
@@ -60,13 +60,12 @@ def point(size: float, movable: int, seed: int, repeats: int, planner: str) -> d
         result = plan(scene, prm)
         times.append(time.perf_counter() - t0)
     assert result is not None
-    lo, hi = scene.workspace.min, scene.workspace.max
-    cells = math.ceil((hi[0] - lo[0]) / prm.cell_size) * math.ceil((hi[1] - lo[1]) / prm.cell_size)
+    nx, ny, _ = grid_memory(scene, prm)
     return {
         "size": size,
         "crates": movable,
         "objects": len(scene.objects),
-        "cells": cells,
+        "cells": nx * ny,
         "status": result.status,
         "load_s": load,
         "time_s": statistics.median(times),

@@ -193,14 +193,6 @@ class World:
 
         return distances
 
-    def robot_overlaps(self, centers: Array, block: float = 4.0, exact: bool = True) -> Array:
-        """d(R, object) clipped at 0 from above, (N, n): ``robot_overlap_entries`` dense."""
-        pts = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
-        out = np.zeros((len(pts), self.n))
-        rows, cols, vals = self.robot_overlap_entries(pts, block, exact)
-        out[rows, cols] = vals
-        return out
-
     def robot_overlap_entries(
         self, centers: Array, block: float = 4.0, exact: bool = True
     ) -> tuple[NDArray[np.intp], NDArray[np.intp], Array]:
