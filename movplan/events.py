@@ -289,6 +289,74 @@ class VoronoiObjectsDeleted(Event):
     weight: float
 
 
+#: how a clearing subtask of the executable mode ends: ``cleared`` takes the object out of
+#: the route's way, ``advanced`` only shortens its stretch of the route, ``cannot_clear``
+#: found no push that does either (the object is then kept out of the next routes)
+ClearOutcome = Literal["cleared", "advanced", "cannot_clear"]
+CLEAR_OUTCOMES: tuple[ClearOutcome, ...] = get_args(ClearOutcome)
+#: why the robot moves in the executable mode: to a contact point, with a push, to the goal
+RobotPurpose = Literal["approach", "push", "travel"]
+ROBOT_PURPOSES: tuple[RobotPurpose, ...] = get_args(RobotPurpose)
+
+
+@dataclass(frozen=True, slots=True)
+class TaskRoute(Event):
+    """Executable mode: a task state of the search (``node``, reached from ``parent``; the
+    root's is -1) and its route for the robot from where it stands there to the goal
+    (``cost`` its length weighted by the objects it crosses, the search's estimate), with
+    the movables it crosses in order: the first is the object to clear. No route: an empty
+    path and no cost."""
+
+    topic: ClassVar[str] = "/task/route"
+    node: int
+    parent: int
+    path: tuple[Point, ...]
+    cost: float | None
+    blockers: tuple[str, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class ClearTask(Event):
+    """Executable mode: the expansion of task state ``node``, the subtask "clear
+    ``object_id`` out of its route from segment ``from_segment`` on": how it ended and the
+    task states it made (one per push worth trying, and one with the object kept out of
+    the routes), each then evaluated by its ``TaskRoute``."""
+
+    topic: ClassVar[str] = "/task/clear"
+    node: int
+    object_id: str
+    from_segment: int
+    outcome: ClearOutcome
+    children: tuple[int, ...]
+    #: pushes evaluated
+    candidates: int
+
+
+@dataclass(frozen=True, slots=True)
+class PushMade(Event):
+    """Executable mode: the robot, at ``contact``, drives ``chain`` (the object it touches
+    first, then those each touches ahead) by ``shift``; the chain's ``ObjectMoved`` events
+    (front first) and the robot's ``push`` motion follow. The pushes of the plan are
+    executed after the search, along the branch to the state it found."""
+
+    topic: ClassVar[str] = "/push/push"
+    #: the task state this push leads to
+    node: int
+    chain: tuple[str, ...]
+    contact: Point
+    shift: Point
+    chain_weight: float
+
+
+@dataclass(frozen=True, slots=True)
+class RobotMoved(Event):
+    """Executable mode: one motion of the robot, continuous along ``path``."""
+
+    topic: ClassVar[str] = "/push/robot"
+    purpose: RobotPurpose
+    path: tuple[Point, ...]
+
+
 EVENT_TYPES: tuple[type[Event], ...] = (
     RunManifest,
     SceneLoaded,
@@ -307,6 +375,10 @@ EVENT_TYPES: tuple[type[Event], ...] = (
     VoronoiBuilt,
     VoronoiPath,
     VoronoiObjectsDeleted,
+    TaskRoute,
+    ClearTask,
+    PushMade,
+    RobotMoved,
     RunResult,
 )
 BY_TOPIC: dict[str, type[Event]] = {t.topic: t for t in EVENT_TYPES}
@@ -344,13 +416,17 @@ __all__ = [
     "BLOCKED_BY",
     "BY_NAME",
     "BY_TOPIC",
+    "CLEAR_OUTCOMES",
     "EVENT_TYPES",
     "LOCAL_OUTCOMES",
     "LOG_FORMAT",
+    "ROBOT_PURPOSES",
     "SHOVE_OUTCOMES",
     "SHOVE_REFUSALS",
     "STATUSES",
     "CandidateSequence",
+    "ClearOutcome",
+    "ClearTask",
     "DijkstraKind",
     "DijkstraRun",
     "EdgeDeleted",
@@ -366,7 +442,10 @@ __all__ = [
     "ObjectMoved",
     "PlanMotion",
     "Point",
+    "PushMade",
     "RobotMotion",
+    "RobotMoved",
+    "RobotPurpose",
     "RunManifest",
     "RunResult",
     "SceneLoaded",
@@ -377,6 +456,7 @@ __all__ = [
     "Status",
     "SubgoalPromoted",
     "SubgoalSampled",
+    "TaskRoute",
     "VoronoiBuilt",
     "VoronoiObjectsDeleted",
     "VoronoiPath",

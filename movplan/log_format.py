@@ -6,6 +6,11 @@ History (``CHANGELOG.md`` says more):
 - ``movplan.log/1`` r1: the schemas of ``DijkstraRun.kind``, ``LocalMoveAttempt.outcome`` and
   ``ShoveAsideCall.outcome`` gain their closed sets (``enum``); the messages are unchanged,
   and r0 logs stay valid (a reader accepts every revision's schemas).
+- ``movplan.log/1`` r2: the executable mode's four event types (``TaskRoute``,
+  ``ClearTask``, ``PushMade``, ``RobotMoved``, on topics ``/task/*`` and ``/push/*``), and
+  the scene's ``planner`` block (inside ``SceneLoaded``'s schema) gains ``mode``. A
+  paper-mode run writes the messages r1 wrote (its manifest has no ``mode``); r0 and r1
+  logs stay valid.
 
 The schemas a log carries are generated from the event annotations (``movplan.codec``) and
 must equal the files checked in under ``movplan/schemas/log-1/``: a test holds the two equal,

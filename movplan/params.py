@@ -65,6 +65,8 @@ def _knob(default: Any, kind: type, help: str, **bounds: Any) -> Any:
 
 
 POSITIVE = {"minimum": 0, "exclusive": True}
+#: the paper's planner, and the mode beyond it
+PAPER_MODE, EXECUTABLE_MODE = "chen-hwang", "executable"
 AT_LEAST_ONE = {"minimum": 1}
 
 
@@ -77,6 +79,14 @@ class PlanParams:
         str,
         "the global planner: grid (Section 3.1) or voronoi (Section 3.3)",
         choices=("grid", "voronoi"),
+    )
+    mode: str = _knob(
+        PAPER_MODE,
+        str,
+        "chen-hwang: the paper's planner, objects moved by the rectangle W (Section 3); "
+        "executable: a task level that clears the route's blockers with pushes the robot "
+        "drives (docs/executable-mode.md); global_planner is the paper mode's",
+        choices=(PAPER_MODE, EXECUTABLE_MODE),
     )
     cell_size: float = _knob(
         1.0,
@@ -163,6 +173,15 @@ class PlanParams:
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
+
+    def manifest(self) -> dict[str, Any]:
+        """The parameters as a run's manifest records them: ``mode`` only when it is not
+        the paper's, so a paper-mode manifest is the one every log before the mode had (a
+        manifest without ``mode`` reads back as the paper's)."""
+        out = self.to_dict()
+        if out["mode"] == PAPER_MODE:
+            del out["mode"]
+        return out
 
 
 def resolve_params(scene_planner: dict[str, Any], **overrides: Any) -> PlanParams:

@@ -8,9 +8,10 @@ from typing import Protocol
 from .events import NullSink, Sink
 from .global_planner import plan_grid
 from .local_planner import Runs
-from .params import PlanParams, resolve_params
+from .params import EXECUTABLE_MODE, PlanParams, resolve_params
 from .run import PlanResult
 from .scene import Scene
+from .task_planner import plan_executable
 from .voronoi_planner import plan_voronoi
 
 
@@ -52,6 +53,5 @@ def plan(
     prm = params if params is not None else resolve_params(scene.planner)
     out: Sink = sink if sink is not None else NullSink()
     stop = cancel if callable(cancel) else None
-    return GLOBAL_PLANNERS[prm.global_planner](
-        scene, prm, out, cancel=stop, runs=runs, max_memory=max_memory
-    )
+    run = plan_executable if prm.mode == EXECUTABLE_MODE else GLOBAL_PLANNERS[prm.global_planner]
+    return run(scene, prm, out, cancel=stop, runs=runs, max_memory=max_memory)

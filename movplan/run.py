@@ -29,7 +29,7 @@ from .events import (
 )
 from .geometry import Array
 from .local_planner import Context, LocalResult, Motion, local_move
-from .params import PlanParams
+from .params import EXECUTABLE_MODE, PlanParams
 from .scene import Scene
 from .version import __version__
 from .world import World
@@ -86,8 +86,30 @@ class VoronoiCounters(Counters):
     edges: int
 
 
-#: each global planner's counters, by its name
-COUNTERS: dict[str, type[Counters]] = {"grid": GridCounters, "voronoi": VoronoiCounters}
+@dataclass(frozen=True, slots=True)
+class ExecutableCounters(Counters):
+    """The executable mode's: no call of L, no shove_aside."""
+
+    routes: int
+    clear_tasks: int
+    cleared: int
+    pushes: int
+    push_candidates: int
+    longest_chain: int
+    cannot_clear: int
+
+
+#: each planner's counters: the paper mode's by its global planner's name, the executable
+#: mode's by the mode's (``counters_key``)
+COUNTERS: dict[str, type[Counters]] = {
+    "grid": GridCounters,
+    "voronoi": VoronoiCounters,
+    EXECUTABLE_MODE: ExecutableCounters,
+}
+
+
+def counters_key(prm: PlanParams) -> str:
+    return EXECUTABLE_MODE if prm.mode == EXECUTABLE_MODE else prm.global_planner
 
 
 @dataclass(frozen=True, slots=True)
@@ -125,7 +147,7 @@ def emit_run_start(out: Sink, ctx: Context, scene: Scene, prm: PlanParams) -> No
             __version__,
             scene.name,
             scene.digest(),
-            prm.to_dict(),
+            prm.manifest(),
             prm.seed,
             _libraries(),
         )
@@ -165,8 +187,10 @@ def finish_run(
     t0: float,
 ) -> PlanResult:
     """The run's result, its costs recomputed from the motions, and the closing message."""
-    counted = dict(counters, shove_aside_calls=ctx.shove_calls, deepest_recursion=ctx.max_depth)
-    typed = COUNTERS[ctx.params.global_planner](**counted)
+    kind = COUNTERS[counters_key(ctx.params)]
+    names = {f.name for f in dataclasses.fields(kind)}
+    local = {"shove_aside_calls": ctx.shove_calls, "deepest_recursion": ctx.max_depth}
+    typed = kind(**{**counters, **{k: v for k, v in local.items() if k in names}})
     cost = Cost(
         sum(m.length for m in motions if m.kind == "robot"),
         sum(m.weight * m.length for m in motions if m.kind == "object"),
@@ -222,11 +246,13 @@ __all__ = [
     "STATUSES",
     "Cost",
     "Counters",
+    "ExecutableCounters",
     "GridCounters",
     "PlanResult",
     "Status",
     "VoronoiCounters",
     "call_local",
+    "counters_key",
     "emit_run_start",
     "finish_run",
     "motion_to_json",

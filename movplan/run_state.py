@@ -16,6 +16,7 @@ from typing import Any
 
 from .events import (
     CandidateSequence,
+    ClearTask,
     DijkstraRun,
     EdgeDeleted,
     EdgesAdded,
@@ -27,7 +28,9 @@ from .events import (
     ObjectMoved,
     PlanMotion,
     Point,
+    PushMade,
     RobotMotion,
+    RobotMoved,
     RunManifest,
     RunResult,
     SceneLoaded,
@@ -35,6 +38,7 @@ from .events import (
     SlideProgress,
     SubgoalPromoted,
     SubgoalSampled,
+    TaskRoute,
     VoronoiBuilt,
     VoronoiObjectsDeleted,
     VoronoiPath,
@@ -90,6 +94,25 @@ class RunState:
     work: float = 0.0
     result: RunResult | None = None
     seq: int = -1
+    #: the executable mode's: its motions as executed (seq, motion), the current route and
+    #: the push under way
+    executed: list[tuple[int, PlanMotion]] = field(default_factory=list)
+    route: tuple[Point, ...] = ()
+    push: PushMade | None = None
+    executable: dict[str, int] = field(
+        default_factory=lambda: dict.fromkeys(
+            (
+                "routes",
+                "clear_tasks",
+                "cleared",
+                "pushes",
+                "push_candidates",
+                "longest_chain",
+                "cannot_clear",
+            ),
+            0,
+        )
+    )
 
     def apply(self, seq: int, ev: Event) -> None:
         self.seq = seq
@@ -174,7 +197,35 @@ def _moved(st: RunState, seq: int, ev: ObjectMoved) -> None:
     if st.attempt is not None:
         st.attempt.motions.append((seq, ObjectMotion(ev.object_id, ev.path)))
         st.attempt.offsets[ev.object_id] = ev.path[-1]
+    else:
+        st.executed.append((seq, ObjectMotion(ev.object_id, ev.path)))
     st.offsets[ev.object_id] = ev.path[-1]
+
+
+def _route(st: RunState, seq: int, ev: TaskRoute) -> None:
+    st.executable["routes"] += 1
+    st.route = ev.path
+
+
+def _clear(st: RunState, seq: int, ev: ClearTask) -> None:
+    n = st.executable
+    n["clear_tasks"] += 1
+    n["push_candidates"] += ev.candidates
+    n["cleared"] += ev.outcome == "cleared"
+    n["cannot_clear"] += ev.outcome == "cannot_clear"
+
+
+def _push(st: RunState, seq: int, ev: PushMade) -> None:
+    st.push = ev
+    st.executable["pushes"] += 1
+    st.executable["longest_chain"] = max(st.executable["longest_chain"], len(ev.chain))
+
+
+def _robot_moved(st: RunState, seq: int, ev: RobotMoved) -> None:
+    st.executed.append((seq, RobotMotion(ev.path)))
+    st.robot = ev.path[-1]
+    if ev.purpose == "push":
+        st.push = None
 
 
 def _shove(st: RunState, seq: int, ev: ShoveAsideCall) -> None:
@@ -232,6 +283,10 @@ _APPLY: dict[type[Event], Callable[[RunState, int, Any], None]] = {
     VoronoiBuilt: _diagram,
     VoronoiPath: _voronoi_path,
     VoronoiObjectsDeleted: _objects_deleted,
+    TaskRoute: _route,
+    ClearTask: _clear,
+    PushMade: _push,
+    RobotMoved: _robot_moved,
     RunResult: _result,
 }
 #: every event type the fold has a rule for (a test holds it to EVENT_TYPES)

@@ -15,6 +15,7 @@ import rerun.blueprint as rrb
 
 from movplan.events import (
     CandidateSequence,
+    ClearTask,
     DijkstraRun,
     EdgeDeleted,
     EdgesAdded,
@@ -23,6 +24,8 @@ from movplan.events import (
     LocalMoveAttempt,
     LocalMoveStarted,
     ObjectMoved,
+    PushMade,
+    RobotMoved,
     RunManifest,
     RunResult,
     SceneLoaded,
@@ -30,6 +33,7 @@ from movplan.events import (
     SlideProgress,
     SubgoalPromoted,
     SubgoalSampled,
+    TaskRoute,
     VoronoiBuilt,
     VoronoiObjectsDeleted,
     VoronoiPath,
@@ -421,6 +425,46 @@ class RerunDrawer:
             f"Voronoi: the next diagram leaves out {', '.join(ev.objects)} (weight {ev.weight:g})"
         )
 
+    def on_TaskRoute(self, ev: TaskRoute) -> None:
+        if ev.path:
+            self.log(
+                "/world/candidate",
+                rr.LineStrips2D([_view(ev.path)], colors=[style.CANDIDATE], radii=0.04),
+            )
+        crossing = ", ".join(ev.blockers) or "nothing"
+        cost = f"cost {ev.cost:.3f}, crossing {crossing}" if ev.cost is not None else "no route"
+        self.text(f"task state {ev.node} (from {ev.parent}): {cost}", "DEBUG")
+
+    def on_ClearTask(self, ev: ClearTask) -> None:
+        self.text(
+            f"clear {ev.object_id} from state {ev.node}: {ev.outcome}, "
+            f"{len(ev.children)} states ({ev.candidates} pushes evaluated)",
+            "WARN" if ev.outcome == "cannot_clear" else "INFO",
+        )
+        self._stats()
+
+    def on_PushMade(self, ev: PushMade) -> None:
+        self.log(
+            "/world/push",
+            rr.Arrows2D(
+                origins=[to_view(ev.contact)],
+                vectors=[list(ev.shift)],
+                colors=[style.PUSH],
+                radii=0.03,
+                labels=[" + ".join(ev.chain)],
+            ),
+        )
+        self.text(
+            f"push {' + '.join(ev.chain)} (weight {ev.chain_weight:g}) by "
+            f"{math.hypot(*ev.shift):.3f} to state {ev.node}"
+        )
+
+    def on_RobotMoved(self, ev: RobotMoved) -> None:
+        # drawn as a slide is: the disk where it ends, the trail so far
+        self._slides.append((self._step, ev.path[-1], ev.path))
+        if len(self._slides) >= self._robot_batch:
+            self.flush_robot()
+
 
 #: the counts of the fold drawn as time series
 STAT_COUNTS = ("local_calls", "deletions", "shove_aside_calls")
@@ -445,5 +489,9 @@ HANDLERS: dict[type[Event], Callable[[RerunDrawer, Any], None]] = {
     VoronoiBuilt: RerunDrawer.on_VoronoiBuilt,
     VoronoiPath: RerunDrawer.on_VoronoiPath,
     VoronoiObjectsDeleted: RerunDrawer.on_VoronoiObjectsDeleted,
+    TaskRoute: RerunDrawer.on_TaskRoute,
+    ClearTask: RerunDrawer.on_ClearTask,
+    PushMade: RerunDrawer.on_PushMade,
+    RobotMoved: RerunDrawer.on_RobotMoved,
     RunResult: RerunDrawer.on_RunResult,
 }

@@ -17,6 +17,8 @@ REACHED: Rgba = [30, 120, 255, 255]
 CANDIDATE: Rgba = [40, 90, 230, 255]
 EDGE: Rgba = [150, 150, 150, 90]
 DELETED: Rgba = [220, 30, 30, 255]
+#: an executed push (the executable mode)
+PUSH: Rgba = [255, 120, 0, 255]
 W_RECT: Rgba = [255, 120, 0, 255]
 PLAN: Rgba = [200, 0, 120, 255]
 VORONOI: Rgba = [0, 150, 140, 160]

@@ -18,10 +18,16 @@ def recorded_events() -> list[Event]:
     from movplan import resolve_params
 
     events: list[Event] = []
-    for name, planner in (("fig4", "grid"), ("fig5", "grid"), ("fig5", "voronoi")):
+    runs = (
+        ("paper/fig4", "grid", "chen-hwang"),
+        ("paper/fig5", "grid", "chen-hwang"),
+        ("paper/fig5", "voronoi", "chen-hwang"),
+        ("examples/doorway", "grid", "executable"),
+    )
+    for name, planner, mode in runs:
         sink = MemorySink()
-        scene = load_scene(SCENES / "paper" / f"{name}.json")
-        plan(scene, resolve_params(scene.planner, global_planner=planner), sink=sink)
+        scene = load_scene(SCENES / f"{name}.json")
+        plan(scene, resolve_params(scene.planner, global_planner=planner, mode=mode), sink=sink)
         events += sink.events
     return events
 

@@ -38,13 +38,14 @@ def test_every_event_type_has_a_frozen_schema() -> None:
 
 
 def test_earlier_revisions_stay_known() -> None:
-    for name in ("DijkstraRun", "LocalMoveAttempt", "ShoveAsideCall"):
+    for name in ("DijkstraRun", "LocalMoveAttempt", "ShoveAsideCall", "SceneLoaded"):
         assert len(known_schemas(name)) == 2
 
 
 def test_the_corpus_covers_both_revisions_and_every_compression() -> None:
     names = [p.stem for p in LOGS]
-    assert any(n.startswith("r0-") for n in names) and any(n.startswith("r1-") for n in names)
+    for revision in ("r0-", "r1-"):
+        assert any(n.startswith(revision) for n in names), revision
     assert {"lz4", "uncompressed"} <= {part for n in names for part in n.split("-")}
 
 

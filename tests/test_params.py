@@ -35,6 +35,7 @@ def test_every_parameter_is_settable_from_the_command_line(tmp_path: Path) -> No
     the log's manifest holds them all."""
     wanted = {
         "global_planner": "grid",
+        "mode": "executable",
         "cell_size": 1.5,
         "samples_per_cell": 3,
         "seed": 7,
@@ -74,6 +75,17 @@ def test_every_parameter_is_settable_from_the_command_line(tmp_path: Path) -> No
     assert r.returncode in (0, 1), r.stderr
     manifest = read_log(out).manifest
     assert manifest is not None and manifest.params == wanted
+
+
+def test_a_paper_mode_manifest_is_the_one_logs_had_before_the_mode(tmp_path: Path) -> None:
+    """``mode`` is left out of a paper-mode manifest (the golden logs and every earlier log
+    have none), and a manifest without it reads back as the paper's mode."""
+    paper = PlanParams()
+    assert "mode" not in paper.manifest()
+    assert PlanParams(**paper.manifest()) == paper
+    executable = paper.replace(mode="executable")
+    assert executable.manifest()["mode"] == "executable"
+    assert PlanParams(**executable.manifest()) == executable
 
 
 @pytest.mark.parametrize(

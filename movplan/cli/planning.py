@@ -143,6 +143,14 @@ def plan_cmd(
             f"(default: the scene's, else {_D.shove_headings})."
         ),
     ] = None,
+    mode: Annotated[
+        str | None,
+        typer.Option(
+            help="chen-hwang: the paper's planner; executable: a task level whose pushes "
+            "the robot drives (docs/executable-mode.md). (default: the scene's, else "
+            "chen-hwang)",
+        ),
+    ] = None,
     global_planner: Annotated[
         str | None,
         typer.Option(
@@ -194,6 +202,7 @@ def plan_cmd(
             shove_step=shove_step,
             shove_headings=shove_headings,
             global_planner=global_planner,
+            mode=mode,
         )
     except SceneError as exc:
         first = exc.problems[0] if exc.problems else ""

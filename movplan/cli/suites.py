@@ -46,6 +46,13 @@ def suite_cmd(
             "-p global_planner=voronoi.",
         ),
     ] = None,
+    mode: Annotated[
+        str | None,
+        typer.Option(
+            help="Plan every scene in this mode: chen-hwang (the paper's) or executable "
+            "(the same as -p mode=...).",
+        ),
+    ] = None,
     timing_repeats: Annotated[
         int,
         typer.Option(
@@ -87,7 +94,10 @@ def suite_cmd(
             resume=finished_row if resume else None,
             progress=progress_bar if sys.stderr.isatty() else None,
             scheduler=scheduler,
-            overrides=dict(parse_param(t) for t in param or ()),
+            overrides=dict(
+                [parse_param(t) for t in param or ()]
+                + ([parse_param(f"mode={mode}")] if mode is not None else [])
+            ),
             timing_repeats=timing_repeats,
         )
     except SceneError as exc:

@@ -7,7 +7,7 @@ from typing import Any
 
 from movplan.events import RobotMotion, RunResult
 from movplan.motion_check import path_length
-from movplan.params import PlanParams
+from movplan.params import EXECUTABLE_MODE, PlanParams
 from movplan.scene import Scene
 
 from ..state import GOAL, Reconstruction
@@ -25,19 +25,34 @@ def check_result(
     geo: GeometryCheck,
     ck: Checker,
 ) -> None:
-    reached_goal = GOAL in rec.came_from
-    if res.status == "success" and not reached_goal:
-        ck.add(seq, "result claims success, but no call of L reached t")
-    if res.status != "success" and reached_goal:
-        ck.add(seq, f"result says {res.status}, but t was reached")
-    expected_plan = []
-    if reached_goal:
-        for node in rec.chain()[1:]:
-            expected_plan += [mm for _, mm in rec.came_from[node][1]]
-    if res.status == "success" and list(res.plan) != expected_plan:
-        ck.add(seq, "the plan is not the reached calls' motions along the chain of subgoals")
-    if reached_goal and list(res.subgoals) != rec.chain():
-        ck.add(seq, "the result's chain of subgoals is not the one the calls reached")
+    executable = params.mode == EXECUTABLE_MODE
+    if executable:
+        reached_goal = bool(rec.executed) and same(rec.robot, scene.robot.goal)
+        reached_goal = reached_goal or (
+            same(scene.robot.start, scene.robot.goal) and not rec.executed
+        )
+        if res.status == "success" and not reached_goal:
+            ck.add(seq, "result claims success, but the robot's motions do not reach the goal")
+        if res.status != "success" and reached_goal:
+            ck.add(seq, f"result says {res.status}, but the robot reached the goal")
+        if res.status == "success" and list(res.plan) != [mm for _, mm in rec.executed]:
+            ck.add(seq, "the plan is not the motions the run executed, in order")
+        if res.subgoals:
+            ck.add(seq, "an executable run has no chain of subgoals")
+    else:
+        reached_goal = GOAL in rec.came_from
+        if res.status == "success" and not reached_goal:
+            ck.add(seq, "result claims success, but no call of L reached t")
+        if res.status != "success" and reached_goal:
+            ck.add(seq, f"result says {res.status}, but t was reached")
+        expected_plan = []
+        if reached_goal:
+            for node in rec.chain()[1:]:
+                expected_plan += [mm for _, mm in rec.came_from[node][1]]
+        if res.status == "success" and list(res.plan) != expected_plan:
+            ck.add(seq, "the plan is not the reached calls' motions along the chain of subgoals")
+        if reached_goal and list(res.subgoals) != rec.chain():
+            ck.add(seq, "the result's chain of subgoals is not the one the calls reached")
     # replay the plan itself from the initial state
     offsets: dict[str, Any] = {o.id: (0.0, 0.0) for o in scene.objects}
     robot: Any = scene.robot.start
@@ -65,7 +80,14 @@ def check_result(
     for oid, off in res.final_offsets.items():
         if oid not in offsets or not same(off, offsets[oid]):
             ck.add(seq, f"final offset of {oid!r} {off} is not the replayed {offsets.get(oid)}")
-    if reached_goal:
+    if reached_goal and executable:
+        for oid, off in rec.offsets.items():
+            if not same(off, res.final_offsets.get(oid, (math.nan, math.nan))):
+                ck.add(
+                    seq,
+                    f"the pushes move {oid!r} to {off}, result says {res.final_offsets.get(oid)}",
+                )
+    elif reached_goal:
         for oid, off in rec.states[GOAL].items():
             if not same(off, res.final_offsets.get(oid, (math.nan, math.nan))):
                 ck.add(
@@ -83,6 +105,10 @@ def check_result(
     for k, n in counts.items():
         if res.counters.get(k) != n:
             ck.add(seq, f"counters.{k} is {res.counters.get(k)}, the log holds {n}")
+    if executable:
+        if res.status == "budget_exhausted" and counts["routes"] < params.max_local_calls:
+            ck.add(seq, "budget_exhausted before max_local_calls routes")
+        return
     if res.status == "budget_exhausted" and counts["local_calls"] < params.max_local_calls:
         ck.add(seq, "budget_exhausted before max_local_calls calls of L")
     voronoi = params.global_planner == "voronoi"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from movplan.events import (
     CandidateSequence,
+    ClearTask,
     DijkstraRun,
     EdgeDeleted,
     EdgesAdded,
@@ -13,7 +14,9 @@ from movplan.events import (
     LocalMoveStarted,
     ObjectMotion,
     ObjectMoved,
+    PushMade,
     RobotMotion,
+    RobotMoved,
     RunManifest,
     RunResult,
     SceneLoaded,
@@ -21,17 +24,19 @@ from movplan.events import (
     SlideProgress,
     SubgoalPromoted,
     SubgoalSampled,
+    TaskRoute,
     VoronoiBuilt,
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
 from movplan.motion_check import path_length
-from movplan.params import PlanParams
+from movplan.params import EXECUTABLE_MODE, PlanParams
 from movplan.scene import Scene
 
 from ..reader import Log
 from ..state import Reconstruction
 from .calls import DriverCheck, GeometryCheck, check_chain
+from .pushes import PushCheck
 from .report import Checker, Violation, close, same
 from .result import check_result
 from .search import GraphCheck, check_candidate, check_deleted, check_diagram, check_voronoi_path
@@ -56,8 +61,32 @@ RULES: dict[type[Event], str] = {
     VoronoiBuilt: "search.check_diagram",
     VoronoiPath: "search.check_voronoi_path",
     VoronoiObjectsDeleted: "search.check_deleted",
+    TaskRoute: "pushes.PushCheck.route: from the robot to the goal, crossing movables",
+    ClearTask: "pushes.PushCheck.clear; its outcomes counted against the result's counters",
+    PushMade: "pushes.PushCheck.begin: contact, chain, weight, capacity",
+    RobotMoved: "continuity, calls.GeometryCheck.robot_motion, pushes.PushCheck.robot",
     RunResult: "result.check_result",
 }
+#: the events of one mode only (``params.mode``): in a run of the other they are violations
+EXECUTABLE_ONLY: frozenset[type[Event]] = frozenset({TaskRoute, ClearTask, PushMade, RobotMoved})
+PAPER_ONLY: frozenset[type[Event]] = frozenset(
+    {
+        GridBuilt,
+        SubgoalSampled,
+        EdgesAdded,
+        DijkstraRun,
+        CandidateSequence,
+        LocalMoveStarted,
+        LocalMoveAttempt,
+        SlideProgress,
+        ShoveAsideCall,
+        EdgeDeleted,
+        SubgoalPromoted,
+        VoronoiBuilt,
+        VoronoiPath,
+        VoronoiObjectsDeleted,
+    }
+)
 
 
 def check_events(
@@ -75,6 +104,9 @@ def check_events(
     # one World of the scene for every checker: building it pads every object
     world = geo.motions.world
     drivers = DriverCheck(world, params, geo.motions.tol, ck, physical=physical)
+    executable = params.mode == EXECUTABLE_MODE
+    pushes = PushCheck(world, scene, geo.motions.tol, ck)
+    foreign = PAPER_ONLY if executable else EXECUTABLE_ONLY
     graph = GraphCheck(scene, params, ck, world)
     deepest = 0
     weights = {o.id: o.weight for o in scene.objects}
@@ -89,6 +121,9 @@ def check_events(
         # the state before this event, from the shared fold
         robot = rec.robot
         attempt_offsets = rec.attempt.offsets if rec.attempt is not None else rec.offsets
+        if type(ev) in foreign:
+            mode = EXECUTABLE_MODE if executable else "chen-hwang"
+            ck.add(seq, f"{ev.topic} is no event of a {mode} run")
         if isinstance(ev, GridBuilt):
             graph.grid_built(ev)
         elif isinstance(ev, SubgoalSampled):
@@ -137,8 +172,23 @@ def check_events(
                 ck.add(
                     seq, f"{ev.object_id!r} weight {ev.weight}, scene says {weights[ev.object_id]}"
                 )
-            geo.object_motion(seq, attempt_offsets, robot, ev.object_id, ev.path)
-            drivers.moved(seq, ev.object_id, ev.path, attempt_offsets, robot)
+            against = pushes.apart(ev.object_id, attempt_offsets) if executable else attempt_offsets
+            geo.object_motion(seq, against, robot, ev.object_id, ev.path)
+            if executable:
+                pushes.moved(seq, ev.object_id, ev.path)
+            else:
+                drivers.moved(seq, ev.object_id, ev.path, attempt_offsets, robot)
+        elif isinstance(ev, TaskRoute):
+            pushes.route(seq, ev)
+        elif isinstance(ev, ClearTask):
+            pushes.clear(seq, ev)
+        elif isinstance(ev, PushMade):
+            pushes.begin(seq, ev, robot, rec.offsets)
+        elif isinstance(ev, RobotMoved):
+            if not same(ev.path[0], robot):
+                ck.add(seq, f"robot motion starts at {ev.path[0]}, robot is at {robot}")
+            geo.robot_motion(seq, rec.offsets, ev.path)
+            pushes.robot(seq, ev)
         elif isinstance(ev, ShoveAsideCall):
             drivers.call(seq, ev)
             deepest = max(deepest, ev.depth)
@@ -167,9 +217,12 @@ def check_events(
     if not log.partial:
         # a cut log may end inside a call, before the call's own event
         drivers.finish(rec.seq)
+        pushes.finish(rec.seq)
     if result is not None:
         counts = dict(rec.counts, deepest_recursion=deepest)
-        if graph.grid is not None:
+        if executable:
+            counts = dict(rec.executable)
+        elif graph.grid is not None:
             counts.update(subgoals=len(graph.nodes) - 2, edges=len(rec.edges))
         check_result(rec, result[0], result[1], scene, params, counts, geo, ck)
     return drivers.remote

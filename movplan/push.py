@@ -1,0 +1,246 @@
+"""Executed pushes (the ``executable`` mode): the robot at a contact point, and the chain of
+objects it drives, translated together along one straight line.
+
+A push is possible from a state when:
+
+- the robot's centre reaches the contact point ``c`` through the free space (what reaches
+  is the task level's question, ``movplan.task_planner``);
+- at ``c`` the robot touches the first object of the chain, each further object touches one
+  before it (within the contact tolerance), and the chain's weights sum to at most the push
+  capacity: the paper's contact model and push capacity, held from the push's start, so an
+  object never joins a push half-way (the push stops at the contact, the next push takes it);
+- robot and chain translated by the same ``shift`` meet nothing else: each chain member's
+  sweep (the hull of each convex part with its moved copy) clears the immovables, the border
+  and every other object; the robot's capsule clears everything but the chain.
+
+Geometry here is shapely's, for planning only: shapes are offset by the robot radius with
+``QUAD_SEGS`` segments a quarter circle (inside the true rounded shape by at most
+``INSCRIBED`` of the radius, allowed for in ``Space.d``), and every executed motion is
+re-checked by the validator's exact continuous-motion rules (``movplan.motion_check``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import shapely
+from shapely import affinity
+
+from .scene import Scene
+
+#: segments per quarter circle of every offset shape
+QUAD_SEGS = 8
+#: how far inside the true rounded offset an offset polygon's edge may lie, per unit radius
+INSCRIBED = 1.0 - math.cos(math.pi / (4 * QUAD_SEGS))
+
+Point = tuple[float, float]
+
+
+@dataclass(frozen=True, slots=True)
+class Push:
+    """The robot at ``contact`` drives ``chain`` (object indices, the one it touches first)
+    by ``shift``."""
+
+    chain: tuple[int, ...]
+    contact: Point
+    shift: Point
+    weight: float
+
+    @property
+    def distance(self) -> float:
+        return math.hypot(*self.shift)
+
+    @property
+    def end(self) -> Point:
+        return (self.contact[0] + self.shift[0], self.contact[1] + self.shift[1])
+
+
+class Space:
+    """The scene in shapely, with every movable object's current offset.
+
+    ``d``: the distance the robot's centre keeps from every object in a planned motion,
+    the radius less half the tolerance, plus the polygon offset's inscribed error (so the
+    exact penetration stays under half the tolerance). ``solid``: what a pushed object may
+    not enter (the immovables less half the tolerance, and the outside of the workspace).
+    """
+
+    def __init__(self, scene: Scene, tol: float) -> None:
+        r = scene.robot.radius
+        self.r, self.tol = r, tol
+        self.d = r - 0.5 * tol + r * INSCRIBED * 1.01
+        (x0, y0), (x1, y1) = scene.workspace.min, scene.workspace.max
+        self.bounds = (x0, y0, x1, y1)
+        self.capacity = scene.robot.push_capacity
+        self.ids = [o.id for o in scene.objects]
+        self.movable = [o.movable for o in scene.objects]
+        self.weight = [o.weight if o.movable else math.inf for o in scene.objects]
+        self.parts = [[shapely.Polygon(p) for p in o.parts] for o in scene.objects]
+        self.shape = [shapely.unary_union(ps) for ps in self.parts]
+        walls = [self.shape[i] for i, m in enumerate(self.movable) if not m]
+        box = shapely.box(x0, y0, x1, y1)
+        outside = box.buffer(4 * r + 1.0, join_style="mitre").difference(box)
+        self.solid = shapely.unary_union([w.buffer(-0.5 * tol) for w in walls] + [outside])
+        shapely.prepare(self.solid)
+        # the robot's centre keeps the radius from the border (the validator allows no
+        # penetration of it) and ``d`` from the immovables
+        inner = shapely.box(x0 + r - 1e-9, y0 + r - 1e-9, x1 - r + 1e-9, y1 - r + 1e-9)
+        ring = box.buffer(4 * r + 1.0, join_style="mitre").difference(inner)
+        self.static = shapely.unary_union(
+            [w.buffer(self.d, quad_segs=QUAD_SEGS) for w in walls] + [ring]
+        )
+        shapely.prepare(self.static)
+        self.inflated0 = [
+            s.buffer(self.d, quad_segs=QUAD_SEGS) if m else None
+            for s, m in zip(self.shape, self.movable, strict=True)
+        ]
+        self.offsets = np.zeros((len(self.ids), 2))
+        self._tree: Any = None
+
+    # the movables where they stand -------------------------------------------------------
+
+    def moved(self, i: int) -> bool:
+        return bool(self.offsets[i].any())
+
+    def at(self, geom: Any, i: int) -> Any:
+        dx, dy = self.offsets[i]
+        return affinity.translate(geom, dx, dy) if dx or dy else geom
+
+    def inflated(self, i: int) -> Any:
+        g = self.inflated0[i]
+        assert g is not None
+        return self.at(g, i)
+
+    def placed(self, i: int) -> Any:
+        return self.at(self.shape[i], i)
+
+    def set_offsets(self, offsets: np.ndarray) -> None:
+        self.offsets = np.asarray(offsets, dtype=np.float64).copy()
+        self._tree = None
+
+    def tree(self) -> tuple[Any, list[int]]:
+        """An STR tree of the movables' offset shapes where they stand, and its indices."""
+        if self._tree is None:
+            idx = [i for i, m in enumerate(self.movable) if m]
+            self._tree = (shapely.STRtree([self.inflated(i) for i in idx]), idx)
+        tree: tuple[Any, list[int]] = self._tree
+        return tree
+
+    def segment_clear(self, a: Point, b: Point, ignore: Sequence[int] = ()) -> bool:
+        """Whether the robot's centre may move straight from a to b: clear of the immovables,
+        the border and every movable not in ``ignore``."""
+        seg = shapely.LineString([a, b]) if a != b else shapely.Point(a)
+        if self.static.intersects(seg):
+            return False
+        tree, idx = self.tree()
+        return all(idx[k] in ignore for k in tree.query(seg, predicate="intersects"))
+
+    def blocker(self, a: Point, b: Point) -> int | None:
+        """The movable the robot's segment a-b meets first (or None)."""
+        seg = shapely.LineString([a, b]) if a != b else shapely.Point(a)
+        tree, idx = self.tree()
+        hits = [idx[k] for k in tree.query(seg, predicate="intersects")]
+        if not hits:
+            return None
+        start = shapely.Point(a)
+        return int(min(hits, key=lambda i: (float(self.inflated(i).distance(start)), i)))
+
+    # pushes ------------------------------------------------------------------------------
+
+    def contacts(self, i: int, u: np.ndarray, lanes: Sequence[float]) -> list[Point]:
+        """Where the robot's centre touches object ``i`` from behind, pushing along ``u``:
+        on lines along ``u`` through the centroid and beside it (``lanes``: fractions of the
+        object's half width across ``u``), the last point of the offset shape met going back
+        along ``-u``. The centroid's line first; a lane that misses the object gives none."""
+        shape = self.placed(i)
+        c = np.asarray(shape.centroid.coords[0])
+        across = np.array([-u[1], u[0]])
+        pts = np.asarray(shapely.get_coordinates(shape))
+        half = float(np.abs((pts - c) @ across).max())
+        reach = self.r * 4 + math.dist(shape.bounds[:2], shape.bounds[2:])
+        rim = shape.buffer(self.r + 0.25 * self.tol, quad_segs=QUAD_SEGS * 2).boundary
+        out = []
+        for t in lanes:
+            q = c + across * (t * half)
+            ray = shapely.LineString([q + u * reach, q - u * reach])
+            cut = np.asarray(shapely.get_coordinates(ray.intersection(rim)))
+            if not len(cut):
+                continue
+            far = cut[np.argmin(cut @ u)]
+            out.append((float(far[0]), float(far[1])))
+        return out
+
+    def chain(self, first: int, u: np.ndarray) -> tuple[int, ...] | None:
+        """The objects a push of ``first`` along ``u`` drives from its start: the movables
+        ahead that touch a member (within the tolerance); None if their weights exceed the
+        capacity. Immovables ahead are not members: ``sweep_clear`` refuses the push."""
+        members = [first]
+        weight = self.weight[first]
+        tree, idx = self.tree()
+        k = 0
+        while k < len(members):
+            m = members[k]
+            k += 1
+            here = self.placed(m)
+            near = here.buffer(self.tol)
+            for j in sorted(idx[q] for q in tree.query(near, predicate="intersects")):
+                if j in members:
+                    continue
+                other = self.placed(j)
+                if not near.intersects(other):
+                    continue
+                # ahead: moving m a little along u brings it nearer j
+                ahead = affinity.translate(here, *(u * self.tol)).distance(other)
+                if ahead < here.distance(other) - 1e-12 or here.intersects(other):
+                    members.append(j)
+                    weight += self.weight[j]
+                    if weight > self.capacity + 1e-9:
+                        return None
+        return tuple(members)
+
+    def sweep(self, chain: Sequence[int], a: np.ndarray, b: np.ndarray) -> Any:
+        """The area the chain's members cover translated from ``a`` to ``b`` (each convex
+        part's hull with its moved copy)."""
+        sweeps = []
+        for m in chain:
+            for p in self.parts[m]:
+                here = self.at(p, m)
+                p0 = affinity.translate(here, float(a[0]), float(a[1]))
+                p1 = affinity.translate(here, float(b[0]), float(b[1]))
+                sweeps.append(shapely.convex_hull(shapely.union(p0, p1)))
+        return shapely.unary_union(sweeps)
+
+    def sweep_hit(self, chain: Sequence[int], shift: np.ndarray) -> int | None:
+        """The movable outside the chain a sweep by ``shift`` meets, nearest the chain's
+        start (None if only the solid stops it)."""
+        swept = self.sweep(chain, np.zeros(2), shift).buffer(-0.5 * self.tol)
+        tree, idx = self.tree()
+        hits = [idx[q] for q in tree.query(swept, predicate="intersects")]
+        hits = [j for j in hits if j not in chain and swept.intersects(self.placed(j))]
+        if not hits:
+            return None
+        start = self.sweep(chain, np.zeros(2), np.zeros(2))
+        return int(min(hits, key=lambda j: (float(start.distance(self.placed(j))), j)))
+
+    def sweep_clear(self, chain: Sequence[int], shift: np.ndarray) -> bool:
+        """Whether every chain member's sweep by ``shift`` clears the solid and the objects
+        outside the chain."""
+        swept = self.sweep(chain, np.zeros(2), shift).buffer(-0.5 * self.tol)
+        if swept.is_empty:
+            return True
+        if self.solid.intersects(swept):
+            return False
+        tree, idx = self.tree()
+        for q in tree.query(swept, predicate="intersects"):
+            j = idx[q]
+            if j not in chain and swept.intersects(self.placed(j)):
+                return False
+        return True
+
+    def apply(self, push: Push) -> None:
+        for m in push.chain:
+            self.offsets[m] = self.offsets[m] + np.asarray(push.shift)
+        self._tree = None

@@ -1,0 +1,739 @@
+"""The executable mode: a task level over executed pushes (``docs/executable-mode.md``).
+
+The paper leaves what its heuristic cannot do to "a higher level task planner" (Sections
+3.1 and 5). This is one, in the spirit of Stilman & Kuffner's and Moghaddam & Masehian's
+recursive planners, and every object motion in it is driven by the robot (``movplan.push``):
+
+1. **Route.** A lattice over the workspace (step ``radius / 2``, 8 neighbours); a point is
+   free of the immovables and the border, or costs more inside each movable's reach
+   (``1 + weight`` per unit length), or is closed (objects over the push capacity, and
+   those a subtask could not clear). Dijkstra from the goal gives the cheapest route from
+   where the robot stands (``TaskRoute``).
+2. **Subtask.** Walking the route, the first movable it meets is the object to clear:
+   "clear X out of the rest of the route" (``ClearTask``). Candidate pushes: the robot
+   behind X on the line through its centroid, along 16 headings and X's edge normals,
+   driving X and whatever touches X ahead (a chain within the push capacity), as far as
+   the sweeps stay clear, in steps of the lattice. A push that takes every member out of
+   the rest of the route clears it; the cheapest (approach + push + weight x distance)
+   wins. Failing that, the push that most shortens the stretch of route the chain covers
+   advances it. Failing that, X is closed and a new route is sought.
+3. **Execute.** The robot goes to the contact point through the free space (the lattice,
+   then string-pulled), pushes (``PushMade``, ``ObjectMoved`` per member, ``RobotMoved``),
+   and the loop goes back to 1 from the new state, until the route meets no movable: the
+   robot then travels to the goal.
+
+Budgets count iterations: ``max_local_calls`` subtasks. A state (robot lattice point and
+offsets) seen twice closes the object being cleared, so the loop cannot cycle.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse
+import scipy.sparse.csgraph
+import shapely
+
+from .events import (
+    ClearOutcome,
+    ClearTask,
+    ObjectMoved,
+    PushMade,
+    RobotMoved,
+    RobotPurpose,
+    Sink,
+    TaskRoute,
+)
+from .local_planner import Context, Motion, Runs
+from .params import PlanParams
+from .push import Push, Space
+from .run import PlanResult, Status, emit_run_start, finish_run
+from .scene import Scene
+from .world import World
+
+Point = tuple[float, float]
+
+#: lattice step, in robot radii
+STEP_RADII = 0.5
+#: how much farther than ``Space.d`` a lattice point keeps from what it avoids: a lattice
+#: edge (at most sqrt 2 steps) between two points that keep it cuts a rounded corner of
+#: radius r by at most r(1 - sqrt(1 - 1/8)) < 0.07 r
+LATTICE_MARGIN = 0.07
+#: headings tried for each push, evenly spaced, besides the object's edge normals
+HEADINGS = 16
+#: route cost per unit length inside a movable's reach, on top of 1: ``1 + weight``
+CROSSING = 1.0
+#: where across an object the robot may push it, in fractions of its half width: the
+#: centroid's line first (a push through the centroid turns an object least)
+LANES = (0.0, -0.4, 0.4, -0.8, 0.8)
+#: children of a subtask: the cheapest clearing pushes, or else the best advancing ones, on
+#: headings at least ``DISTINCT_DEG`` apart
+CLEARING = 3
+ADVANCING = 2
+#: subtasks within subtasks: clear Y out of the way of X's push (1 level), and how many such
+#: objects Y per subtask
+MAX_SUBTASK_DEPTH = 1
+MAKING_WAY = 2
+DISTINCT_DEG = 30.0
+#: 8 neighbours as (di, dj); half of them build the undirected graph
+HALF = ((1, 0), (0, 1), (1, 1), (1, -1))
+
+
+@dataclass
+class Lattice:
+    origin: np.ndarray
+    h: float
+    nx: int
+    ny: int
+
+    @property
+    def xs(self) -> np.ndarray:
+        xs: np.ndarray = self.origin[0] + self.h * np.arange(self.nx)
+        return xs
+
+    @property
+    def ys(self) -> np.ndarray:
+        ys: np.ndarray = self.origin[1] + self.h * np.arange(self.ny)
+        return ys
+
+    def point(self, k: int) -> Point:
+        i, j = divmod(int(k), self.ny)
+        return (float(self.origin[0] + i * self.h), float(self.origin[1] + j * self.h))
+
+    def near(self, p: Point, reach: int = 2) -> list[int]:
+        """Lattice points around ``p``, nearest first."""
+        ci = round((p[0] - self.origin[0]) / self.h)
+        cj = round((p[1] - self.origin[1]) / self.h)
+        out = []
+        for i in range(ci - reach, ci + reach + 1):
+            for j in range(cj - reach, cj + reach + 1):
+                if 0 <= i < self.nx and 0 <= j < self.ny:
+                    out.append(i * self.ny + j)
+        return sorted(out, key=lambda k: (math.dist(self.point(k), p), k))
+
+
+class Costs:
+    """The lattice's per-point route costs: static closures and each movable's reach."""
+
+    def __init__(self, space: Space, lat: Lattice) -> None:
+        self.space, self.lat = space, lat
+        xx, yy = np.meshgrid(lat.xs, lat.ys, indexing="ij")
+        self.xx, self.yy = xx, yy
+        grow = space.r * LATTICE_MARGIN
+        self.closed = shapely.contains_xy(space.static.buffer(grow), xx, yy) | ~(
+            (xx >= space.bounds[0] + space.r + grow)
+            & (xx <= space.bounds[2] - space.r - grow)
+            & (yy >= space.bounds[1] + space.r + grow)
+            & (yy <= space.bounds[3] - space.r - grow)
+        )
+        self.grown = [
+            s.buffer(space.d + grow, quad_segs=4) if m else None
+            for s, m in zip(space.shape, space.movable, strict=True)
+        ]
+        self.reach: dict[int, tuple[tuple[slice, slice], np.ndarray]] = {}
+        for i, m in enumerate(space.movable):
+            if m:
+                self.update(i)
+
+    def update(self, i: int) -> None:
+        """Object ``i``'s reach on the lattice where it stands now."""
+        g = self.grown[i]
+        assert g is not None
+        dx, dy = self.space.offsets[i]
+        x0, y0, x1, y1 = g.bounds
+        lat = self.lat
+        i0 = max(0, math.floor((x0 + dx - lat.origin[0]) / lat.h))
+        i1 = min(lat.nx, math.ceil((x1 + dx - lat.origin[0]) / lat.h) + 1)
+        j0 = max(0, math.floor((y0 + dy - lat.origin[1]) / lat.h))
+        j1 = min(lat.ny, math.ceil((y1 + dy - lat.origin[1]) / lat.h) + 1)
+        win = (slice(i0, max(i0, i1)), slice(j0, max(j0, j1)))
+        mask = shapely.contains_xy(g, self.xx[win] - dx, self.yy[win] - dy)
+        self.reach[i] = (win, mask)
+
+    def penalty(self, closed_objects: set[int]) -> np.ndarray:
+        """Extra cost per unit length at each point (inf: closed)."""
+        p = np.where(self.closed, np.inf, 0.0)
+        sp = self.space
+        for i, (win, mask) in self.reach.items():
+            w = sp.weight[i]
+            extra = math.inf if (i in closed_objects or w > sp.capacity) else CROSSING + w
+            p[win] = np.where(mask, p[win] + extra, p[win])
+        return p
+
+    def free(self) -> np.ndarray:
+        """Points clear of everything, where the robot may walk without pushing."""
+        f: np.ndarray = ~self.closed
+        for win, mask in self.reach.values():
+            f[win] &= ~mask
+        return f
+
+
+def _graph(lat: Lattice, pen: np.ndarray) -> scipy.sparse.csr_matrix:
+    """The 8-neighbour lattice graph; an edge costs its length x (1 + mean penalty)."""
+    nx, ny = lat.nx, lat.ny
+    idx = np.arange(nx * ny).reshape(nx, ny)
+    rows, cols, ws = [], [], []
+    for di, dj in HALF:
+        a_i = slice(0, nx - di)
+        b_i = slice(di, nx)
+        a_j = slice(max(0, -dj), ny - max(0, dj))
+        b_j = slice(max(0, dj), ny - max(0, -dj))
+        pa, pb = pen[a_i, a_j], pen[b_i, b_j]
+        ok = np.isfinite(pa) & np.isfinite(pb)
+        rows.append(idx[a_i, a_j][ok])
+        cols.append(idx[b_i, b_j][ok])
+        ws.append(lat.h * math.hypot(di, dj) * (1.0 + 0.5 * (pa[ok] + pb[ok])))
+    n = nx * ny
+    r = np.concatenate(rows)
+    c = np.concatenate(cols)
+    w = np.concatenate(ws)
+    return scipy.sparse.csr_matrix(
+        (np.concatenate([w, w]), (np.concatenate([r, c]), np.concatenate([c, r]))), shape=(n, n)
+    )
+
+
+class TaskPlanner:
+    def __init__(self, scene: Scene, prm: PlanParams, ctx: Context) -> None:
+        self.scene, self.prm, self.ctx = scene, prm, ctx
+        self.space = Space(scene, prm.contact_tolerance)
+        sp = self.space
+        h = scene.robot.radius * STEP_RADII
+        (x0, y0), (x1, y1) = scene.workspace.min, scene.workspace.max
+        origin = np.array([x0 + 0.5 * h, y0 + 0.5 * h])
+        self.lat = Lattice(
+            origin, h, max(1, math.ceil((x1 - x0) / h)), max(1, math.ceil((y1 - y0) / h))
+        )
+        self.costs = Costs(sp, self.lat)
+        self.robot: Point = (float(scene.robot.start[0]), float(scene.robot.start[1]))
+        self.goal: Point = (float(scene.robot.goal[0]), float(scene.robot.goal[1]))
+        self.motions: list[Motion] = []
+        self.closed: set[int] = set()
+        self.seen: set[tuple[object, ...]] = set()
+        self.counts = dict.fromkeys(
+            (
+                "routes",
+                "clear_tasks",
+                "cleared",
+                "pushes",
+                "push_candidates",
+                "longest_chain",
+                "cannot_clear",
+            ),
+            0,
+        )
+        ux = [
+            (math.cos(2 * math.pi * k / HEADINGS), math.sin(2 * math.pi * k / HEADINGS))
+            for k in range(HEADINGS)
+        ]
+        self.headings = [np.array(u) for u in ux]
+
+    # lattice searches ---------------------------------------------------------------------
+
+    def _attach(
+        self,
+        p: Point,
+        dist: np.ndarray | None,
+        usable: np.ndarray,
+        ignore: tuple[int, ...] = (),
+        *,
+        static_only: bool = False,
+    ) -> tuple[int, float] | None:
+        """The lattice point the robot at ``p`` joins (by a clear straight segment) at the
+        least cost, and that cost: the segment's length, plus ``dist`` there if given.
+        ``static_only``: the segment need only clear the immovables and the border (a
+        route's ends may cross movables: they are what the route is to clear)."""
+        best: tuple[float, int] | None = None
+        for reach in (2, 4):
+            for k in self.lat.near(p, reach):
+                if not usable.flat[k]:
+                    continue
+                q = self.lat.point(k)
+                c = math.dist(p, q) + (float(dist.flat[k]) if dist is not None else 0.0)
+                if not math.isfinite(c) or (best is not None and c >= best[0]):
+                    continue
+                if static_only:
+                    ok = not self.space.static.intersects(_segment(p, q))
+                else:
+                    ok = self.space.segment_clear(p, q, ignore)
+                if ok:
+                    best = (c, k)
+            if best is not None:
+                return best[1], best[0]
+        return None
+
+    def route(self) -> tuple[list[Point], float] | None:
+        """The cheapest route from the robot to the goal over the lattice, crossing the
+        movables at their cost; None if the goal is closed off."""
+        pen = self.costs.penalty(self.closed)
+        g = _graph(self.lat, pen)
+        finite = np.isfinite(pen)
+        goal_at = self._attach(self.goal, None, finite, static_only=True)
+        if goal_at is None:
+            return None
+        dist, pred = scipy.sparse.csgraph.dijkstra(
+            g, directed=False, indices=goal_at[0], return_predecessors=True
+        )
+        dist = dist + goal_at[1]
+        start_at = self._attach(self.robot, dist, finite, static_only=True)
+        if start_at is None:
+            return None
+        k = start_at[0]
+        path = [self.robot]
+        while k >= 0:
+            path.append(self.lat.point(k))
+            k = int(pred[k])
+        path.append(self.goal)
+        return _dedupe(path), float(start_at[1])
+
+    def walk_map(self) -> tuple[np.ndarray, np.ndarray, int] | None:
+        """Distances and predecessors over the free lattice from the robot's point."""
+        free = self.costs.free()
+        pen = np.where(free, 0.0, np.inf)
+        at = self._attach(self.robot, None, free)
+        if at is None:
+            return None
+        dist, pred = scipy.sparse.csgraph.dijkstra(
+            _graph(self.lat, pen), directed=False, indices=at[0], return_predecessors=True
+        )
+        return dist + at[1], pred, at[0]
+
+    def walk_to(
+        self, maps: tuple[np.ndarray, np.ndarray, int], c: Point
+    ) -> tuple[list[Point], float] | None:
+        """The robot's path to ``c`` through the free space, string-pulled, and its length."""
+        dist, pred, _ = maps
+        if self.space.segment_clear(self.robot, c):
+            return [self.robot, c], math.dist(self.robot, c)
+        free = np.isfinite(dist)
+        at = self._attach(c, dist, free)
+        if at is None:
+            return None
+        k = at[0]
+        back = [c]
+        while k >= 0:
+            back.append(self.lat.point(k))
+            k = int(pred[k])
+        back.append(self.robot)
+        path = self._pull(_dedupe(back[::-1]))
+        return path, sum(map(math.dist, path[:-1], path[1:]))
+
+    def _pull(self, path: list[Point]) -> list[Point]:
+        """String-pulling: from each kept point, the farthest later point in plain sight."""
+        out = [path[0]]
+        i = 0
+        while i < len(path) - 1:
+            j = len(path) - 1
+            while j > i + 1 and not self.space.segment_clear(path[i], path[j]):
+                j -= 1
+            out.append(path[j])
+            i = j
+        return out
+
+    # the subtask ------------------------------------------------------------------------
+
+    def first_blocker(self, path: list[Point]) -> tuple[int, int] | None:
+        for s in range(len(path) - 1):
+            b = self.space.blocker(path[s], path[s + 1])
+            if b is not None:
+                return s, b
+        return None
+
+    def clear(self, x: int, region: Region, depth: int = 0) -> Subtask:
+        """Subtask: clear object ``x`` out of ``region``. Per heading, the shortest push that
+        takes the chain out of it (clearing), or else the one that most shortens the chain's
+        share of it (advancing); the ``CLEARING`` cheapest clearing pushes on distinct
+        headings, else the ``ADVANCING`` best advancing ones. Where a heading's sweep is
+        stopped by a movable object short of clearing, and ``depth`` allows, the sub-subtask
+        "clear that object out of the sweep" adds its pushes (``Subtask.making_way``)."""
+        sp = self.space
+        out = Subtask("cannot_clear")
+        maps = self.walk_map()
+        if maps is None:
+            return out
+        step = self.lat.h
+        shape = sp.placed(x)
+        extent = math.dist(shape.bounds[:2], shape.bounds[2:])
+        longest = extent + 4 * sp.r
+        clearing: list[Option] = []
+        advancing: list[tuple[float, Option]] = []
+        stopped: list[tuple[float, int, np.ndarray, tuple[int, ...], float]] = []
+        for u in self.headings + _normals(shape):
+            chain = sp.chain(x, u)
+            if chain is None:
+                continue
+            walk = None
+            for c in sp.contacts(x, u, LANES):
+                walk = self.walk_to(maps, c)
+                if walk is not None:
+                    break
+            if walk is None:
+                continue
+            approach, a_len = walk
+            before = region.covered(sp, chain)
+            weight = sum(sp.weight[m] for m in chain)
+            best: tuple[float, Option] | None = None
+            n = 0
+            done = False
+            while n * step < longest:
+                n += 1
+                shift = u * (n * step)
+                if not sp.sweep_clear(chain, shift):
+                    hit = sp.sweep_hit(chain, shift)
+                    if hit is not None:
+                        stopped.append((a_len, hit, u, chain, (n - 1) * step))
+                    break
+                end = (c[0] + float(shift[0]), c[1] + float(shift[1]))
+                if not sp.segment_clear(c, end, chain):
+                    break
+                out.candidates += 1
+                push = Push(chain, c, (float(shift[0]), float(shift[1])), weight)
+                option = Option(push, approach, a_len + push.distance * (1.0 + weight))
+                saved = sp.offsets.copy()
+                sp.apply(push)
+                after = region.covered(sp, chain)
+                sp.set_offsets(saved)
+                if after <= 1e-9:
+                    clearing.append(option)
+                    done = True
+                    break
+                gain = before - after
+                if gain > 1e-6 and (best is None or gain > best[0] + 1e-9):
+                    best = (gain, option)
+            if best is not None and not done:
+                advancing.append(best)
+        if clearing:
+            out.outcome = "cleared"
+            out.options = _distinct(sorted(clearing, key=lambda o: o.cost), CLEARING)
+            return out
+        if advancing:
+            ranked = [o for _, o in sorted(advancing, key=lambda go: (-go[0], go[1].cost))]
+            out.outcome = "advanced"
+            out.options = _distinct(ranked, ADVANCING)
+        if depth < MAX_SUBTASK_DEPTH:
+            tried: set[int] = set()
+            for _, y, u, chain, s0 in sorted(stopped, key=lambda t: t[0]):
+                if y in tried or not sp.movable[y] or sp.weight[y] > sp.capacity:
+                    continue
+                tried.add(y)
+                way = self._needed(chain, u, s0, region, longest)
+                sub = self.clear(y, Region(way, by_reach=False), depth + 1)
+                out.candidates += sub.candidates
+                out.making_way += [o for o in sub.options if not set(o.push.chain) & set(chain)]
+                if len(tried) == MAKING_WAY:
+                    break
+        return out
+
+    def _needed(
+        self, chain: tuple[int, ...], u: np.ndarray, s0: float, region: Region, longest: float
+    ) -> shapely.Geometry:
+        """The sweep a push of ``chain`` along ``u`` needs from ``s0`` on to clear
+        ``region`` (as far as ``longest`` if it never would), as an area other objects must
+        leave."""
+        sp = self.space
+        step = self.lat.h
+        saved = sp.offsets.copy()
+        s = max(s0, step)
+        while s < longest:
+            sp.set_offsets(saved)
+            sp.apply(Push(chain, (0.0, 0.0), (float(u[0] * s), float(u[1] * s)), 0.0))
+            if region.covered(sp, chain) <= 1e-9:
+                break
+            s += step
+        sp.set_offsets(saved)
+        return sp.sweep(chain, u * s0, u * s)
+
+    # the search --------------------------------------------------------------------------
+
+    def load(self, node: Node) -> None:
+        """Make ``node``'s state the current one."""
+        sp = self.space
+        changed = np.nonzero((sp.offsets != node.offsets).any(axis=1))[0]
+        sp.set_offsets(node.offsets)
+        for i in changed.tolist():
+            self.costs.update(i)
+        self.robot = node.robot
+        self.closed = set(node.closed)
+
+    def evaluate(self, node: Node) -> None:
+        """The node's route and its first blocker; emits ``TaskRoute``."""
+        ctx, sp = self.ctx, self.space
+        self.load(node)
+        found = self.route()
+        self.counts["routes"] += 1
+        if found is None:
+            ctx.sink.emit(TaskRoute(ctx.tick(), node.id, node.parent, (), None, ()))
+            return
+        path, cost = found
+        node.route, node.estimate = path, cost
+        node.blocker = self.first_blocker(path)
+        crossed = self._crossed(path)
+        ctx.sink.emit(
+            TaskRoute(
+                ctx.tick(),
+                node.id,
+                node.parent,
+                tuple(path),
+                cost,
+                tuple(sp.ids[i] for i in crossed),
+            )
+        )
+
+    def run(self, cancel: Callable[[], bool] | None) -> tuple[Status, list[Node]]:
+        """Best-first over task states, by cost so far plus the route's estimate."""
+        ctx, sp = self.ctx, self.space
+        root = Node(0, -1, self.robot, sp.offsets.copy(), frozenset(), 0.0)
+        nodes = [root]
+        self.evaluate(root)
+        heap: list[tuple[float, int, int]] = []
+        if root.route:
+            heapq.heappush(heap, (root.estimate, 0, 0))
+        seen = {self._key(root)}
+        expansions = 0
+        while heap:
+            _, _, nid = heapq.heappop(heap)
+            node = nodes[nid]
+            if node.blocker is None:
+                return "success", self._branch(nodes, node)
+            if expansions >= self.prm.max_local_calls:
+                return "budget_exhausted", []
+            if cancel is not None and cancel():
+                return "interrupted", []
+            expansions += 1
+            self.load(node)
+            seg, x = node.blocker
+            task = self.clear(x, Region(_line(node.route[seg:]), by_reach=True))
+            outcome, n = task.outcome, task.candidates
+            self.counts["clear_tasks"] += 1
+            self.counts["cleared"] += outcome == "cleared"
+            self.counts["cannot_clear"] += outcome == "cannot_clear"
+            self.counts["push_candidates"] += n
+            children: list[Node] = []
+            for opt in task.options + task.making_way:
+                offsets = sp.offsets.copy()
+                for m in opt.push.chain:
+                    offsets[m] += np.asarray(opt.push.shift)
+                children.append(
+                    Node(0, nid, opt.push.end, offsets, node.closed, node.cost + opt.cost, opt)
+                )
+            # and the same state with x kept out of the routes: go around it instead
+            children.append(Node(0, nid, node.robot, node.offsets, node.closed | {x}, node.cost))
+            fresh = []
+            for child in children:
+                key = self._key(child)
+                if key in seen:
+                    continue
+                seen.add(key)
+                child.id = len(nodes)
+                nodes.append(child)
+                fresh.append(child)
+            ctx.sink.emit(
+                ClearTask(
+                    ctx.tick(),
+                    nid,
+                    sp.ids[x],
+                    seg,
+                    outcome,
+                    tuple(c.id for c in fresh),
+                    n,
+                )
+            )
+            for child in fresh:
+                self.evaluate(child)
+                if child.route:
+                    heapq.heappush(heap, (child.cost + child.estimate, child.id, child.id))
+        return "no_path", []
+
+    def _key(self, node: Node) -> tuple[object, ...]:
+        near = self.lat.near(node.robot, 0)
+        cell = near[0] if near else -1
+        return (cell, tuple(np.round(node.offsets, 6).ravel().tolist()), node.closed)
+
+    def _branch(self, nodes: list[Node], last: Node) -> list[Node]:
+        out = [last]
+        while out[-1].parent >= 0:
+            out.append(nodes[out[-1].parent])
+        return out[::-1]
+
+    # execution ---------------------------------------------------------------------------
+
+    def execute(self, branch: list[Node]) -> None:
+        """The plan along the branch found: each push's approach and push, then the last
+        node's route to the goal."""
+        self.load(branch[0])
+        for node in branch[1:]:
+            if node.option is not None:
+                self.push(node.id, node.option)
+        last = branch[-1]
+        self.load(last)
+        self.move_robot(self._pull(last.route), "travel")
+
+    def move_robot(self, path: list[Point], purpose: RobotPurpose) -> None:
+        if len(path) < 2:
+            return
+        pts = tuple(path)
+        self.ctx.sink.emit(RobotMoved(self.ctx.tick(), purpose, pts))
+        self.motions.append(Motion("robot", pts))
+        self.robot = path[-1]
+
+    def push(self, node: int, opt: Option) -> None:
+        sp, ctx, push = self.space, self.ctx, opt.push
+        self.move_robot(opt.approach, "approach")
+        ids = tuple(sp.ids[m] for m in push.chain)
+        ctx.sink.emit(PushMade(ctx.tick(), node, ids, push.contact, push.shift, push.weight))
+        for m in reversed(push.chain):
+            o0 = (float(sp.offsets[m][0]), float(sp.offsets[m][1]))
+            o1 = (o0[0] + push.shift[0], o0[1] + push.shift[1])
+            path = (o0, o1)
+            ctx.sink.emit(
+                ObjectMoved(ctx.tick(), sp.ids[m], path, math.dist(o0, o1), float(sp.weight[m]))
+            )
+            self.motions.append(Motion("object", path, id=sp.ids[m], weight=float(sp.weight[m])))
+        sp.apply(push)
+        for m in push.chain:
+            self.costs.update(m)
+        self.move_robot([push.contact, push.end], "push")
+        self.counts["pushes"] += 1
+        self.counts["longest_chain"] = max(self.counts["longest_chain"], len(push.chain))
+
+    def _crossed(self, path: list[Point]) -> list[int]:
+        """The movables the route crosses, in the order it meets them."""
+        line = _line(path)
+        tree, idx = self.space.tree()
+        hits = [idx[k] for k in tree.query(line, predicate="intersects")]
+        where = {}
+        for i in hits:
+            cut = self.space.inflated(i).intersection(line)
+            where[i] = (
+                line.project(shapely.Point(shapely.get_coordinates(cut)[0]))
+                if not cut.is_empty
+                else 0.0
+            )
+        return sorted(hits, key=lambda i: (where[i], i))
+
+
+@dataclass(frozen=True, slots=True)
+class Region:
+    """What a subtask clears an object out of: the rest of a route (``by_reach``: the
+    object is in it while its reach, the offset shape, meets the line), or the sweep of
+    another push (the object's shape must leave the area)."""
+
+    geom: shapely.Geometry
+    by_reach: bool
+
+    def covered(self, sp: Space, members: tuple[int, ...]) -> float:
+        """How much of it the members take: route length, or area."""
+        if self.by_reach:
+            return float(sum(self.geom.intersection(sp.inflated(m)).length for m in members))
+        return float(sum(self.geom.intersection(sp.placed(m)).area for m in members))
+
+
+@dataclass
+class Subtask:
+    outcome: ClearOutcome
+    options: list[Option] = field(default_factory=list)
+    #: pushes of other objects out of the way of this one's pushes
+    making_way: list[Option] = field(default_factory=list)
+    candidates: int = 0
+
+
+@dataclass(frozen=True, slots=True)
+class Option:
+    """A push worth trying, with the robot's approach to its contact point and its cost
+    (approach length + push distance x (1 + chain weight))."""
+
+    push: Push
+    approach: list[Point]
+    cost: float
+
+
+@dataclass(eq=False)
+class Node:
+    """A task state: where the robot is, every offset, the objects kept out of its routes,
+    the cost of getting there, and the push that did (None: the same state, one more
+    object kept out)."""
+
+    id: int
+    parent: int
+    robot: Point
+    offsets: np.ndarray
+    closed: frozenset[int]
+    cost: float
+    option: Option | None = None
+    route: list[Point] = field(default_factory=list)
+    estimate: float = math.inf
+    blocker: tuple[int, int] | None = None
+
+
+def _distinct(options: list[Option], k: int) -> list[Option]:
+    """The first ``k`` options whose headings differ by more than ``DISTINCT_DEG``."""
+    out: list[Option] = []
+    for o in options:
+        u = np.asarray(o.push.shift) / max(o.push.distance, 1e-12)
+        if all(
+            float(np.dot(u, np.asarray(p.push.shift) / max(p.push.distance, 1e-12)))
+            < math.cos(math.radians(DISTINCT_DEG))
+            or p.push.chain != o.push.chain
+            for p in out
+        ):
+            out.append(o)
+        if len(out) == k:
+            break
+    return out
+
+
+def _line(path: list[Point]) -> shapely.Geometry:
+    return shapely.LineString(path) if len(path) > 1 else shapely.Point(path[0])
+
+
+def _normals(shape: shapely.Geometry) -> list[np.ndarray]:
+    """Inward normals of the hull's edges: pushing along them presses an edge face on."""
+    hull = np.asarray(shapely.get_coordinates(shapely.orient_polygons(shape.convex_hull)))
+    out = []
+    for a, b in itertools.pairwise(hull):
+        e = b - a
+        n = float(np.hypot(*e))
+        if n > 1e-9:
+            # counter-clockwise hull: the outward normal is (e_y, -e_x); push inward
+            out.append(np.array([-e[1], e[0]]) / n)
+    return out
+
+
+def _segment(a: Point, b: Point) -> shapely.Geometry:
+    return shapely.LineString([a, b]) if a != b else shapely.Point(a)
+
+
+def _dedupe(path: list[Point]) -> list[Point]:
+    out = [path[0]]
+    for p in path[1:]:
+        if p != out[-1]:
+            out.append(p)
+    return out
+
+
+def plan_executable(
+    scene: Scene,
+    prm: PlanParams,
+    out: Sink,
+    *,
+    cancel: Callable[[], bool] | None = None,
+    runs: Runs = Runs(),
+    max_memory: int | None = None,
+) -> PlanResult:
+    """The executable mode's run: the task level of the module's docstring."""
+    t0 = time.perf_counter()
+    ctx = Context(prm, out, scene.robot.push_capacity, runs=runs)
+    world0 = World(scene)
+    emit_run_start(out, ctx, scene, prm)
+    tp = TaskPlanner(scene, prm, ctx)
+    status, branch = tp.run(cancel)
+    if status == "success":
+        tp.execute(branch)
+    motions = tp.motions if status == "success" else []
+    final = tp.space.offsets if status == "success" else world0.offsets.copy()
+    return finish_run(out, ctx, world0, status, motions, final, tp.counts, [], t0)

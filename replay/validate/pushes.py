@@ -1,0 +1,178 @@
+"""Rules on the executable mode's events: every object motion is a push the robot drives.
+
+A ``PushMade`` opens a push: the robot stands at its contact point and touches the chain's
+first object there, each further member touches one before it (within the tolerance), and
+the chain weighs what the event says, within the push capacity. Then exactly the chain's
+members move, each once and straight by the push's shift, and the robot's ``push`` motion
+goes from the contact point by the same shift. An object motion outside a push is nothing
+the robot did. Each motion's geometry (sweeps against everything else) is checked by the
+shared motion checker, as in the paper mode; the order the members move in (front first)
+makes each one's sweep a check against where the others stand.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from movplan.events import ClearTask, PushMade, RobotMoved, TaskRoute
+from movplan.geometry import generalized_distance, union_point_separations
+from movplan.scene import Scene
+from movplan.world import World
+
+from .calls import offsets_array
+from .report import Checker, close, same
+
+#: where other chain members are put while one member's motion is checked
+FAR = 1e9
+
+
+class PushCheck:
+    def __init__(self, world: World, scene: Scene, tol: float, ck: Checker) -> None:
+        self.world, self.scene, self.tol, self.ck = world, scene, tol, ck
+        self.ids = world.ids
+        self.weights = {o.id: o.weight for o in scene.objects}
+        self.movable = {o.id: o.movable for o in scene.objects}
+        self.push: tuple[int, PushMade] | None = None
+        self.to_move: list[str] = []
+        #: the search tree: each task state's route, and the children each expansion made
+        self.routes: dict[int, TaskRoute] = {}
+        self.children: dict[int, int] = {}  # child -> the node whose expansion made it
+        self.expanded: set[int] = set()
+
+    def route(self, seq: int, ev: TaskRoute) -> None:
+        """A task state's route: a new node, made by its parent's expansion (the root's
+        parent is -1), from where the robot stands there to the goal."""
+        ck = self.ck
+        if ev.node in self.routes:
+            ck.add(seq, f"task state {ev.node} evaluated twice")
+        if not self.routes:
+            if ev.parent != -1:
+                ck.add(seq, f"the first task state has parent {ev.parent}, not -1")
+            if ev.path and not same(ev.path[0], self.scene.robot.start):
+                ck.add(seq, f"the first route starts at {ev.path[0]}, not at the start")
+        elif self.children.get(ev.node) != ev.parent:
+            ck.add(seq, f"task state {ev.node} was not made by expanding {ev.parent}")
+        self.routes[ev.node] = ev
+        if ev.path and not same(ev.path[-1], self.scene.robot.goal):
+            ck.add(seq, f"route ends at {ev.path[-1]}, not at the goal")
+        if bool(ev.path) != (ev.cost is not None):
+            ck.add(seq, "a route has a cost exactly when it has a path")
+        for b in ev.blockers:
+            if not self.movable.get(b, False):
+                ck.add(seq, f"route crosses {b!r}, which is not a movable object")
+
+    def clear(self, seq: int, ev: ClearTask) -> None:
+        """An expansion: of a task state evaluated and not expanded before, to clear one of
+        the objects its route crosses; its children are new states."""
+        ck = self.ck
+        route = self.routes.get(ev.node)
+        if route is None or ev.node in self.expanded:
+            ck.add(seq, f"task state {ev.node} expanded without a route, or twice")
+        elif ev.object_id not in route.blockers:
+            ck.add(
+                seq,
+                f"subtask clears {ev.object_id!r}, which state {ev.node}'s route does not cross",
+            )
+        self.expanded.add(ev.node)
+        for c in ev.children:
+            if c in self.children or c in self.routes:
+                ck.add(seq, f"task state {c} made twice")
+            self.children[c] = ev.node
+
+    def begin(
+        self, seq: int, ev: PushMade, robot: Sequence[float], offsets: dict[str, Any]
+    ) -> None:
+        self.finish(seq)
+        ck = self.ck
+        if ev.node not in self.children:
+            ck.add(seq, f"push leads to task state {ev.node}, which no expansion made")
+        if not same(ev.contact, robot):
+            ck.add(seq, f"push from {ev.contact}, robot is at {tuple(robot)}")
+        unknown = [c for c in ev.chain if c not in self.movable]
+        if unknown or not ev.chain or len(set(ev.chain)) != len(ev.chain):
+            ck.add(seq, f"push chain {list(ev.chain)} is not distinct known objects")
+            return
+        fixed = [c for c in ev.chain if not self.movable[c]]
+        if fixed:
+            ck.add(seq, f"push drives immovable {fixed[0]!r}")
+        weight = math.fsum(self.weights[c] for c in ev.chain if self.movable[c])
+        if not close(weight, ev.chain_weight):
+            ck.add(seq, f"push chain weighs {weight}, the event says {ev.chain_weight}")
+        cap = self.scene.robot.push_capacity
+        if weight > cap + 1e-9:
+            ck.add(seq, f"push chain weighs {weight}, over the push capacity {cap}")
+        w = self.world
+        w.offsets = offsets_array(self.ids, offsets)
+        first = self.ids.index(ev.chain[0])
+        gap = self._gap_robot(first, robot)
+        if gap > self.tol:
+            ck.add(
+                seq,
+                f"remote push: the robot is {gap:.3f} from {ev.chain[0]!r} where the push "
+                "starts (it touches nothing it drives)",
+            )
+        for k, c in enumerate(ev.chain[1:], start=1):
+            j = self.ids.index(c)
+            near = min(self._gap(j, self.ids.index(p)) for p in ev.chain[:k])
+            if near > self.tol:
+                ck.add(seq, f"{c!r} is driven from {near:.3f} away from the chain before it")
+        self.push = (seq, ev)
+        self.to_move = list(ev.chain)
+
+    def apart(self, oid: str, offsets: dict[str, Any]) -> dict[str, Any]:
+        """The offsets to check member ``oid``'s motion against: the chain moves as one
+        rigid body (every member by the same shift), so members cannot meet each other on
+        the way; the others are set far away, and only what is outside the chain is met."""
+        if self.push is None or oid not in self.push[1].chain:
+            return offsets
+        far = (FAR, FAR)
+        return {k: far if k in self.push[1].chain and k != oid else v for k, v in offsets.items()}
+
+    def moved(self, seq: int, oid: str, path: Sequence[Sequence[float]]) -> None:
+        if self.push is None or oid not in self.to_move:
+            self.ck.add(seq, f"{oid!r} moves outside any push the robot makes")
+            return
+        _, ev = self.push
+        self.to_move.remove(oid)
+        a, b = path[0], path[-1]
+        if len(path) != 2 or not same((b[0] - a[0], b[1] - a[1]), ev.shift):
+            self.ck.add(seq, f"{oid!r} does not move straight by the push's shift {ev.shift}")
+
+    def robot(self, seq: int, ev: RobotMoved) -> None:
+        if ev.purpose != "push":
+            if self.push is not None:
+                self.ck.add(seq, f"robot moves ({ev.purpose}) in the middle of a push")
+                self.push = None
+            return
+        if self.push is None:
+            self.ck.add(seq, "robot's push motion without a push")
+            return
+        _, push = self.push
+        if self.to_move:
+            self.ck.add(seq, f"push ends with {self.to_move} of its chain unmoved")
+        end = (push.contact[0] + push.shift[0], push.contact[1] + push.shift[1])
+        if len(ev.path) != 2 or not same(ev.path[0], push.contact) or not same(ev.path[-1], end):
+            self.ck.add(seq, "robot's push motion is not from the contact point by the shift")
+        state = self.routes.get(push.node)
+        if state is not None and state.path and not same(state.path[0], end):
+            self.ck.add(seq, f"push ends at {end}, where task state {push.node} does not begin")
+        self.push, self.to_move = None, []
+
+    def finish(self, seq: int) -> None:
+        if self.push is not None:
+            self.ck.add(self.push[0], "push left without the robot's push motion")
+            self.push, self.to_move = None, []
+
+    def _gap_robot(self, k: int, robot: Sequence[float]) -> float:
+        w = self.world
+        start = w.offsets[k]
+        r = np.asarray(robot, dtype=np.float64)
+        return float(union_point_separations((r - start)[None], w.radius, w.pads[k])[0][0])
+
+    def _gap(self, k: int, j: int) -> float:
+        w = self.world
+        return generalized_distance(w.parts(k), w.parts(j)).distance
