@@ -67,6 +67,8 @@ def _knob(default: Any, kind: type, help: str, **bounds: Any) -> Any:
 POSITIVE = {"minimum": 0, "exclusive": True}
 #: the paper's planner, and the mode beyond it
 PAPER_MODE, EXECUTABLE_MODE = "chen-hwang", "executable"
+#: the knobs only the executable mode reads (and only its manifests record)
+EXECUTABLE_KNOBS = ("mode", "max_subtasks")
 AT_LEAST_ONE = {"minimum": 1}
 
 
@@ -149,6 +151,12 @@ class PlanParams:
     voronoi_links: int = _knob(
         3, int, "voronoi: diagram nodes s and t are joined to", **AT_LEAST_ONE
     )
+    max_subtasks: int = _knob(
+        100,
+        int,
+        "executable mode: budget of subtasks (task states expanded) before budget_exhausted",
+        **AT_LEAST_ONE,
+    )
     max_shove_rounds: int = _knob(
         12, int, "slide/shove_aside rounds inside one local move", **AT_LEAST_ONE
     )
@@ -175,12 +183,13 @@ class PlanParams:
         return dataclasses.asdict(self)
 
     def manifest(self) -> dict[str, Any]:
-        """The parameters as a run's manifest records them: ``mode`` only when it is not
-        the paper's, so a paper-mode manifest is the one every log before the mode had (a
-        manifest without ``mode`` reads back as the paper's)."""
+        """The parameters as a run's manifest records them: the executable mode's knobs
+        (``EXECUTABLE_KNOBS``) only in its runs, so a paper-mode manifest is the one every
+        log before the mode had (a manifest without ``mode`` reads back as the paper's)."""
         out = self.to_dict()
         if out["mode"] == PAPER_MODE:
-            del out["mode"]
+            for k in EXECUTABLE_KNOBS:
+                del out[k]
         return out
 
 

@@ -38,6 +38,12 @@ QUAD_SEGS = 8
 INSCRIBED = 1.0 - math.cos(math.pi / (4 * QUAD_SEGS))
 
 Point = tuple[float, float]
+#: how far off the push's heading the robot's way into the object at a contact may be:
+#: within it the object goes where it is pushed (no slipping off the robot's front)
+CONTACT_CONE = 45.0
+#: overlap (in squared tolerances) a member moved on by twice the tolerance must make with
+#: another object for that one to be ahead of it: touching side by side makes none
+AHEAD_AREA = 0.01
 
 
 @dataclass(frozen=True, slots=True)
@@ -150,28 +156,25 @@ class Space:
 
     # pushes ------------------------------------------------------------------------------
 
-    def contacts(self, i: int, u: np.ndarray, lanes: Sequence[float]) -> list[Point]:
-        """Where the robot's centre touches object ``i`` from behind, pushing along ``u``:
-        on lines along ``u`` through the centroid and beside it (``lanes``: fractions of the
-        object's half width across ``u``), the last point of the offset shape met going back
-        along ``-u``. The centroid's line first; a lane that misses the object gives none."""
+    def contacts(self, i: int, u: np.ndarray, spacing: float) -> list[Point]:
+        """Where the robot's centre may touch object ``i`` to push it along ``u``: points of
+        the offset outline (every ``spacing``) whose way into the object is within
+        ``CONTACT_CONE`` of ``u``, nearest the line along ``u`` through the centroid first
+        (the push that turns an object least, were it free to turn)."""
         shape = self.placed(i)
         c = np.asarray(shape.centroid.coords[0])
-        across = np.array([-u[1], u[0]])
-        pts = np.asarray(shapely.get_coordinates(shape))
-        half = float(np.abs((pts - c) @ across).max())
-        reach = self.r * 4 + math.dist(shape.bounds[:2], shape.bounds[2:])
-        rim = shape.buffer(self.r + 0.25 * self.tol, quad_segs=QUAD_SEGS * 2).boundary
-        out = []
-        for t in lanes:
-            q = c + across * (t * half)
-            ray = shapely.LineString([q + u * reach, q - u * reach])
-            cut = np.asarray(shapely.get_coordinates(ray.intersection(rim)))
-            if not len(cut):
-                continue
-            far = cut[np.argmin(cut @ u)]
-            out.append((float(far[0]), float(far[1])))
-        return out
+        rim = shape.buffer(self.r + 0.25 * self.tol, quad_segs=QUAD_SEGS * 2).exterior
+        n = max(8, int(rim.length / spacing))
+        pts = shapely.get_coordinates(rim.interpolate(np.arange(n) * (rim.length / n)))
+        foot = shapely.get_coordinates(shapely.shortest_line(shapely.points(pts), shape)).reshape(
+            -1, 2, 2
+        )[:, 1]
+        inward = foot - pts
+        inward /= np.maximum(np.hypot(*inward.T), 1e-12)[:, None]
+        ok = inward @ u >= math.cos(math.radians(CONTACT_CONE))
+        across = np.abs((pts - c) @ np.array([-u[1], u[0]]))
+        order = np.lexsort((np.arange(n), across))
+        return [(float(pts[k, 0]), float(pts[k, 1])) for k in order if ok[k]]
 
     def chain(self, first: int, u: np.ndarray) -> tuple[int, ...] | None:
         """The objects a push of ``first`` along ``u`` drives from its start: the movables
@@ -192,9 +195,9 @@ class Space:
                 other = self.placed(j)
                 if not near.intersects(other):
                     continue
-                # ahead: moving m a little along u brings it nearer j
-                ahead = affinity.translate(here, *(u * self.tol)).distance(other)
-                if ahead < here.distance(other) - 1e-12 or here.intersects(other):
+                # ahead: moving m on along u (twice the tolerance) runs it into j
+                pushed = affinity.translate(here, *(u * (2 * self.tol)))
+                if pushed.intersection(other).area > AHEAD_AREA * self.tol**2:
                     members.append(j)
                     weight += self.weight[j]
                     if weight > self.capacity + 1e-9:

@@ -2,28 +2,28 @@
 
 The paper leaves what its heuristic cannot do to "a higher level task planner" (Sections
 3.1 and 5). This is one, in the spirit of Stilman & Kuffner's and Moghaddam & Masehian's
-recursive planners, and every object motion in it is driven by the robot (``movplan.push``):
+recursive planners, and every object motion in it is driven by the robot (``movplan.push``).
+It searches task states (where the robot is, every object's offset, the objects kept out of
+routes), weighted best-first by cost so far plus ``GREED`` x the route's estimate:
 
-1. **Route.** A lattice over the workspace (step ``radius / 2``, 8 neighbours); a point is
-   free of the immovables and the border, or costs more inside each movable's reach
-   (``1 + weight`` per unit length), or is closed (objects over the push capacity, and
-   those a subtask could not clear). Dijkstra from the goal gives the cheapest route from
-   where the robot stands (``TaskRoute``).
-2. **Subtask.** Walking the route, the first movable it meets is the object to clear:
-   "clear X out of the rest of the route" (``ClearTask``). Candidate pushes: the robot
-   behind X on the line through its centroid, along 16 headings and X's edge normals,
-   driving X and whatever touches X ahead (a chain within the push capacity), as far as
-   the sweeps stay clear, in steps of the lattice. A push that takes every member out of
-   the rest of the route clears it; the cheapest (approach + push + weight x distance)
-   wins. Failing that, the push that most shortens the stretch of route the chain covers
-   advances it. Failing that, X is closed and a new route is sought.
-3. **Execute.** The robot goes to the contact point through the free space (the lattice,
-   then string-pulled), pushes (``PushMade``, ``ObjectMoved`` per member, ``RobotMoved``),
-   and the loop goes back to 1 from the new state, until the route meets no movable: the
-   robot then travels to the goal.
+1. **Route.** A roadmap of the free space (``Roadmap``: lattice points and points along the
+   free space's edge, so that a narrow passage is kept) on which Dijkstra finds the
+   cheapest route from the robot to the goal; inside each movable's reach a unit of length
+   costs ``1 + CROSSING + weight`` (``TaskRoute``).
+2. **Subtask.** The first movable the route meets is the object to clear: "clear X out of
+   the rest of the route" (``ClearTask``). Candidate pushes: along 16 headings and X's
+   edge normals, from the first contact behind X the robot can reach, driving X and the
+   objects touching it ahead (a chain within the push capacity) as far as the sweeps stay
+   clear. Children: the cheapest pushes that clear it, else those that most shorten its
+   stretch of route, and the farthest pushes on other headings; the pushes of another
+   object out of the way of a push it stopped (one level deeper); and the same state with
+   X kept out of the routes.
+3. **Execute.** The branch to the first state whose route meets no movable is executed:
+   each push's approach (a free path, string-pulled), the push (``PushMade``, then an
+   ``ObjectMoved`` per member, then the robot's ``push`` motion), and the route to the goal.
 
-Budgets count iterations: ``max_local_calls`` subtasks. A state (robot lattice point and
-offsets) seen twice closes the object being cleared, so the loop cannot cycle.
+Budgets count iterations: ``max_subtasks`` states expanded. States equal in their objects'
+offsets, the robot's nearest roadmap point and the closed objects are one.
 """
 
 from __future__ import annotations
@@ -32,12 +32,13 @@ import heapq
 import itertools
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse
 import scipy.sparse.csgraph
+import scipy.spatial
 import shapely
 
 from .events import (
@@ -65,137 +66,132 @@ STEP_RADII = 0.5
 #: edge (at most sqrt 2 steps) between two points that keep it cuts a rounded corner of
 #: radius r by at most r(1 - sqrt(1 - 1/8)) < 0.07 r
 LATTICE_MARGIN = 0.07
+#: how far (in lattice steps) a point off the lattice looks for the lattice point it joins,
+#: nearest rings first: a goal in a pocket narrower than the lattice sees resolve is joined
+#: by a longer straight segment
+ATTACH_REACH = (2, 4, 8)
 #: headings tried for each push, evenly spaced, besides the object's edge normals
 HEADINGS = 16
 #: route cost per unit length inside a movable's reach, on top of 1: ``1 + weight``
 CROSSING = 1.0
-#: where across an object the robot may push it, in fractions of its half width: the
-#: centroid's line first (a push through the centroid turns an object least)
-LANES = (0.0, -0.4, 0.4, -0.8, 0.8)
+#: contacts tried per heading (nearest the centroid's line first)
+MAX_CONTACTS = 48
 #: children of a subtask: the cheapest clearing pushes, or else the best advancing ones, on
 #: headings at least ``DISTINCT_DEG`` apart
 CLEARING = 3
 ADVANCING = 2
+#: and, where nothing clears, the farthest pushes on other headings
+DISPLACING = 3
 #: subtasks within subtasks: clear Y out of the way of X's push (1 level), and how many such
 #: objects Y per subtask
 MAX_SUBTASK_DEPTH = 1
 MAKING_WAY = 2
 DISTINCT_DEG = 30.0
-#: 8 neighbours as (di, dj); half of them build the undirected graph
-HALF = ((1, 0), (0, 1), (1, 1), (1, -1))
+#: weight of the route's estimate against the cost so far (weighted A*: above 1 trades the
+#: plan's cost for fewer states)
+GREED = 2.0
+#: roadmap points within this many steps are joined (a lattice point's 8 neighbours)
+NEIGHBOUR_STEPS = 1.5
+#: how far inside the free space its edge points are, in tolerances
+BOUNDARY_INSET = 0.05
 
 
-@dataclass
-class Lattice:
-    origin: np.ndarray
-    h: float
-    nx: int
-    ny: int
+class Roadmap:
+    """Where the robot's centre may go, as a graph: the points of a lattice (step ``h``)
+    clear of the immovables and the border, and points along the edge of that free space
+    (every ``h``), which keep a passage the lattice's rows miss, however narrow; edges join
+    points within ``NEIGHBOUR_STEPS`` steps whose straight segment clears the immovables and
+    the border, checked exactly once. Each movable's reach (the points within ``Space.d``
+    plus ``LATTICE_MARGIN`` of it) is kept per object and updated when it moves."""
 
-    @property
-    def xs(self) -> np.ndarray:
-        xs: np.ndarray = self.origin[0] + self.h * np.arange(self.nx)
-        return xs
-
-    @property
-    def ys(self) -> np.ndarray:
-        ys: np.ndarray = self.origin[1] + self.h * np.arange(self.ny)
-        return ys
-
-    def point(self, k: int) -> Point:
-        i, j = divmod(int(k), self.ny)
-        return (float(self.origin[0] + i * self.h), float(self.origin[1] + j * self.h))
-
-    def near(self, p: Point, reach: int = 2) -> list[int]:
-        """Lattice points around ``p``, nearest first."""
-        ci = round((p[0] - self.origin[0]) / self.h)
-        cj = round((p[1] - self.origin[1]) / self.h)
-        out = []
-        for i in range(ci - reach, ci + reach + 1):
-            for j in range(cj - reach, cj + reach + 1):
-                if 0 <= i < self.nx and 0 <= j < self.ny:
-                    out.append(i * self.ny + j)
-        return sorted(out, key=lambda k: (math.dist(self.point(k), p), k))
-
-
-class Costs:
-    """The lattice's per-point route costs: static closures and each movable's reach."""
-
-    def __init__(self, space: Space, lat: Lattice) -> None:
-        self.space, self.lat = space, lat
-        xx, yy = np.meshgrid(lat.xs, lat.ys, indexing="ij")
-        self.xx, self.yy = xx, yy
+    def __init__(self, space: Space, h: float) -> None:
+        self.space, self.h = space, h
+        x0, y0, x1, y1 = space.bounds
+        xs = np.arange(x0 + 0.5 * h, x1, h)
+        ys = np.arange(y0 + 0.5 * h, y1, h)
+        xx, yy = np.meshgrid(xs, ys, indexing="ij")
+        grid = np.column_stack([xx.ravel(), yy.ravel()])
+        static = space.static
+        inside = ~shapely.intersects_xy(static, grid[:, 0], grid[:, 1])
+        pts = [grid[inside]]
+        free = shapely.box(x0, y0, x1, y1).difference(static)
+        rim = free.buffer(-BOUNDARY_INSET * space.tol).boundary
+        if not rim.is_empty:
+            n = max(1, int(rim.length / h))
+            edge = shapely.get_coordinates(rim.interpolate(np.arange(n) * (rim.length / n)))
+            pts.append(edge[~shapely.intersects_xy(static, edge[:, 0], edge[:, 1])])
+        self.pts = np.concatenate(pts) if pts else np.zeros((0, 2))
+        self.tree = scipy.spatial.cKDTree(self.pts)
+        pairs = self.tree.query_pairs(NEIGHBOUR_STEPS * h, output_type="ndarray")
+        if len(pairs):
+            segs = shapely.linestrings(
+                np.stack([self.pts[pairs[:, 0]], self.pts[pairs[:, 1]]], axis=1)
+            )
+            pairs = pairs[~shapely.intersects(static, segs)]
+        self.edges = pairs.reshape(-1, 2)
+        a, b = self.pts[self.edges[:, 0]], self.pts[self.edges[:, 1]]
+        self.length = np.hypot(*(b - a).T)
         grow = space.r * LATTICE_MARGIN
-        self.closed = shapely.contains_xy(space.static.buffer(grow), xx, yy) | ~(
-            (xx >= space.bounds[0] + space.r + grow)
-            & (xx <= space.bounds[2] - space.r - grow)
-            & (yy >= space.bounds[1] + space.r + grow)
-            & (yy <= space.bounds[3] - space.r - grow)
-        )
         self.grown = [
-            s.buffer(space.d + grow, quad_segs=4) if m else None
-            for s, m in zip(space.shape, space.movable, strict=True)
+            sh.buffer(space.d + grow, quad_segs=4) if m else None
+            for sh, m in zip(space.shape, space.movable, strict=True)
         ]
-        self.reach: dict[int, tuple[tuple[slice, slice], np.ndarray]] = {}
+        self.reach: dict[int, np.ndarray] = {}
         for i, m in enumerate(space.movable):
             if m:
                 self.update(i)
 
+    def __len__(self) -> int:
+        return len(self.pts)
+
+    def point(self, k: int) -> Point:
+        return (float(self.pts[k, 0]), float(self.pts[k, 1]))
+
     def update(self, i: int) -> None:
-        """Object ``i``'s reach on the lattice where it stands now."""
+        """Object ``i``'s reach where it stands now."""
         g = self.grown[i]
         assert g is not None
         dx, dy = self.space.offsets[i]
         x0, y0, x1, y1 = g.bounds
-        lat = self.lat
-        i0 = max(0, math.floor((x0 + dx - lat.origin[0]) / lat.h))
-        i1 = min(lat.nx, math.ceil((x1 + dx - lat.origin[0]) / lat.h) + 1)
-        j0 = max(0, math.floor((y0 + dy - lat.origin[1]) / lat.h))
-        j1 = min(lat.ny, math.ceil((y1 + dy - lat.origin[1]) / lat.h) + 1)
-        win = (slice(i0, max(i0, i1)), slice(j0, max(j0, j1)))
-        mask = shapely.contains_xy(g, self.xx[win] - dx, self.yy[win] - dy)
-        self.reach[i] = (win, mask)
+        lo = np.array([x0 + dx, y0 + dy])
+        hi = np.array([x1 + dx, y1 + dy])
+        centre, half = (lo + hi) / 2, float(np.hypot(*(hi - lo))) / 2
+        near = np.asarray(self.tree.query_ball_point(centre, half), dtype=np.intp)
+        if len(near):
+            p = self.pts[near]
+            near = near[shapely.contains_xy(g, p[:, 0] - dx, p[:, 1] - dy)]
+        self.reach[i] = near
 
     def penalty(self, closed_objects: set[int]) -> np.ndarray:
         """Extra cost per unit length at each point (inf: closed)."""
-        p = np.where(self.closed, np.inf, 0.0)
+        p = np.zeros(len(self.pts))
         sp = self.space
-        for i, (win, mask) in self.reach.items():
+        for i, near in self.reach.items():
             w = sp.weight[i]
-            extra = math.inf if (i in closed_objects or w > sp.capacity) else CROSSING + w
-            p[win] = np.where(mask, p[win] + extra, p[win])
+            p[near] += math.inf if (i in closed_objects or w > sp.capacity) else CROSSING + w
         return p
 
     def free(self) -> np.ndarray:
-        """Points clear of everything, where the robot may walk without pushing."""
-        f: np.ndarray = ~self.closed
-        for win, mask in self.reach.values():
-            f[win] &= ~mask
+        """Points clear of every movable too, where the robot walks without pushing."""
+        f = np.ones(len(self.pts), dtype=bool)
+        for near in self.reach.values():
+            f[near] = False
         return f
 
+    def graph(self, pen: np.ndarray) -> scipy.sparse.csr_matrix:
+        """The roadmap; an edge costs its length x (1 + its ends' mean penalty)."""
+        a, b = self.edges[:, 0], self.edges[:, 1]
+        w = self.length * (1.0 + 0.5 * (pen[a] + pen[b]))
+        ok = np.isfinite(w)
+        a, b, w = a[ok], b[ok], w[ok]
+        n = len(self.pts)
+        return scipy.sparse.csr_matrix(
+            (np.concatenate([w, w]), (np.concatenate([a, b]), np.concatenate([b, a]))),
+            shape=(n, n),
+        )
 
-def _graph(lat: Lattice, pen: np.ndarray) -> scipy.sparse.csr_matrix:
-    """The 8-neighbour lattice graph; an edge costs its length x (1 + mean penalty)."""
-    nx, ny = lat.nx, lat.ny
-    idx = np.arange(nx * ny).reshape(nx, ny)
-    rows, cols, ws = [], [], []
-    for di, dj in HALF:
-        a_i = slice(0, nx - di)
-        b_i = slice(di, nx)
-        a_j = slice(max(0, -dj), ny - max(0, dj))
-        b_j = slice(max(0, dj), ny - max(0, -dj))
-        pa, pb = pen[a_i, a_j], pen[b_i, b_j]
-        ok = np.isfinite(pa) & np.isfinite(pb)
-        rows.append(idx[a_i, a_j][ok])
-        cols.append(idx[b_i, b_j][ok])
-        ws.append(lat.h * math.hypot(di, dj) * (1.0 + 0.5 * (pa[ok] + pb[ok])))
-    n = nx * ny
-    r = np.concatenate(rows)
-    c = np.concatenate(cols)
-    w = np.concatenate(ws)
-    return scipy.sparse.csr_matrix(
-        (np.concatenate([w, w]), (np.concatenate([r, c]), np.concatenate([c, r]))), shape=(n, n)
-    )
+    def near(self, p: Point, radius: float) -> np.ndarray:
+        return np.asarray(self.tree.query_ball_point(p, radius), dtype=np.intp)
 
 
 class TaskPlanner:
@@ -204,12 +200,8 @@ class TaskPlanner:
         self.space = Space(scene, prm.contact_tolerance)
         sp = self.space
         h = scene.robot.radius * STEP_RADII
-        (x0, y0), (x1, y1) = scene.workspace.min, scene.workspace.max
-        origin = np.array([x0 + 0.5 * h, y0 + 0.5 * h])
-        self.lat = Lattice(
-            origin, h, max(1, math.ceil((x1 - x0) / h)), max(1, math.ceil((y1 - y0) / h))
-        )
-        self.costs = Costs(sp, self.lat)
+        self.h = h
+        self.map = Roadmap(sp, h)
         self.robot: Point = (float(scene.robot.start[0]), float(scene.robot.start[1]))
         self.goal: Point = (float(scene.robot.goal[0]), float(scene.robot.goal[1]))
         self.motions: list[Motion] = []
@@ -240,38 +232,44 @@ class TaskPlanner:
         p: Point,
         dist: np.ndarray | None,
         usable: np.ndarray,
-        ignore: tuple[int, ...] = (),
         *,
         static_only: bool = False,
+        reaches: Sequence[int] = ATTACH_REACH,
     ) -> tuple[int, float] | None:
-        """The lattice point the robot at ``p`` joins (by a clear straight segment) at the
+        """The roadmap point the robot at ``p`` joins (by a clear straight segment) at the
         least cost, and that cost: the segment's length, plus ``dist`` there if given.
         ``static_only``: the segment need only clear the immovables and the border (a
         route's ends may cross movables: they are what the route is to clear)."""
-        best: tuple[float, int] | None = None
-        for reach in (2, 4):
-            for k in self.lat.near(p, reach):
-                if not usable.flat[k]:
-                    continue
-                q = self.lat.point(k)
-                c = math.dist(p, q) + (float(dist.flat[k]) if dist is not None else 0.0)
-                if not math.isfinite(c) or (best is not None and c >= best[0]):
-                    continue
+        rm = self.map
+        tried = 0.0
+        for reach in reaches:
+            ks = rm.near(p, reach * self.h)
+            ks = ks[usable[ks]]
+            if not len(ks):
+                continue
+            q = rm.pts[ks]
+            seg = np.hypot(q[:, 0] - p[0], q[:, 1] - p[1])
+            keep = seg >= tried
+            ks, seg = ks[keep], seg[keep]
+            cost = seg + (dist[ks] if dist is not None else 0.0)
+            for o in np.lexsort((ks, cost)).tolist():
+                if not math.isfinite(float(cost[o])):
+                    break
+                k = int(ks[o])
                 if static_only:
-                    ok = not self.space.static.intersects(_segment(p, q))
+                    ok = not self.space.static.intersects(_segment(p, rm.point(k)))
                 else:
-                    ok = self.space.segment_clear(p, q, ignore)
+                    ok = self.space.segment_clear(p, rm.point(k))
                 if ok:
-                    best = (c, k)
-            if best is not None:
-                return best[1], best[0]
+                    return k, float(cost[o])
+            tried = reach * self.h
         return None
 
     def route(self) -> tuple[list[Point], float] | None:
         """The cheapest route from the robot to the goal over the lattice, crossing the
         movables at their cost; None if the goal is closed off."""
-        pen = self.costs.penalty(self.closed)
-        g = _graph(self.lat, pen)
+        pen = self.map.penalty(self.closed)
+        g = self.map.graph(pen)
         finite = np.isfinite(pen)
         goal_at = self._attach(self.goal, None, finite, static_only=True)
         if goal_at is None:
@@ -286,20 +284,20 @@ class TaskPlanner:
         k = start_at[0]
         path = [self.robot]
         while k >= 0:
-            path.append(self.lat.point(k))
+            path.append(self.map.point(k))
             k = int(pred[k])
         path.append(self.goal)
         return _dedupe(path), float(start_at[1])
 
     def walk_map(self) -> tuple[np.ndarray, np.ndarray, int] | None:
         """Distances and predecessors over the free lattice from the robot's point."""
-        free = self.costs.free()
+        free = self.map.free()
         pen = np.where(free, 0.0, np.inf)
         at = self._attach(self.robot, None, free)
         if at is None:
             return None
         dist, pred = scipy.sparse.csgraph.dijkstra(
-            _graph(self.lat, pen), directed=False, indices=at[0], return_predecessors=True
+            self.map.graph(pen), directed=False, indices=at[0], return_predecessors=True
         )
         return dist + at[1], pred, at[0]
 
@@ -311,13 +309,13 @@ class TaskPlanner:
         if self.space.segment_clear(self.robot, c):
             return [self.robot, c], math.dist(self.robot, c)
         free = np.isfinite(dist)
-        at = self._attach(c, dist, free)
+        at = self._attach(c, dist, free, reaches=(2, 4))
         if at is None:
             return None
         k = at[0]
         back = [c]
         while k >= 0:
-            back.append(self.lat.point(k))
+            back.append(self.map.point(k))
             k = int(pred[k])
         back.append(self.robot)
         path = self._pull(_dedupe(back[::-1]))
@@ -356,19 +354,24 @@ class TaskPlanner:
         maps = self.walk_map()
         if maps is None:
             return out
-        step = self.lat.h
+        step = self.h
         shape = sp.placed(x)
         extent = math.dist(shape.bounds[:2], shape.bounds[2:])
         longest = extent + 4 * sp.r
         clearing: list[Option] = []
         advancing: list[tuple[float, Option]] = []
+        farthest: list[Option] = []
         stopped: list[tuple[float, int, np.ndarray, tuple[int, ...], float]] = []
         for u in self.headings + _normals(shape):
             chain = sp.chain(x, u)
             if chain is None:
                 continue
+            # the first contact the robot reaches and can push from by one step
             walk = None
-            for c in sp.contacts(x, u, LANES):
+            for c in sp.contacts(x, u, 0.5 * step)[:MAX_CONTACTS]:
+                first = (c[0] + float(u[0]) * step, c[1] + float(u[1]) * step)
+                if not sp.segment_clear(c, first, chain):
+                    continue
                 walk = self.walk_to(maps, c)
                 if walk is not None:
                     break
@@ -378,6 +381,7 @@ class TaskPlanner:
             before = region.covered(sp, chain)
             weight = sum(sp.weight[m] for m in chain)
             best: tuple[float, Option] | None = None
+            last: Option | None = None
             n = 0
             done = False
             while n * step < longest:
@@ -394,6 +398,7 @@ class TaskPlanner:
                 out.candidates += 1
                 push = Push(chain, c, (float(shift[0]), float(shift[1])), weight)
                 option = Option(push, approach, a_len + push.distance * (1.0 + weight))
+                last = option
                 saved = sp.offsets.copy()
                 sp.apply(push)
                 after = region.covered(sp, chain)
@@ -407,6 +412,8 @@ class TaskPlanner:
                     best = (gain, option)
             if best is not None and not done:
                 advancing.append(best)
+            if last is not None and not done and (best is None or best[1] is not last):
+                farthest.append(last)
         if clearing:
             out.outcome = "cleared"
             out.options = _distinct(sorted(clearing, key=lambda o: o.cost), CLEARING)
@@ -415,6 +422,9 @@ class TaskPlanner:
             ranked = [o for _, o in sorted(advancing, key=lambda go: (-go[0], go[1].cost))]
             out.outcome = "advanced"
             out.options = _distinct(ranked, ADVANCING)
+        # pushes that only move the object elsewhere: the next state's route judges them
+        far = sorted(farthest, key=lambda o: (-o.push.distance, o.cost))
+        out.options += _distinct(far, DISPLACING, taken=out.options)
         if depth < MAX_SUBTASK_DEPTH:
             tried: set[int] = set()
             for _, y, u, chain, s0 in sorted(stopped, key=lambda t: t[0]):
@@ -436,7 +446,7 @@ class TaskPlanner:
         ``region`` (as far as ``longest`` if it never would), as an area other objects must
         leave."""
         sp = self.space
-        step = self.lat.h
+        step = self.h
         saved = sp.offsets.copy()
         s = max(s0, step)
         while s < longest:
@@ -456,13 +466,14 @@ class TaskPlanner:
         changed = np.nonzero((sp.offsets != node.offsets).any(axis=1))[0]
         sp.set_offsets(node.offsets)
         for i in changed.tolist():
-            self.costs.update(i)
+            self.map.update(i)
         self.robot = node.robot
         self.closed = set(node.closed)
 
     def evaluate(self, node: Node) -> None:
         """The node's route and its first blocker; emits ``TaskRoute``."""
         ctx, sp = self.ctx, self.space
+        node.evaluated = True
         self.load(node)
         found = self.route()
         self.counts["routes"] += 1
@@ -485,53 +496,64 @@ class TaskPlanner:
         )
 
     def run(self, cancel: Callable[[], bool] | None) -> tuple[Status, list[Node]]:
-        """Best-first over task states, by cost so far plus the route's estimate."""
+        """Weighted best-first over task states: cost so far plus ``GREED`` x the route's
+        estimate. A state is evaluated (its route found) only when it comes first: until
+        then it stands in the queue with its parent's estimate, less the crossing its push
+        took off the route when it clears."""
         ctx, sp = self.ctx, self.space
         root = Node(0, -1, self.robot, sp.offsets.copy(), frozenset(), 0.0)
         nodes = [root]
-        self.evaluate(root)
-        heap: list[tuple[float, int, int]] = []
-        if root.route:
-            heapq.heappush(heap, (root.estimate, 0, 0))
+        heap: list[tuple[float, int, int]] = [(0.0, 0, 0)]
         seen = {self._key(root)}
         expansions = 0
         while heap:
             _, _, nid = heapq.heappop(heap)
             node = nodes[nid]
+            if not node.evaluated:
+                self.evaluate(node)
+                if not node.route:
+                    continue
+                f = node.cost + GREED * node.estimate
+                if heap and f > heap[0][0]:
+                    heapq.heappush(heap, (f, nid, nid))
+                    continue
             if node.blocker is None:
                 return "success", self._branch(nodes, node)
-            if expansions >= self.prm.max_local_calls:
+            if expansions >= self.prm.max_subtasks:
                 return "budget_exhausted", []
             if cancel is not None and cancel():
                 return "interrupted", []
             expansions += 1
             self.load(node)
             seg, x = node.blocker
-            task = self.clear(x, Region(_line(node.route[seg:]), by_reach=True))
+            rest = Region(_line(node.route[seg:]), by_reach=True)
+            task = self.clear(x, rest)
             outcome, n = task.outcome, task.candidates
             self.counts["clear_tasks"] += 1
             self.counts["cleared"] += outcome == "cleared"
             self.counts["cannot_clear"] += outcome == "cannot_clear"
             self.counts["push_candidates"] += n
-            children: list[Node] = []
+            crossing = rest.covered(sp, (x,)) * (CROSSING + sp.weight[x])
+            children: list[tuple[Node, float]] = []
             for opt in task.options + task.making_way:
                 offsets = sp.offsets.copy()
                 for m in opt.push.chain:
                     offsets[m] += np.asarray(opt.push.shift)
-                children.append(
-                    Node(0, nid, opt.push.end, offsets, node.closed, node.cost + opt.cost, opt)
-                )
+                child = Node(0, nid, opt.push.end, offsets, node.closed, node.cost + opt.cost, opt)
+                took = crossing if outcome == "cleared" and opt in task.options[:CLEARING] else 0
+                children.append((child, max(0.0, node.estimate - took)))
             # and the same state with x kept out of the routes: go around it instead
-            children.append(Node(0, nid, node.robot, node.offsets, node.closed | {x}, node.cost))
+            keep_out = Node(0, nid, node.robot, node.offsets, node.closed | {x}, node.cost)
+            children.append((keep_out, node.estimate))
             fresh = []
-            for child in children:
+            for child, guess in children:
                 key = self._key(child)
                 if key in seen:
                     continue
                 seen.add(key)
                 child.id = len(nodes)
                 nodes.append(child)
-                fresh.append(child)
+                fresh.append((child, guess))
             ctx.sink.emit(
                 ClearTask(
                     ctx.tick(),
@@ -539,19 +561,16 @@ class TaskPlanner:
                     sp.ids[x],
                     seg,
                     outcome,
-                    tuple(c.id for c in fresh),
+                    tuple(c.id for c, _ in fresh),
                     n,
                 )
             )
-            for child in fresh:
-                self.evaluate(child)
-                if child.route:
-                    heapq.heappush(heap, (child.cost + child.estimate, child.id, child.id))
+            for child, guess in fresh:
+                heapq.heappush(heap, (child.cost + GREED * guess, child.id, child.id))
         return "no_path", []
 
     def _key(self, node: Node) -> tuple[object, ...]:
-        near = self.lat.near(node.robot, 0)
-        cell = near[0] if near else -1
+        cell = int(self.map.tree.query(node.robot)[1]) if len(self.map) else -1
         return (cell, tuple(np.round(node.offsets, 6).ravel().tolist()), node.closed)
 
     def _branch(self, nodes: list[Node], last: Node) -> list[Node]:
@@ -596,7 +615,7 @@ class TaskPlanner:
             self.motions.append(Motion("object", path, id=sp.ids[m], weight=float(sp.weight[m])))
         sp.apply(push)
         for m in push.chain:
-            self.costs.update(m)
+            self.map.update(m)
         self.move_robot([push.contact, push.end], "push")
         self.counts["pushes"] += 1
         self.counts["longest_chain"] = max(self.counts["longest_chain"], len(push.chain))
@@ -668,10 +687,12 @@ class Node:
     route: list[Point] = field(default_factory=list)
     estimate: float = math.inf
     blocker: tuple[int, int] | None = None
+    evaluated: bool = False
 
 
-def _distinct(options: list[Option], k: int) -> list[Option]:
-    """The first ``k`` options whose headings differ by more than ``DISTINCT_DEG``."""
+def _distinct(options: list[Option], k: int, taken: Sequence[Option] = ()) -> list[Option]:
+    """The first ``k`` options whose headings differ by more than ``DISTINCT_DEG`` (from
+    each other and from ``taken``)."""
     out: list[Option] = []
     for o in options:
         u = np.asarray(o.push.shift) / max(o.push.distance, 1e-12)
@@ -679,7 +700,7 @@ def _distinct(options: list[Option], k: int) -> list[Option]:
             float(np.dot(u, np.asarray(p.push.shift) / max(p.push.distance, 1e-12)))
             < math.cos(math.radians(DISTINCT_DEG))
             or p.push.chain != o.push.chain
-            for p in out
+            for p in [*taken, *out]
         ):
             out.append(o)
         if len(out) == k:

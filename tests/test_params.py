@@ -50,6 +50,7 @@ def test_every_parameter_is_settable_from_the_command_line(tmp_path: Path) -> No
         "voronoi_pocket": 1.5,
         "voronoi_paths": 4,
         "voronoi_links": 2,
+        "max_subtasks": 30,
         "max_shove_rounds": 6,
         "max_slide_steps": 1500,
         "max_shove_steps": 1500,
@@ -81,7 +82,7 @@ def test_a_paper_mode_manifest_is_the_one_logs_had_before_the_mode(tmp_path: Pat
     """``mode`` is left out of a paper-mode manifest (the golden logs and every earlier log
     have none), and a manifest without it reads back as the paper's mode."""
     paper = PlanParams()
-    assert "mode" not in paper.manifest()
+    assert not {"mode", "max_subtasks"} & set(paper.manifest())
     assert PlanParams(**paper.manifest()) == paper
     executable = paper.replace(mode="executable")
     assert executable.manifest()["mode"] == "executable"

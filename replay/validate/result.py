@@ -106,8 +106,8 @@ def check_result(
         if res.counters.get(k) != n:
             ck.add(seq, f"counters.{k} is {res.counters.get(k)}, the log holds {n}")
     if executable:
-        if res.status == "budget_exhausted" and counts["routes"] < params.max_local_calls:
-            ck.add(seq, "budget_exhausted before max_local_calls routes")
+        if res.status == "budget_exhausted" and counts["clear_tasks"] < params.max_subtasks:
+            ck.add(seq, "budget_exhausted before max_subtasks subtasks")
         return
     if res.status == "budget_exhausted" and counts["local_calls"] < params.max_local_calls:
         ck.add(seq, "budget_exhausted before max_local_calls calls of L")
