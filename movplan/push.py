@@ -41,6 +41,8 @@ Point = tuple[float, float]
 #: how far off the push's heading the robot's way into the object at a contact may be:
 #: within it the object goes where it is pushed (no slipping off the robot's front)
 CONTACT_CONE = 45.0
+#: offset outlines kept (their points and ways in) before the cache starts again
+RIM_CACHE = 4096
 #: overlap (in squared tolerances) a member moved on by twice the tolerance must make with
 #: another object for that one to be ahead of it: touching side by side makes none
 AHEAD_AREA = 0.01
@@ -85,6 +87,9 @@ class Space:
         self.movable = [o.movable for o in scene.objects]
         self.weight = [o.weight if o.movable else math.inf for o in scene.objects]
         self.parts = [[shapely.Polygon(p) for p in o.parts] for o in scene.objects]
+        self.part_coords = [
+            [np.asarray(p, dtype=np.float64) for p in o.parts] for o in scene.objects
+        ]
         self.shape = [shapely.unary_union(ps) for ps in self.parts]
         walls = [self.shape[i] for i, m in enumerate(self.movable) if not m]
         box = shapely.box(x0, y0, x1, y1)
@@ -105,6 +110,9 @@ class Space:
         ]
         self.offsets = np.zeros((len(self.ids), 2))
         self._tree: Any = None
+        self._rims: dict[tuple[int, float, float, float], Any] = {}
+        self._placed_at: dict[int, tuple[tuple[float, float], Any]] = {}
+        self._inflated_at: dict[int, tuple[tuple[float, float], Any]] = {}
 
     # the movables where they stand -------------------------------------------------------
 
@@ -118,10 +126,20 @@ class Space:
     def inflated(self, i: int) -> Any:
         g = self.inflated0[i]
         assert g is not None
-        return self.at(g, i)
+        return self._cached(self._inflated_at, g, i)
 
     def placed(self, i: int) -> Any:
-        return self.at(self.shape[i], i)
+        return self._cached(self._placed_at, self.shape[i], i)
+
+    def _cached(self, cache: dict[int, tuple[tuple[float, float], Any]], g: Any, i: int) -> Any:
+        """``g`` at object ``i``'s offset, kept until the offset changes (states come back
+        to the same offsets often, and translating a shape is most of a query's cost)."""
+        off = (float(self.offsets[i][0]), float(self.offsets[i][1]))
+        got = cache.get(i)
+        if got is None or got[0] != off:
+            got = (off, self.at(g, i))
+            cache[i] = got
+        return got[1]
 
     def set_offsets(self, offsets: np.ndarray) -> None:
         self.offsets = np.asarray(offsets, dtype=np.float64).copy()
@@ -144,6 +162,23 @@ class Space:
         tree, idx = self.tree()
         return all(idx[k] in ignore for k in tree.query(seg, predicate="intersects"))
 
+    def segments_clear(
+        self, a: np.ndarray, b: np.ndarray, ignore: Sequence[int] = ()
+    ) -> np.ndarray:
+        """``segment_clear`` of many segments a[k]-b[k] at once."""
+        if not len(a):
+            return np.zeros(0, dtype=bool)
+        segs = shapely.linestrings(np.stack([a, b], axis=1))
+        ok = ~shapely.intersects(self.static, segs)
+        tree, idx = self.tree()
+        seg_i, obj_k = tree.query(segs, predicate="intersects")
+        keep = set(ignore)
+        for si, k in zip(seg_i.tolist(), obj_k.tolist(), strict=True):
+            if idx[k] not in keep:
+                ok[si] = False
+        result: np.ndarray = ok
+        return result
+
     def blocker(self, a: Point, b: Point) -> int | None:
         """The movable the robot's segment a-b meets first (or None)."""
         seg = shapely.LineString([a, b]) if a != b else shapely.Point(a)
@@ -156,21 +191,35 @@ class Space:
 
     # pushes ------------------------------------------------------------------------------
 
+    def _rim(self, i: int, spacing: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Points of object ``i``'s offset outline where it stands (every ``spacing``),
+        the robot's way into the object at each, and the centroid; cached per offset."""
+        key = (i, float(self.offsets[i][0]), float(self.offsets[i][1]), spacing)
+        got = self._rims.get(key)
+        if got is None:
+            shape = self.placed(i)
+            c = np.asarray(shape.centroid.coords[0])
+            rim = shape.buffer(self.r + 0.25 * self.tol, quad_segs=QUAD_SEGS * 2).exterior
+            n = max(8, int(rim.length / spacing))
+            pts = shapely.get_coordinates(rim.interpolate(np.arange(n) * (rim.length / n)))
+            foot = shapely.get_coordinates(
+                shapely.shortest_line(shapely.points(pts), shape)
+            ).reshape(-1, 2, 2)[:, 1]
+            inward = foot - pts
+            inward /= np.maximum(np.hypot(*inward.T), 1e-12)[:, None]
+            got = (pts, inward, c)
+            if len(self._rims) > RIM_CACHE:
+                self._rims.clear()
+            self._rims[key] = got
+        return got
+
     def contacts(self, i: int, u: np.ndarray, spacing: float) -> list[Point]:
         """Where the robot's centre may touch object ``i`` to push it along ``u``: points of
         the offset outline (every ``spacing``) whose way into the object is within
         ``CONTACT_CONE`` of ``u``, nearest the line along ``u`` through the centroid first
         (the push that turns an object least, were it free to turn)."""
-        shape = self.placed(i)
-        c = np.asarray(shape.centroid.coords[0])
-        rim = shape.buffer(self.r + 0.25 * self.tol, quad_segs=QUAD_SEGS * 2).exterior
-        n = max(8, int(rim.length / spacing))
-        pts = shapely.get_coordinates(rim.interpolate(np.arange(n) * (rim.length / n)))
-        foot = shapely.get_coordinates(shapely.shortest_line(shapely.points(pts), shape)).reshape(
-            -1, 2, 2
-        )[:, 1]
-        inward = foot - pts
-        inward /= np.maximum(np.hypot(*inward.T), 1e-12)[:, None]
+        pts, inward, c = self._rim(i, spacing)
+        n = len(pts)
         ok = inward @ u >= math.cos(math.radians(CONTACT_CONE))
         across = np.abs((pts - c) @ np.array([-u[1], u[0]]))
         order = np.lexsort((np.arange(n), across))
@@ -205,41 +254,40 @@ class Space:
         return tuple(members)
 
     def sweep(self, chain: Sequence[int], a: np.ndarray, b: np.ndarray) -> Any:
-        """The area the chain's members cover translated from ``a`` to ``b`` (each convex
-        part's hull with its moved copy)."""
-        sweeps = []
-        for m in chain:
-            for p in self.parts[m]:
-                here = self.at(p, m)
-                p0 = affinity.translate(here, float(a[0]), float(a[1]))
-                p1 = affinity.translate(here, float(b[0]), float(b[1]))
-                sweeps.append(shapely.convex_hull(shapely.union(p0, p1)))
-        return shapely.unary_union(sweeps)
+        """The area the chain's members cover translated from ``a`` to ``b``: each convex
+        part's hull with its moved copy, as an array of convex polygons."""
+        verts = [v + self.offsets[m] for m in chain for v in self.part_coords[m]]
+        both = [np.vstack([v + a, v + b]) for v in verts]
+        return shapely.convex_hull(shapely.multipoints(both))
+
+    def _swept_inside(self, chain: Sequence[int], shift: np.ndarray) -> Any:
+        """The sweep by ``shift``, each piece shrunk by half the tolerance (the depth a
+        push may touch others to)."""
+        return shapely.buffer(self.sweep(chain, np.zeros(2), shift), -0.5 * self.tol)
 
     def sweep_hit(self, chain: Sequence[int], shift: np.ndarray) -> int | None:
         """The movable outside the chain a sweep by ``shift`` meets, nearest the chain's
         start (None if only the solid stops it)."""
-        swept = self.sweep(chain, np.zeros(2), shift).buffer(-0.5 * self.tol)
+        swept = self._swept_inside(chain, shift)
         tree, idx = self.tree()
-        hits = [idx[q] for q in tree.query(swept, predicate="intersects")]
-        hits = [j for j in hits if j not in chain and swept.intersects(self.placed(j))]
+        _, found = tree.query(swept, predicate="intersects")
+        hits = sorted({idx[q] for q in found.tolist()} - set(chain))
+        hits = [j for j in hits if shapely.intersects(swept, self.placed(j)).any()]
         if not hits:
             return None
-        start = self.sweep(chain, np.zeros(2), np.zeros(2))
+        start = shapely.union_all(self.sweep(chain, np.zeros(2), np.zeros(2)))
         return int(min(hits, key=lambda j: (float(start.distance(self.placed(j))), j)))
 
     def sweep_clear(self, chain: Sequence[int], shift: np.ndarray) -> bool:
         """Whether every chain member's sweep by ``shift`` clears the solid and the objects
         outside the chain."""
-        swept = self.sweep(chain, np.zeros(2), shift).buffer(-0.5 * self.tol)
-        if swept.is_empty:
-            return True
-        if self.solid.intersects(swept):
+        swept = self._swept_inside(chain, shift)
+        if shapely.intersects(self.solid, swept).any():
             return False
         tree, idx = self.tree()
-        for q in tree.query(swept, predicate="intersects"):
-            j = idx[q]
-            if j not in chain and swept.intersects(self.placed(j)):
+        _, found = tree.query(swept, predicate="intersects")
+        for j in sorted({idx[q] for q in found.tolist()} - set(chain)):
+            if shapely.intersects(swept, self.placed(j)).any():
                 return False
         return True
 

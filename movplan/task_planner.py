@@ -86,10 +86,12 @@ DISPLACING = 3
 #: objects Y per subtask
 MAX_SUBTASK_DEPTH = 1
 MAKING_WAY = 2
+#: and how many contacts out of the robot's reach get a subtask clearing the way to them
+ACCESS = 2
 DISTINCT_DEG = 30.0
 #: weight of the route's estimate against the cost so far (weighted A*: above 1 trades the
 #: plan's cost for fewer states)
-GREED = 2.0
+GREED = 5.0
 #: roadmap points within this many steps are joined (a lattice point's 8 neighbours)
 NEIGHBOUR_STEPS = 1.5
 #: how far inside the free space its edge points are, in tolerances
@@ -265,19 +267,23 @@ class TaskPlanner:
             tried = reach * self.h
         return None
 
-    def route(self) -> tuple[list[Point], float] | None:
-        """The cheapest route from the robot to the goal over the lattice, crossing the
-        movables at their cost; None if the goal is closed off."""
-        pen = self.map.penalty(self.closed)
+    def route(
+        self, target: Point | None = None, closed: set[int] | None = None
+    ) -> tuple[list[Point], float] | None:
+        """The cheapest route from the robot to ``target`` (default the goal) over the
+        roadmap, crossing the movables at their cost (``closed`` ones not at all, default
+        the state's); None if the target is closed off."""
+        end = self.goal if target is None else target
+        pen = self.map.penalty(self.closed if closed is None else closed)
         g = self.map.graph(pen)
         finite = np.isfinite(pen)
-        goal_at = self._attach(self.goal, None, finite, static_only=True)
-        if goal_at is None:
+        end_at = self._attach(end, None, finite, static_only=True)
+        if end_at is None:
             return None
         dist, pred = scipy.sparse.csgraph.dijkstra(
-            g, directed=False, indices=goal_at[0], return_predecessors=True
+            g, directed=False, indices=end_at[0], return_predecessors=True
         )
-        dist = dist + goal_at[1]
+        dist = dist + end_at[1]
         start_at = self._attach(self.robot, dist, finite, static_only=True)
         if start_at is None:
             return None
@@ -286,7 +292,7 @@ class TaskPlanner:
         while k >= 0:
             path.append(self.map.point(k))
             k = int(pred[k])
-        path.append(self.goal)
+        path.append(end)
         return _dedupe(path), float(start_at[1])
 
     def walk_map(self) -> tuple[np.ndarray, np.ndarray, int] | None:
@@ -362,26 +368,35 @@ class TaskPlanner:
         advancing: list[tuple[float, Option]] = []
         farthest: list[Option] = []
         stopped: list[tuple[float, int, np.ndarray, tuple[int, ...], float]] = []
+        #: contacts a push could start from that the robot cannot reach
+        unreached: list[Point] = []
         for u in self.headings + _normals(shape):
             chain = sp.chain(x, u)
             if chain is None:
                 continue
             # the first contact the robot reaches and can push from by one step
             walk = None
-            for c in sp.contacts(x, u, 0.5 * step)[:MAX_CONTACTS]:
-                first = (c[0] + float(u[0]) * step, c[1] + float(u[1]) * step)
-                if not sp.segment_clear(c, first, chain):
+            pushable: Point | None = None
+            cs = sp.contacts(x, u, 0.5 * step)[:MAX_CONTACTS]
+            starts = np.asarray(cs, dtype=np.float64).reshape(-1, 2)
+            movable_from = sp.segments_clear(starts, starts + u * step, chain)
+            for c, ok in zip(cs, movable_from.tolist(), strict=True):
+                if not ok:
                     continue
+                pushable = pushable or c
                 walk = self.walk_to(maps, c)
                 if walk is not None:
                     break
             if walk is None:
+                # a push from here would move: the robot is what cannot get there
+                if pushable is not None and sp.sweep_clear(chain, u * step):
+                    unreached.append(pushable)
                 continue
             approach, a_len = walk
             before = region.covered(sp, chain)
             weight = sum(sp.weight[m] for m in chain)
             best: tuple[float, Option] | None = None
-            last: Option | None = None
+            steps: list[Option] = []
             n = 0
             done = False
             while n * step < longest:
@@ -398,7 +413,7 @@ class TaskPlanner:
                 out.candidates += 1
                 push = Push(chain, c, (float(shift[0]), float(shift[1])), weight)
                 option = Option(push, approach, a_len + push.distance * (1.0 + weight))
-                last = option
+                steps.append(option)
                 saved = sp.offsets.copy()
                 sp.apply(push)
                 after = region.covered(sp, chain)
@@ -412,8 +427,11 @@ class TaskPlanner:
                     best = (gain, option)
             if best is not None and not done:
                 advancing.append(best)
-            if last is not None and not done and (best is None or best[1] is not last):
-                farthest.append(last)
+            if steps and not done:
+                # the farthest push on this heading, and the one half as far
+                for o in {id(o): o for o in (steps[-1], steps[(len(steps) - 1) // 2])}.values():
+                    if best is None or best[1] is not o:
+                        farthest.append(o)
         if clearing:
             out.outcome = "cleared"
             out.options = _distinct(sorted(clearing, key=lambda o: o.cost), CLEARING)
@@ -437,6 +455,20 @@ class TaskPlanner:
                 out.making_way += [o for o in sub.options if not set(o.push.chain) & set(chain)]
                 if len(tried) == MAKING_WAY:
                     break
+            # the objects in the way of the robot to a contact it cannot reach
+            for c in unreached[:ACCESS]:
+                found = self.route(target=c, closed=self.closed | {x})
+                if found is None:
+                    continue
+                path, _ = found
+                hit = self.first_blocker(path)
+                if hit is None or hit[1] == x or hit[1] in tried:
+                    continue
+                seg, y = hit
+                tried.add(y)
+                sub = self.clear(y, Region(_line(path[seg:]), by_reach=True), depth + 1)
+                out.candidates += sub.candidates
+                out.making_way += sub.options
         return out
 
     def _needed(
@@ -456,7 +488,7 @@ class TaskPlanner:
                 break
             s += step
         sp.set_offsets(saved)
-        return sp.sweep(chain, u * s0, u * s)
+        return shapely.union_all(sp.sweep(chain, u * s0, u * s))
 
     # the search --------------------------------------------------------------------------
 
