@@ -461,12 +461,12 @@ class TaskPlanner:
                 if found is None:
                     continue
                 path, _ = found
-                hit = self.first_blocker(path)
-                if hit is None or hit[1] == x or hit[1] in tried:
+                way_hit = self.first_blocker(path)
+                if way_hit is None or way_hit[1] == x or way_hit[1] in tried:
                     continue
-                seg, y = hit
+                at, y = way_hit
                 tried.add(y)
-                sub = self.clear(y, Region(_line(path[seg:]), by_reach=True), depth + 1)
+                sub = self.clear(y, Region(_line(path[at:]), by_reach=True), depth + 1)
                 out.candidates += sub.candidates
                 out.making_way += sub.options
         return out
