@@ -1,7 +1,8 @@
 """``movplan render``: a filmstrip of a run in the style of the paper's figures, from its log.
 
-The first frame shows the start, the goal and the subgoal sequence the global planner chose;
-then one frame per shove_aside along the executed plan, the objects before (dashed outline)
+The first frame shows the start, the goal and the subgoal sequence the global planner chose
+(the executable mode: its first route); then one frame per shove_aside along the executed
+plan (the executable mode: per push), the objects before (dashed outline)
 and after (filled) it, with the robot and the rectangle W; the last frame shows the final
 state with the robot's whole path. Objects are shaded by weight, darker heavier, immovable
 black. Frames run left to right and top to bottom, as in the paper.
@@ -21,11 +22,14 @@ from movplan.events import (
     Event,
     LocalMoveAttempt,
     LocalMoveStarted,
+    PushMade,
+    RobotMoved,
     RunResult,
     SceneLoaded,
     ShoveAsideCall,
     SlideProgress,
     SubgoalSampled,
+    TaskRoute,
 )
 from movplan.run_state import RunState
 from recorder.style import weight_hex
@@ -58,6 +62,9 @@ DRAWN: frozenset[type[Event]] = frozenset(
         SlideProgress,
         ShoveAsideCall,
         LocalMoveAttempt,
+        TaskRoute,
+        PushMade,
+        RobotMoved,
         RunResult,
     }
 )
@@ -80,6 +87,12 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
         chain = list(candidates[-1].nodes)
         what = "the last candidate sequence"
     on_chain = set(itertools.pairwise(chain))
+    first_route: list[Point] = []
+    if not chain and (routes := [e for e in events if isinstance(e, TaskRoute)]):
+        # the executable mode: its first route, through what it will clear
+        first_route = list(routes[0].path)
+        what = "the first route"
+    push_from: tuple[PushMade, dict[str, Point]] | None = None
     shoves: list[Frame] = []
     pending: list[Frame] = []
     state: dict[str, Point] = {}
@@ -106,6 +119,20 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
                     )
                 )
             mark = dict(att.offsets)
+        elif isinstance(e, PushMade):
+            push_from = (e, dict(st.offsets))
+        elif isinstance(e, RobotMoved) and e.purpose == "push" and push_from is not None:
+            made, before = push_from
+            shoves.append(
+                Frame(
+                    f"step {made.step}: push {' + '.join(made.chain)} by "
+                    f"{math.hypot(*made.shift):.2f}",
+                    dict(st.offsets),
+                    before=before,
+                    robot=st.robot,
+                )
+            )
+            push_from = None
         elif isinstance(e, LocalMoveAttempt):
             if e.outcome == "reached" and att is not None and att.edge in on_chain:
                 shoves.extend(pending)
@@ -115,12 +142,13 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
     if scene is None:
         raise ReplayError(f"{log.source}: no /scene message: nothing to draw")
     start = scene["robot"]["start"]
+    count = f"{len(chain)}" if chain or not first_route else f"{len(first_route)} points"
     frames = [
         Frame(
-            f"step {events[0].step}: s, t and {what} ({len(chain)})",
+            f"step {events[0].step}: s, t and {what} ({count})",
             dict(st.initial),
             robot=(float(start[0]), float(start[1])),
-            sequence=[st.positions[n] for n in chain if n in st.positions],
+            sequence=[st.positions[n] for n in chain if n in st.positions] or first_route,
         ),
         *shoves,
     ]
@@ -249,9 +277,15 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
             f'fill="{weight_hex(w, w_min, w_max)}" stroke="#000" stroke-width="0.5"/>'
         )
         out.append(f'<text x="{lx + 18:.1f}" y="{ly + 12}" font-size="11">{escape(label)}</text>')
+    executable = any(isinstance(e, TaskRoute) for e in log.events)
+    key = (
+        "dashed: before the push; blue: robot; red dots: the first route"
+        if executable
+        else "dashed: before shove_aside; orange: W; blue: robot; red dots: chosen subgoals"
+    )
     out.append(
         f'<text x="{pad}" y="{legend_h - 12}" font-size="10" fill="#555">darker is heavier; '
-        "dashed: before shove_aside; orange: W; blue: robot; red dots: chosen subgoals</text>"
+        f"{key}</text>"
     )
     for i, f in enumerate(frames):
         ox = pad + (i % cols) * (fw + pad)

@@ -1,0 +1,269 @@
+"""The executable mode (#18): its plans are executed pushes, its logs validate by their own
+rules (plain and --physical), forged logs are caught, and the paper mode is untouched."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from movplan import MemorySink, load_scene, plan, resolve_params
+from movplan.events import (
+    ClearTask,
+    Event,
+    GridBuilt,
+    ObjectMoved,
+    PushMade,
+    RobotMoved,
+    TaskRoute,
+)
+from movplan.push import CONTACT_CONE, Space
+from movplan.scene import parse_scene
+from recorder.mcap_sink import McapSink
+from replay.reader import read_log
+from replay.validate import remote_pushes, validate
+
+from .conftest import SCENES
+
+SOLVED = ["examples/doorway", "examples/filled-doorway", "paper/fig2", "paper/fig3", "paper/fig4"]
+
+
+def run(name: str, **params: Any) -> tuple[Any, list[Event]]:
+    scene = load_scene(SCENES / f"{name}.json")
+    sink = MemorySink()
+    res = plan(scene, resolve_params(scene.planner, mode="executable", **params), sink=sink)
+    return res, sink.events
+
+
+def record(events: list[Event], path: Path) -> Path:
+    with McapSink(path) as sink:
+        for e in events:
+            sink.emit(e)
+    return path
+
+
+@pytest.mark.parametrize("name", SOLVED)
+def test_solved_and_every_motion_is_a_push_the_robot_drives(name: str, tmp_path: Path) -> None:
+    res, events = run(name)
+    assert res.status == "success"
+    log = read_log(record(events, tmp_path / "run.mcap"))
+    report = validate(log, physical=True)
+    assert report.ok, [str(v) for v in report.violations]
+    assert remote_pushes(log) == []
+    pushes = [e for e in events if isinstance(e, PushMade)]
+    moves = [e for e in events if isinstance(e, ObjectMoved)]
+    # every object motion belongs to a push, and the plan counts the robot's pushes
+    assert len(moves) == sum(len(p.chain) for p in pushes) > 0
+    robot = [e for e in events if isinstance(e, RobotMoved)]
+    assert sum(e.purpose == "push" for e in robot) == len(pushes)
+    assert not any(isinstance(e, GridBuilt) for e in events)
+
+
+def test_the_filled_doorway_box_leaves_the_doorway_and_stays_short_of_the_goal() -> None:
+    res, _ = run("examples/filled-doorway")
+    dx, dy = res.final_offsets["box"]
+    assert res.status == "success"
+    # out of the doorway (1 m deep), and not pushed on past the goal's row (y 6)
+    assert 1.0 < dy < 3.0 and abs(dx) < 1.5
+
+
+def test_the_paper_figures_keep_the_paper_choices() -> None:
+    """Fig. 2: the lighter triangle is the one moved; Fig. 4: the robot pushes through the
+    wider passage (the triangle), not the L-shaped object."""
+    res2, _ = run("paper/fig2")
+    moved2 = {m.id for m in res2.motions if m.kind == "object"}
+    assert moved2 == {"triangle"}
+    res4, _ = run("paper/fig4")
+    moved4 = {m.id for m in res4.motions if m.kind == "object"}
+    assert moved4 == {"triangle"}
+
+
+def test_same_scene_and_seed_give_the_same_events() -> None:
+    _, a = run("paper/fig4")
+    _, b = run("paper/fig4")
+    strip = [
+        dataclasses.replace(e, planning_time_s=0.0) if hasattr(e, "planning_time_s") else e
+        for e in a
+    ]
+    strip_b = [
+        dataclasses.replace(e, planning_time_s=0.0) if hasattr(e, "planning_time_s") else e
+        for e in b
+    ]
+    assert strip == strip_b
+
+
+def test_a_search_that_finds_nothing_ends_cleanly_and_validates(tmp_path: Path) -> None:
+    res, events = run("paper/fig5", max_subtasks=5)
+    assert res.status in ("no_path", "budget_exhausted")
+    assert res.motions == ()
+    report = validate(read_log(record(events, tmp_path / "run.mcap")), physical=True)
+    assert report.ok, [str(v) for v in report.violations]
+
+
+def test_the_paper_mode_manifest_has_no_executable_knobs() -> None:
+    scene = load_scene(SCENES / "paper" / "fig2.json")
+    sink = MemorySink()
+    plan(scene, sink=sink)
+    manifest = sink.events[0]
+    assert "mode" not in manifest.params and "max_subtasks" not in manifest.params  # type: ignore[attr-defined]
+    assert not any(
+        isinstance(e, TaskRoute | PushMade | RobotMoved | ClearTask) for e in sink.events
+    )
+
+
+# forged logs ------------------------------------------------------------------------------
+
+
+def forged(events: list[Event], tmp_path: Path, change: Any) -> list[str]:
+    out = [change(e) for e in events]
+    report = validate(read_log(record([e for e in out if e is not None], tmp_path / "f.mcap")))
+    return [str(v) for v in report.violations]
+
+
+def test_a_push_from_away_is_a_remote_push(tmp_path: Path) -> None:
+    """The robot's approach, the push's contact and its push motion all moved 0.5 back:
+    consistent with each other, but the robot touches nothing it drives."""
+    _, events = run("examples/doorway")
+    back = (-0.5, 0.0)
+
+    def moved(p: tuple[float, float]) -> tuple[float, float]:
+        return (p[0] + back[0], p[1] + back[1])
+
+    def away(e: Event) -> Event:
+        if isinstance(e, PushMade):
+            return dataclasses.replace(e, contact=moved(e.contact))
+        if isinstance(e, RobotMoved) and e.purpose == "approach":
+            return dataclasses.replace(e, path=(*e.path[:-1], moved(e.path[-1])))
+        if isinstance(e, RobotMoved) and e.purpose == "push":
+            return dataclasses.replace(e, path=tuple(moved(p) for p in e.path))
+        return e
+
+    found = forged(events, tmp_path, away)
+    assert any("remote push" in v for v in found), found
+
+
+def test_an_object_moved_with_no_push_is_caught(tmp_path: Path) -> None:
+    _, events = run("examples/doorway")
+    found = forged(events, tmp_path, lambda e: None if isinstance(e, PushMade) else e)
+    assert any("outside any push" in v for v in found), found
+
+
+def test_a_member_moving_by_another_shift_is_caught(tmp_path: Path) -> None:
+    _, events = run("examples/doorway")
+
+    def skew(e: Event) -> Event:
+        if isinstance(e, ObjectMoved):
+            (x0, y0), (x1, y1) = e.path
+            path = ((x0, y0), (x1 * 0.5, y1 * 0.5))
+            return dataclasses.replace(e, path=path, path_length=math.dist(*path))
+        return e
+
+    found = forged(events, tmp_path, skew)
+    assert any("by the push's shift" in v for v in found), found
+
+
+def test_a_chain_over_the_push_capacity_is_caught(tmp_path: Path) -> None:
+    _, events = run("examples/doorway")
+
+    def heavy(e: Event) -> Event:
+        if isinstance(e, PushMade):
+            return dataclasses.replace(e, chain_weight=e.chain_weight + 100)
+        return e
+
+    found = forged(events, tmp_path, heavy)
+    assert any("chain weighs" in v for v in found), found
+
+
+def test_a_route_that_no_expansion_made_is_caught(tmp_path: Path) -> None:
+    _, events = run("paper/fig2")
+    later = [e for e in events if isinstance(e, TaskRoute)][1:]
+    assert later
+
+    def orphan(e: Event) -> Event:
+        if isinstance(e, TaskRoute) and e is later[0]:
+            return dataclasses.replace(e, parent=e.parent + 1000)
+        return e
+
+    found = forged(events, tmp_path, orphan)
+    assert any("was not made by expanding" in v for v in found), found
+
+
+def test_a_paper_event_in_an_executable_run_is_caught(tmp_path: Path) -> None:
+    _, events = run("examples/doorway")
+    grid = GridBuilt(0, (0.0, 0.0), 1.0, 1, 1)
+
+    def insert(e: Event) -> Event:
+        if isinstance(e, ClearTask):
+            return dataclasses.replace(grid, step=e.step)  # the same step, in its place
+        return e
+
+    found = forged(events, tmp_path, insert)
+    assert any("is no event of a executable run" in v for v in found), found
+
+
+# the push geometry ------------------------------------------------------------------------
+
+
+def box_scene(w: float, h: float, angle: float) -> Any:
+    poly = shapely.affinity.rotate(shapely.box(-w / 2, -h / 2, w / 2, h / 2), angle)
+    pts = [list(map(float, p)) for p in shapely.get_coordinates(shapely.orient_polygons(poly))[:-1]]
+    pts = [[x + 5.0, y + 5.0] for x, y in pts]
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "box",
+        "workspace": {"min": [0, 0], "max": [10, 10]},
+        "robot": {"radius": 0.3, "start": [1, 1], "goal": [9, 9]},
+        "objects": [{"id": "b", "weight": 1.0, "parts": [pts]}],
+    }
+    return parse_scene(doc, "box")
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    w=st.floats(0.3, 2.0),
+    h=st.floats(0.3, 2.0),
+    angle=st.floats(0, 180),
+    heading=st.floats(0, 2 * math.pi),
+)
+def test_contacts_touch_the_object_from_behind(
+    w: float, h: float, angle: float, heading: float
+) -> None:
+    scene = box_scene(w, h, angle)
+    space = Space(scene, 0.01)
+    u = np.array([math.cos(heading), math.sin(heading)])
+    shape = space.placed(0)
+    for c in space.contacts(0, u, 0.05):
+        gap = shape.distance(shapely.Point(c)) - 0.3
+        # at the robot's radius, within the tolerance
+        assert abs(gap) <= 0.01
+        # and behind it: the way in is within the contact cone of the push
+        foot = np.asarray(
+            shapely.get_coordinates(shapely.shortest_line(shapely.Point(c), shape))[1]
+        )
+        way = (foot - np.asarray(c)) / np.hypot(*(foot - np.asarray(c)))
+        assert float(way @ u) >= math.cos(math.radians(CONTACT_CONE)) - 1e-9
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    w=st.floats(0.3, 2.0),
+    h=st.floats(0.3, 2.0),
+    angle=st.floats(0, 180),
+    heading=st.floats(0, 2 * math.pi),
+    far=st.floats(0.1, 8.0),
+)
+def test_a_sweep_clear_that_far_is_clear_nearer(
+    w: float, h: float, angle: float, heading: float, far: float
+) -> None:
+    space = Space(box_scene(w, h, angle), 0.01)
+    u = np.array([math.cos(heading), math.sin(heading)])
+    if space.sweep_clear((0,), u * far):
+        for t in (0.25, 0.5, 0.9):
+            assert space.sweep_clear((0,), u * far * t)
