@@ -81,3 +81,77 @@ def validation_sweep(
                     if progress is not None:
                         progress(runs, total)
     return runs, rejected
+
+
+def _mode_run(
+    scene: Scene, mode: str, seed: int, repeats: int, tmp: Path
+) -> tuple[str, float | None, float, bool, int]:
+    """One scene in one mode: status, cost (None without a plan), median planning time,
+    whether the log validates with ``--physical``'s rules, and its remote pushes."""
+    from .validate import remote_pushes
+
+    params = resolve_params(scene.planner, seed=seed, mode=mode)
+    path = tmp / f"{scene.name}-{mode}-{seed}.mcap"
+    with McapSink(path, force=True) as sink:
+        res = plan(scene, params, sink)
+    times = [res.planning_time_s]
+    for _ in range(repeats - 1):
+        times.append(plan(scene, params).planning_time_s)
+    log = read_log(path)
+    remote = remote_pushes(log) or []
+    ok = validate(log, physical=True).ok
+    cost = res.cost.total if res.status == "success" else None
+    return res.status, cost, statistics.median(times), ok, len(remote)
+
+
+def bench_modes(
+    repeats: int, quick: bool, echo: Callable[[str], None], warehouses: int = 30
+) -> None:
+    """#18's targets, both modes side by side: the doorways, the paper's figures, the
+    Moghaddam worlds (seed 0), and random warehouses (how many plans push remotely)."""
+    from movplan.bundled import scenes_root
+
+    root = scenes_root()
+    paths = [root / "examples" / "doorway.json", root / "examples" / "filled-doorway.json"]
+    paths += paper_scenes()
+    worlds = sorted((root / "bench" / "moghaddam-2016").glob("*.json"))
+    paths += worlds[:3] if quick else worlds
+    modes = ("chen-hwang", "executable")
+    rows: dict[str, list[tuple[str, float | None, float, bool, int]]] = {m: [] for m in modes}
+    echo(f"modes: each scene with seed 0 (planning time: median of {repeats})")
+    echo(f"  {'scene':<16} {'chen-hwang':<38} executable")
+    with tempfile.TemporaryDirectory() as tmp:
+        for path in paths:
+            scene = load_scene(path)
+            cells = []
+            for mode in modes:
+                row = _mode_run(scene, mode, 0, repeats, Path(tmp))
+                rows[mode].append(row)
+                status, cost, t, ok, remote = row
+                shown = f"{cost:7.2f}" if cost is not None else f"{'-':>7}"
+                cells.append(
+                    f"{status:<16} {shown} {t * 1000:7.0f} ms"
+                    + ("" if ok else " INVALID")
+                    + (f" remote {remote}" if remote else "")
+                )
+            echo(f"  {scene.name:<16} {cells[0]:<38} {cells[1]}")
+        for mode in modes:
+            got = rows[mode]
+            solved = sum(r[0] == "success" for r in got)
+            ts = sorted(r[2] for r in got)
+            invalid = sum(not r[3] for r in got)
+            echo(
+                f"  {mode:<12} solved {solved}/{len(got)}, planning median "
+                f"{statistics.median(ts) * 1000:.0f} ms, worst {ts[-1] * 1000:.0f} ms, "
+                f"{invalid} invalid under --physical"
+            )
+        n = 4 if quick else warehouses
+        echo(f"\nrandom warehouses (20 m, 60 crates, seeds 0..{n - 1}): plans that push remotely")
+        for mode in modes:
+            remote_plans = solved = 0
+            for seed in range(n):
+                wh = parse_scene(make_warehouse(20.0, 60, seed=seed))
+                status, _, _, _, remote = _mode_run(wh, mode, 0, 1, Path(tmp))
+                solved += status == "success"
+                remote_plans += remote > 0
+            echo(f"  {mode:<12} solved {solved}/{n}, plans with a remote push {remote_plans}")

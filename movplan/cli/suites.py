@@ -262,6 +262,14 @@ def bench_cmd(
     planner: Annotated[
         str, typer.Option(help="The global planner for --scale: grid or voronoi.")
     ] = "grid",
+    modes: Annotated[
+        bool,
+        typer.Option(
+            help="Instead: the paper's mode and the executable mode side by side on #18's "
+            "targets (doorways, the paper's figures, the Moghaddam worlds, random "
+            "warehouses): status, cost, time, --physical validity, remote pushes."
+        ),
+    ] = False,
 ) -> None:
     """Benchmarks: generalized distance throughput, planning times, Dijkstra repair."""
     from recorder.bench import bench_sinks, bench_suite
@@ -273,6 +281,11 @@ def bench_cmd(
 
     if repeats < 1:
         fail(f"--repeats must be >= 1, got {repeats}")
+    if modes:
+        from replay.bench import bench_modes
+
+        bench_modes(repeats, quick, typer.echo)
+        raise typer.Exit(0)
     if scale:
         from ..scale import run_scale, run_worlds
 
