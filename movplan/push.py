@@ -257,8 +257,8 @@ class Space:
         """The area the chain's members cover translated from ``a`` to ``b``: each convex
         part's hull with its moved copy, as an array of convex polygons."""
         verts = [v + self.offsets[m] for m in chain for v in self.part_coords[m]]
-        both = [np.vstack([v + a, v + b]) for v in verts]
-        return shapely.convex_hull(shapely.multipoints(both))
+        both = np.array([shapely.multipoints(np.vstack([v + a, v + b])) for v in verts])
+        return shapely.convex_hull(both)
 
     def _swept_inside(self, chain: Sequence[int], shift: np.ndarray) -> Any:
         """The sweep by ``shift``, each piece shrunk by half the tolerance (the depth a

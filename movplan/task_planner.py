@@ -74,6 +74,9 @@ ATTACH_REACH = (2, 4, 8)
 HEADINGS = 16
 #: route cost per unit length inside a movable's reach, on top of 1: ``1 + weight``
 CROSSING = 1.0
+#: a push's last part-step, found by halving, when it is at least this part of a step
+BISECTIONS = 6
+MIN_PART_STEP = 0.1
 #: contacts tried per heading (nearest the centroid's line first)
 MAX_CONTACTS = 48
 #: children of a subtask: the cheapest clearing pushes, or else the best advancing ones, on
@@ -399,17 +402,21 @@ class TaskPlanner:
             steps: list[Option] = []
             n = 0
             done = False
-            while n * step < longest:
+            final = False
+            while n * step < longest and not final:
                 n += 1
-                shift = u * (n * step)
-                if not sp.sweep_clear(chain, shift):
-                    hit = sp.sweep_hit(chain, shift)
+                dist = n * step
+                if not self._pushable(chain, c, u, dist):
+                    hit = sp.sweep_hit(chain, u * dist)
                     if hit is not None:
                         stopped.append((a_len, hit, u, chain, (n - 1) * step))
-                    break
-                end = (c[0] + float(shift[0]), c[1] + float(shift[1]))
-                if not sp.segment_clear(c, end, chain):
-                    break
+                    # the last part-step the sweeps allow: a push stops where it meets
+                    # something, not at the last whole step before it
+                    dist = self._as_far(chain, c, u, (n - 1) * step, dist)
+                    if dist - (n - 1) * step < MIN_PART_STEP * step:
+                        break
+                    final = True
+                shift = u * dist
                 out.candidates += 1
                 push = Push(chain, c, (float(shift[0]), float(shift[1])), weight)
                 option = Option(push, approach, a_len + push.distance * (1.0 + weight))
@@ -470,6 +477,26 @@ class TaskPlanner:
                 out.candidates += sub.candidates
                 out.making_way += sub.options
         return out
+
+    def _pushable(self, chain: tuple[int, ...], c: Point, u: np.ndarray, dist: float) -> bool:
+        """Whether the robot at ``c`` can push ``chain`` ``dist`` along ``u``: the chain's
+        sweeps and the robot's capsule clear."""
+        sp = self.space
+        end = (c[0] + float(u[0]) * dist, c[1] + float(u[1]) * dist)
+        return sp.sweep_clear(chain, u * dist) and sp.segment_clear(c, end, chain)
+
+    def _as_far(
+        self, chain: tuple[int, ...], c: Point, u: np.ndarray, lo: float, hi: float
+    ) -> float:
+        """The farthest push in [lo, hi) the robot can make, to ``BISECTIONS`` halvings (lo
+        is known to be possible, hi not)."""
+        for _ in range(BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            if self._pushable(chain, c, u, mid):
+                lo = mid
+            else:
+                hi = mid
+        return lo
 
     def _needed(
         self, chain: tuple[int, ...], u: np.ndarray, s0: float, region: Region, longest: float
