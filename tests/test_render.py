@@ -76,6 +76,22 @@ def test_cli_render(tmp_path: Path) -> None:
     assert r.returncode == 2 and "exists" in r.stderr
 
 
+def test_render_refuses_an_svg_under_a_png_name(tmp_path: Path) -> None:
+    """``-o x.png --png`` used to write the SVG as x.png, then fail on the PNG with
+    "cannot write: None", leaving an SVG named .png."""
+    log = good_log(tmp_path, "fig4")
+    out = tmp_path / "fig4.png"
+    r = subprocess.run(
+        [sys.executable, "-m", "movplan", "render", str(log), "-o", str(out), "--png"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 2 and "name the SVG file" in r.stderr
+    assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
 @given(
     st.lists(
         st.tuples(

@@ -147,6 +147,9 @@ def render_cmd(
 
     if columns < 1:
         fail(f"--columns must be >= 1, got {columns}")
+    if out.suffix.lower() != ".svg":
+        # an SVG written under another name (x.png) is a file that lies about itself
+        fail(f"--out {out}: name the SVG file (.svg); --png writes the PNG beside it")
     targets = [out] + ([out.with_suffix(".png")] if png else [])
     for t in targets:
         if t.exists() and not force:
@@ -163,7 +166,7 @@ def render_cmd(
     except ReplayError as exc:
         fail(str(exc))
     except OSError as exc:
-        fail(f"{out}: cannot write: {exc.strerror}")
+        fail(f"{exc.filename or out}: cannot write: {exc.strerror or exc}")
     frames = svg.count('class="frame"')
     typer.echo(f"wrote {out} ({frames} frames)")
 
