@@ -59,6 +59,8 @@ from .scene import Scene
 from .world import World
 
 Point = tuple[float, float]
+#: distances and predecessors over the free roadmap from the robot, and its roadmap point
+WalkMap = tuple[np.ndarray, np.ndarray, int]
 
 #: lattice step, in robot radii
 STEP_RADII = 0.5
@@ -211,7 +213,9 @@ class TaskPlanner:
         self.goal: Point = (float(scene.robot.goal[0]), float(scene.robot.goal[1]))
         self.motions: list[Motion] = []
         self.closed: set[int] = set()
-        self.seen: set[tuple[object, ...]] = set()
+        self._walk: tuple[tuple[object, ...], tuple[np.ndarray, np.ndarray, int] | None] | None = (
+            None
+        )
         self.counts = dict.fromkeys(
             (
                 "routes",
@@ -298,8 +302,15 @@ class TaskPlanner:
         path.append(end)
         return _dedupe(path), float(start_at[1])
 
-    def walk_map(self) -> tuple[np.ndarray, np.ndarray, int] | None:
-        """Distances and predecessors over the free lattice from the robot's point."""
+    def walk_map(self) -> WalkMap | None:
+        """Distances and predecessors over the free roadmap from the robot's point (kept
+        until the robot or an object moves)."""
+        key = (self.robot, self.space.offsets.tobytes())
+        if self._walk is None or self._walk[0] != key:
+            self._walk = (key, self._walk_map())
+        return self._walk[1]
+
+    def _walk_map(self) -> WalkMap | None:
         free = self.map.free()
         pen = np.where(free, 0.0, np.inf)
         at = self._attach(self.robot, None, free)
@@ -310,9 +321,7 @@ class TaskPlanner:
         )
         return dist + at[1], pred, at[0]
 
-    def walk_to(
-        self, maps: tuple[np.ndarray, np.ndarray, int], c: Point
-    ) -> tuple[list[Point], float] | None:
+    def walk_to(self, maps: WalkMap, c: Point) -> tuple[list[Point], float] | None:
         """The robot's path to ``c`` through the free space, string-pulled, and its length."""
         dist, pred, _ = maps
         if self.space.segment_clear(self.robot, c):
@@ -564,11 +573,19 @@ class TaskPlanner:
         nodes = [root]
         heap: list[tuple[float, int, int]] = [(0.0, 0, 0)]
         seen = {self._key(root)}
+        regions: set[tuple[object, ...]] = set()
         expansions = 0
         while heap:
             _, _, nid = heapq.heappop(heap)
             node = nodes[nid]
             if not node.evaluated:
+                self.load(node)
+                same = self._region_key(node)
+                if same in regions:
+                    # the objects where another state had them, the robot free to walk
+                    # to where it stood there: nothing new to try
+                    continue
+                regions.add(same)
                 self.evaluate(node)
                 if not node.route:
                     continue
@@ -627,6 +644,18 @@ class TaskPlanner:
             for child, guess in fresh:
                 heapq.heappush(heap, (child.cost + GREED * guess, child.id, child.id))
         return "no_path", []
+
+    def _region_key(self, node: Node) -> tuple[object, ...]:
+        """A loaded state as the search tells states apart once evaluated: the objects'
+        offsets to a quarter step, the closed objects, and the part of the free space the
+        robot stands in (its lowest roadmap point)."""
+        maps = self.walk_map()
+        part = -1
+        if maps is not None:
+            reach = np.flatnonzero(np.isfinite(maps[0]))
+            part = int(reach.min()) if len(reach) else -1
+        grid = np.round(node.offsets / (0.25 * self.h)).astype(np.int64)
+        return (part, grid.tobytes(), node.closed)
 
     def _key(self, node: Node) -> tuple[object, ...]:
         cell = int(self.map.tree.query(node.robot)[1]) if len(self.map) else -1
