@@ -72,6 +72,36 @@ def _view(points: Any) -> np.ndarray:
     return out
 
 
+#: the objects' fills: a raster of this many pixels across the workspace (at most 4 MB of
+#: RGBA however many objects), under the outlines
+FILL_PIXELS = 1024
+FILL_ORDER = -10.0
+FILL_ALPHA = 170
+
+
+def fill_image(
+    parts: list[Any], pixel: float, shade: list[int]
+) -> tuple[np.ndarray, tuple[float, float]] | None:
+    """An object's parts as an RGBA image of ``pixel``-sized squares (its shade where a
+    pixel's centre is inside a part, clear elsewhere), row v at y = origin y + v pixels: rerun
+    2D views draw no filled polygon (0.41), but draw images."""
+    import shapely
+
+    shape = shapely.union_all([shapely.Polygon(p) for p in parts])
+    x0, y0, x1, y1 = shape.bounds
+    nx = max(1, math.ceil((x1 - x0) / pixel))
+    ny = max(1, math.ceil((y1 - y0) / pixel))
+    xs = x0 + (np.arange(nx) + 0.5) * pixel
+    ys = y0 + (np.arange(ny) + 0.5) * pixel
+    xx, yy = np.meshgrid(xs, ys)
+    inside = shapely.contains_xy(shape, xx, yy)
+    if not inside.any():
+        return None
+    image = np.zeros((ny, nx, 4), dtype=np.uint8)
+    image[inside] = [*shade[:3], FILL_ALPHA]
+    return image, (float(x0), float(y0))
+
+
 def _closed(poly: Any) -> np.ndarray:
     """A polygon as a closed strip in view coordinates."""
     return _view([*poly, poly[0]])
@@ -222,9 +252,20 @@ class RerunDrawer:
         )
         weights = [o["weight"] for o in doc["objects"] if o.get("movable", True)]
         w_min, w_max = min(weights, default=1.0), max(weights, default=1.0)
+        pixel = max(hi[0] - lo[0], hi[1] - lo[1]) / FILL_PIXELS
         for o in doc["objects"]:
             w = o["weight"] if o.get("movable", True) else math.inf
             shade = style.weight_rgba(w, w_min, w_max)
+            filled = fill_image(o["parts"], pixel, shade)
+            if filled is not None:
+                image, origin = filled
+                # a child of the object's entity: its translation moves the fill too
+                self.log(
+                    f"/world/objects/{o['id']}/fill",
+                    rr.Image(image, color_model="RGBA", draw_order=FILL_ORDER),
+                    rr.Transform3D(translation=[*origin, 0.0], scale=[pixel, pixel, 1.0]),
+                    static=True,
+                )
             label = o["id"] if not math.isfinite(w) else f"{o['id']} (w {w:g})"
             self.log(
                 f"/world/objects/{o['id']}/shape",

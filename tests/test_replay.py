@@ -266,6 +266,49 @@ def test_the_view_is_y_up_like_the_paper_in_the_scenes_own_numbers(tmp_path: Pat
     assert all(lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1] for x, y in centres)
 
 
+def test_rerun_fills_every_object_where_it_stands(tmp_path: Path) -> None:
+    """Each object has a fill (an RGBA image, rerun 0.41 drawing no filled 2D polygon)
+    placed at its lower left corner in the scene's numbers, one pixel a FILL_PIXELS-th of
+    the workspace, shaded where the object is and clear elsewhere."""
+    import numpy as np
+    import pyarrow as pa
+    import rerun.chunk
+    import shapely
+
+    from movplan import load_scene, resolve_params
+    from recorder.record import record_plan
+    from recorder.rerun_drawer import FILL_PIXELS, fill_image
+
+    scene = load_scene(SCENES / "paper" / "fig2.json")
+    rrd = tmp_path / "run.rrd"
+    record_plan(scene, resolve_params(scene.planner), None, ("file", str(rrd)))
+    origins: dict[str, list[float]] = {}
+    images: set[str] = set()
+    for chunk in rerun.chunk.RrdReader(str(rrd)).stream():
+        path = str(chunk.entity_path)
+        if not path.endswith("/fill"):
+            continue
+        batch = chunk.to_record_batch()
+        for name in batch.schema.names:
+            if name.endswith(":translation"):
+                origins[path] = pa.array(batch.column(name)).to_pylist()[0][0]
+            if name.endswith(":buffer"):
+                images.add(path)
+    ids = {o.id for o in scene.objects}
+    assert {p.split("/")[3] for p in images} == ids == {p.split("/")[3] for p in origins}
+    pixel = max(np.subtract(scene.workspace.max, scene.workspace.min)) / FILL_PIXELS
+    for o in scene.objects:
+        shape = shapely.union_all([shapely.Polygon(p) for p in o.parts])
+        x0, y0 = shape.bounds[:2]
+        assert origins[f"/world/objects/{o.id}/fill"][:2] == pytest.approx([x0, y0])
+        got = fill_image([p.tolist() for p in o.parts], pixel, [10, 20, 30, 255])
+        assert got is not None
+        image, _ = got
+        # the shaded pixels cover the object's area, to a pixel's rim
+        area = float((image[..., 3] > 0).sum()) * pixel**2
+        assert area == pytest.approx(shape.area, rel=0.1, abs=4 * pixel * shape.length)
+
+
 def test_replay_draws_the_same_as_the_live_sink(logs: dict[str, Path], tmp_path: Path) -> None:
     from recorder.rerun_sink import RerunDrawer
 
