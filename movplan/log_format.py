@@ -11,6 +11,12 @@ History (``CHANGELOG.md`` says more):
   the scene's ``planner`` block (inside ``SceneLoaded``'s schema) gains ``mode``. A
   paper-mode run writes the messages r1 wrote (its manifest has no ``mode``); r0 and r1
   logs stay valid.
+- ``movplan.log/1`` r3: ``log_time`` is ``CLOCK_EPOCH_NS + step x CLOCK_NS_PER_STEP``
+  (2000-01-01 plus 10 ms a step, still the logical step: no wall clock), so that a viewer's
+  clock reads sensibly; a log may carry Foxglove's view topics (``/foxglove/...``, protobuf)
+  beside the record, which readers of the record skip by name. Earlier logs (``log_time``
+  the step in milliseconds since 1970) stay valid: a log's first message says which clock
+  it keeps.
 
 The schemas a log carries are generated from the event annotations (``movplan.codec``) and
 must equal the files checked in under ``movplan/schemas/log-1/``: a test holds the two equal,
@@ -34,8 +40,28 @@ METADATA = "movplan"
 SCHEMA_PREFIX = "movplan."
 SCHEMA_ENCODING = "jsonschema"
 MESSAGE_ENCODING = "json"
-#: ``log_time`` is the event's logical step in milliseconds, never the wall clock
+#: ``log_time`` of r0-r2: the event's logical step in milliseconds since 1970
 NS_PER_STEP = 1_000_000
+#: ``log_time`` from r3: the logical step on a clock from 2000-01-01T00:00:00Z, 10 ms a step
+#: (a run of 3,000 steps plays in 30 s at 1x); never the wall clock
+CLOCK_EPOCH_NS = 946_684_800 * 10**9
+CLOCK_NS_PER_STEP = 10_000_000
+#: the topics of Foxglove's view of a run, beside the record, skipped by its readers
+VIEW_PREFIX = "/foxglove/"
+
+
+def log_time(step: int) -> int:
+    """The ``log_time`` a log written now gives an event of ``step``."""
+    return CLOCK_EPOCH_NS + step * CLOCK_NS_PER_STEP
+
+
+def clock_of(first_step: int, first_log_time: int) -> tuple[int, int] | None:
+    """The clock (epoch, ns a step) a log keeps, read off its first message: r3's, or the
+    milliseconds of r0-r2; None if neither."""
+    for epoch, per_step in ((CLOCK_EPOCH_NS, CLOCK_NS_PER_STEP), (0, NS_PER_STEP)):
+        if first_log_time == epoch + first_step * per_step:
+            return epoch, per_step
+    return None
 
 
 def _folder() -> resources.abc.Traversable:

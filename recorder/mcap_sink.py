@@ -5,13 +5,15 @@ The log format (``movplan.log/1``, see :data:`movplan.events.LOG_FORMAT`):
 - profile ``movplan``; a metadata record ``movplan`` with ``log_format``;
 - one channel per event type, topic ``Event.topic``, message encoding ``json``, schema
   ``movplan.<Event>`` (encoding ``jsonschema``);
-- ``sequence`` counts messages from 0 with no gaps; ``log_time`` and ``publish_time`` are the
-  event's logical step in milliseconds, never the wall clock, so identical runs give
+- ``sequence`` counts the record's messages from 0 with no gaps; ``log_time`` and
+  ``publish_time`` are the event's logical step on the log's clock (2000-01-01 plus 10 ms a
+  step, ``movplan.log_format.log_time``), never the wall clock, so identical runs give
   identical files except for the wall-clock fields (``/result`` ``planning_time_s``);
-- ``/run/manifest`` is the first message, ``/scene`` the second, ``/result`` the last.
+- ``/run/manifest`` is the first message, ``/scene`` the second, ``/result`` the last;
+- unless ``foxglove=False``, Foxglove's view of the run (``recorder.foxglove_view``) on
+  ``/foxglove/...`` topics beside the record, on the same clock, with its own sequence.
 
-Format history:
-    movplan.log/1 -- first version.
+Format history: ``movplan.log_format``.
 
 The file is written under a temporary name beside the target and renamed only by
 :meth:`McapSink.close`: a run that dies never leaves a file that looks complete.
@@ -32,16 +34,14 @@ from movplan.log_format import (
     LOG_FORMAT,
     MESSAGE_ENCODING,
     METADATA,
-    NS_PER_STEP,
     PROFILE,
     SCHEMA_ENCODING,
     SCHEMA_PREFIX,
+    log_time,
 )
 from movplan.version import __version__
 
 from .errors import WriterError, writer_errors
-
-#: log_time units per logical step: one millisecond, so timelines read well in viewers
 
 
 def _mcap_version() -> str:
@@ -58,6 +58,7 @@ class McapSink:
         force: bool = False,
         compression: str = "zstd",
         chunk_size: int = 1 << 14,
+        foxglove: bool = True,
     ) -> None:
         self.path = Path(path)
         with writer_errors():
@@ -83,6 +84,7 @@ class McapSink:
         self._channels: dict[str, int] = {}
         self.sequence = 0
         self.closed = False
+        self._view = _ViewWriter(self._writer) if foxglove else None
 
     def _channel(self, event: Event) -> int:
         name = type(event).__name__
@@ -98,7 +100,7 @@ class McapSink:
         return ch
 
     def emit(self, event: Event) -> None:
-        t = event.step * NS_PER_STEP
+        t = log_time(event.step)
         try:
             self._writer.add_message(
                 self._channel(event),
@@ -107,6 +109,8 @@ class McapSink:
                 publish_time=t,
                 sequence=self.sequence,
             )
+            if self._view is not None:
+                self._view.emit(event, t)
         except OSError as exc:
             # a full disk mid-run: the file is dropped, never left looking complete
             self.abort()
@@ -146,3 +150,33 @@ class McapSink:
             self.close()
         else:
             self.abort()
+
+
+class _ViewWriter:
+    """Foxglove's view of the run, drawn event by event into the same file."""
+
+    def __init__(self, writer: Writer) -> None:
+        from .foxglove_view import LOG_TOPIC, SCENE_TOPIC, View, view_schemas
+
+        self.writer = writer
+        self.view = View()
+        self.channels = {
+            topic: writer.register_channel(
+                topic=topic,
+                message_encoding="protobuf",
+                schema_id=writer.register_schema(name=name, encoding="protobuf", data=data),
+            )
+            for topic, (name, data) in view_schemas((SCENE_TOPIC, LOG_TOPIC)).items()
+        }
+        self.sequence = 0
+
+    def emit(self, event: Event, t: int) -> None:
+        for topic, msg in self.view.draw(event):
+            self.writer.add_message(
+                self.channels[topic],
+                log_time=t,
+                publish_time=t,
+                data=msg.SerializeToString(),
+                sequence=self.sequence,
+            )
+            self.sequence += 1

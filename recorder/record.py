@@ -47,13 +47,14 @@ def open_sinks(
     rerun_target: tuple[str, str | None] | None,
     *,
     force: bool,
+    foxglove: bool = True,
 ) -> list[Closable]:
     sinks: list[Closable] = []
     try:
         if out is not None:
             from .mcap_sink import McapSink
 
-            sinks.append(McapSink(out, force=force))
+            sinks.append(McapSink(out, force=force, foxglove=foxglove))
         if rerun_target is not None:
             from .rerun_sink import RerunSink
 
@@ -75,6 +76,7 @@ def record_plan(
     progress: bool = False,
     observers: tuple[Sink, ...] = (),
     max_memory: int | None = None,
+    foxglove: bool = True,
 ) -> PlanResult:
     """Plan into ``sinks`` (and ``observers``, which see every event but write nothing);
     close them all on any ending, abort them all on a crash.
@@ -83,6 +85,7 @@ def record_plan(
     the current local move (the logs then end with status ``interrupted`` and are
     finished); a second one aborts at once and discards the unfinished files. Stale
     ``.partial-PID`` files of processes gone from the output's folder are removed first.
+    ``foxglove``: the log at ``out`` carries Foxglove's view of the run beside the record.
     """
     stop = threading.Event()
 
@@ -105,7 +108,7 @@ def record_plan(
             remove_stale_partials(target.parent)
     sinks: list[Closable] = []
     try:
-        sinks = open_sinks(out, rerun_target, force=force)
+        sinks = open_sinks(out, rerun_target, force=force, foxglove=foxglove)
         fan: list[Sink] = [*sinks, *observers]
         if progress:
             fan.append(Progress())

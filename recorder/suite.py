@@ -107,7 +107,7 @@ def _record(scene: Scene, seed: int, log: Path, force: bool) -> PlanResult:
     """Plan ``scene`` with ``seed`` into the MCAP file ``log``."""
     from movplan.planner import plan
 
-    with McapSink(log, force=force) as sink:
+    with McapSink(log, force=force, foxglove=False) as sink:
         return plan(scene, resolve_params(scene.planner, seed=seed), sink)
 
 

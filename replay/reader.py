@@ -26,7 +26,7 @@ from mcap.records import Channel, Schema
 
 from movplan.codec import CodecError, decode
 from movplan.events import BY_NAME, Event, RunManifest
-from movplan.log_format import LOG_FORMAT, PROFILE, SCHEMA_PREFIX
+from movplan.log_format import LOG_FORMAT, PROFILE, SCHEMA_PREFIX, VIEW_PREFIX
 
 from .errors import ReaderError
 
@@ -334,17 +334,18 @@ def _iter_messages(
             if length < _MESSAGE.size:
                 raise ReaderError(source, "damaged MCAP: short message record", off)
             channel_id, sequence, log_time, _publish = _MESSAGE.unpack_from(data, body)
-            yield _message(
-                channel_id,
-                sequence,
-                log_time,
-                data[body + _MESSAGE.size : end],
-                None,
-                schemas,
-                channels,
-                source,
-                off,
-            )
+            if channel_id not in channels or not _is_view(channels[channel_id]):
+                yield _message(
+                    channel_id,
+                    sequence,
+                    log_time,
+                    data[body + _MESSAGE.size : end],
+                    None,
+                    schemas,
+                    channels,
+                    source,
+                    off,
+                )
         elif opcode == OP_DATA_END:
             if length < 4:
                 raise ReaderError(source, "damaged MCAP: short data-end record", off)
@@ -498,10 +499,16 @@ def _chunk_records(
             channel_id, sequence, log_time, _publish = _MESSAGE.unpack_from(data, off)
             if channel_id not in channels:
                 raise ReaderError(source, f"message on unknown channel {channel_id}", at)
-            pending.append((channel_id, sequence, log_time, data[off + _MESSAGE.size : end]))
+            if not _is_view(channels[channel_id]):
+                pending.append((channel_id, sequence, log_time, data[off + _MESSAGE.size : end]))
         elif opcode in (OP_SCHEMA, OP_CHANNEL):
             _schema_or_channel(opcode, data[off:end], schemas, channels, log, source, at)
         off = end
+
+
+def _is_view(channel: Channel) -> bool:
+    """A topic of Foxglove's view beside the record: not the record, skipped by name."""
+    return bool(channel.topic.startswith(VIEW_PREFIX))
 
 
 def _message(

@@ -27,11 +27,16 @@ def good_log(tmp: Path, name: str = "fig2") -> Path:
 
 
 def raw_messages(path: Path) -> list[Raw]:
+    """The record's messages (Foxglove's view beside it left out: it is no event)."""
     from mcap.reader import make_reader
+
+    from movplan.log_format import VIEW_PREFIX
 
     out = []
     with open(path, "rb") as f:
         for schema, channel, msg in make_reader(f).iter_messages(log_time_order=False):
+            if channel.topic.startswith(VIEW_PREFIX):
+                continue
             out.append(
                 {
                     "topic": channel.topic,

@@ -132,3 +132,56 @@ def test_a_voronoi_run_draws_its_diagrams_and_paths(tmp_path: Path) -> None:
             for e in SceneUpdate.FromString(message.data).entities
         }
     assert {"graph", "candidate", "plan", "trail"} <= ids
+
+
+def _plan(tmp_path: Path, name: str, *flags: str) -> Path:
+    out = tmp_path / f"{name}{len(flags)}.mcap"
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "movplan",
+            "plan",
+            str(ROOT / "scenes" / "paper" / "fig4.json"),
+            "-o",
+            str(out),
+            *flags,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def test_plan_writes_the_view_beside_the_record_on_the_logs_clock(tmp_path: Path) -> None:
+    """``plan --out`` carries Foxglove's view by default: every view message decodes with the
+    published schemas and sits on the record's clock (2000-01-01 plus 10 ms a step); the
+    reader, validate and diff see only the record; ``--no-foxglove`` leaves the view out."""
+    from replay.diff import diff_runs
+    from replay.validate import validate
+
+    with_view = _plan(tmp_path, "fig4")
+    record_times: dict[int, int] = {}
+    view: list[tuple[str, int]] = []
+    with with_view.open("rb") as f:
+        for schema, channel, message in make_reader(f).iter_messages(log_time_order=False):
+            if channel.topic.startswith("/foxglove/"):
+                assert channel.message_encoding == "protobuf"
+                decoded = CLASSES[schema.name].FromString(message.data)
+                assert decoded.SerializeToString() == message.data
+                view.append((channel.topic, message.log_time))
+            else:
+                record_times[message.sequence] = message.log_time
+    assert {t for t, _ in view} == {"/foxglove/scene", "/foxglove/log"}
+    assert all((t - EPOCH) % STEP_NS == 0 for _, t in view)
+    assert min(t for _, t in view) >= min(record_times.values()) >= EPOCH
+    log = read_log(with_view)
+    assert len(log.messages) == len(record_times)
+    assert validate(log).ok
+    without = _plan(tmp_path, "fig4", "--no-foxglove")
+    with without.open("rb") as f:
+        topics = {c.topic for c in make_reader(f).get_summary().channels.values()}
+    assert not any(t.startswith("/foxglove/") for t in topics)
+    assert diff_runs(log, read_log(without)).equivalent

@@ -16,8 +16,9 @@ from mcap.reader import make_reader
 
 from movplan import load_scene, plan, resolve_params
 from movplan.cli import result_to_json
+from movplan.log_format import CLOCK_EPOCH_NS, CLOCK_NS_PER_STEP, VIEW_PREFIX
 from recorder.errors import WriterError
-from recorder.mcap_sink import NS_PER_STEP, McapSink
+from recorder.mcap_sink import McapSink
 from recorder.record import record_plan
 
 from .conftest import SCENES
@@ -30,6 +31,8 @@ def read(path: Path) -> list[tuple[str, str, int, int, dict]]:
     with open(path, "rb") as f:
         reader = make_reader(f)
         for schema, channel, message in reader.iter_messages(log_time_order=False):
+            if channel.topic.startswith(VIEW_PREFIX):
+                continue  # Foxglove's view beside the record (test_foxglove.py)
             out.append(
                 (
                     channel.topic,
@@ -59,7 +62,8 @@ def test_contract_topics_and_order(tmp_path: Path) -> None:
     assert all(m[1] == "movplan." + m[1].split(".", 1)[1] for m in msgs)
     steps = [m[4]["step"] for m in msgs]
     assert steps == sorted(steps) and len(set(steps)) == len(steps)
-    assert all(m[3] == m[4]["step"] * NS_PER_STEP for m in msgs)
+    # the logical step on the log's clock: 2000-01-01 plus 10 ms a step
+    assert all(m[3] == CLOCK_EPOCH_NS + m[4]["step"] * CLOCK_NS_PER_STEP for m in msgs)
     manifest = msgs[0][4]
     assert manifest["log_format"] == "movplan.log/1"
     assert manifest["scene_digest"] == load_scene(FIG4).digest()

@@ -171,6 +171,13 @@ def plan_cmd(
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Record the run to this MCAP file.")
     ] = None,
+    foxglove: Annotated[
+        bool,
+        typer.Option(
+            help="Write Foxglove's view of the run into --out beside the record "
+            "(foxglove.SceneUpdate and foxglove.Log topics; docs/foxglove.md)."
+        ),
+    ] = True,
     rrd: Annotated[Path | None, typer.Option(help="Record a rerun .rrd file.")] = None,
     spawn: Annotated[bool, typer.Option(help="Stream to a new local rerun viewer.")] = False,
     connect: Annotated[
@@ -235,6 +242,7 @@ def plan_cmd(
             progress=sys.stderr.isatty(),
             observers=(why,),
             max_memory=limit,
+            foxglove=foxglove,
         )
     if json_out:
         typer.echo(json.dumps(result_to_json(result), indent=2))

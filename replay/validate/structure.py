@@ -14,7 +14,7 @@ from movplan.events import (
     RunResult,
     SceneLoaded,
 )
-from movplan.log_format import NS_PER_STEP, SCHEMA_PREFIX, known_schemas
+from movplan.log_format import SCHEMA_PREFIX, clock_of, known_schemas
 
 from ..reader import Log
 from .report import Checker
@@ -43,13 +43,18 @@ def check_structure(log: Log, ck: Checker) -> None:
             ck.add(0, f"the file's schema {name} is not this reader's")
     validators: dict[str, Any] = {}
     prev_step = -1
+    clock = clock_of(msgs[0].event.step, msgs[0].log_time)
+    if clock is None:
+        ck.add(msgs[0].sequence, "log_time is not the logical step on either clock")
+        clock = (0, 0)
+    epoch, per_step = clock
     for i, m in enumerate(msgs):
         if m.sequence != i:
             ck.add(m.sequence, f"message {i} has sequence {m.sequence}: sequence broken")
         if m.event.step <= prev_step:
             ck.add(m.sequence, f"step {m.event.step} does not follow step {prev_step}")
         prev_step = m.event.step
-        if m.log_time != m.event.step * NS_PER_STEP:
+        if clock != (0, 0) and m.log_time != epoch + m.event.step * per_step:
             ck.add(m.sequence, "log_time is not the logical step")
         if not isinstance(m.event, RunManifest | SceneLoaded | RunResult):
             continue
