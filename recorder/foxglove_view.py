@@ -27,23 +27,27 @@ from typing import Any
 
 from movplan.events import (
     CandidateSequence,
+    ClearTask,
     EdgeDeleted,
     EdgesAdded,
     Event,
     LocalMoveAttempt,
     ObjectMoved,
+    PushMade,
+    RobotMoved,
     RunManifest,
     RunResult,
     SceneLoaded,
     ShoveAsideCall,
     SlideProgress,
     SubgoalSampled,
+    TaskRoute,
     VoronoiBuilt,
     VoronoiPath,
 )
 from movplan.log_format import CLOCK_EPOCH_NS, CLOCK_NS_PER_STEP, VIEW_PREFIX
 
-from .style import weight_hex
+from .style import cost_colour, weight_hex
 
 EPOCH, STEP_NS = CLOCK_EPOCH_NS, CLOCK_NS_PER_STEP
 FRAME = "world"
@@ -92,6 +96,7 @@ class View:
         self.scene: dict[str, Any] | None = None
         self.radius = 0.0
         self.positions: dict[int, tuple[float, float]] = {}
+        self.node_cost: dict[int, float] = {}
         #: the graph's node positions: the subgoals' (grid), the diagram's nodes (Voronoi)
         self.graph_pos = self.positions
         self.edges: list[tuple[int, int]] = []
@@ -180,6 +185,7 @@ class View:
             )
         elif isinstance(ev, SubgoalSampled):
             self.positions[ev.node] = ev.position
+            self.node_cost[ev.node] = ev.node_cost
         elif isinstance(ev, EdgesAdded):
             self.edges.extend((a, b) for a, b, *_ in ev.edges)
             self._subgoals(update)
@@ -201,9 +207,28 @@ class View:
         elif isinstance(ev, VoronoiPath):
             self._line(self._entity(update, "candidate"), list(ev.points), 0, "#ff7f0e", 2.0)
             out.append((LOG_TOPIC, self._log(f"Voronoi path {ev.rank}: {ev.length:.3f}", name)))
-        elif isinstance(ev, SlideProgress):
+        elif isinstance(ev, SlideProgress | RobotMoved):
             self.trail.extend(ev.path if not self.trail else ev.path[1:])
             self._robot(update, ev.path[-1])
+        elif isinstance(ev, TaskRoute):
+            self._line(self._entity(update, "candidate"), list(ev.path), 0, "#ff7f0e", 2.0)
+            crossing = ", ".join(ev.blockers) or "nothing"
+            text = f"task state {ev.node}: " + (
+                f"route cost {ev.cost:.3f}, crossing {crossing}"
+                if ev.cost is not None
+                else "no route"
+            )
+            out.append((LOG_TOPIC, self._log(text, name)))
+        elif isinstance(ev, ClearTask):
+            out.append(
+                (
+                    LOG_TOPIC,
+                    self._log(f"clear {ev.object_id} (state {ev.node}): {ev.outcome}", name),
+                )
+            )
+        elif isinstance(ev, PushMade):
+            text = f"push {' + '.join(ev.chain)} by {math.hypot(*ev.shift):.3f}"
+            out.append((LOG_TOPIC, self._log(text, name)))
         elif isinstance(ev, ShoveAsideCall):
             self._line(self._entity(update, "W"), list(ev.w), 1, "#ff7f0e", 1.5)
             out.append(
@@ -240,13 +265,16 @@ class View:
             self._line(self._entity(update, "trail"), self.trail, 0, "#1f5fd6", 1.0)
 
     def _subgoals(self, update: Any) -> None:
+        """The subgoals coloured by node cost (green cheap, red dear), as rerun does."""
         ent = self._entity(update, "subgoals")
-        for _n, (x, y) in sorted(self.positions.items()):
+        f_max = max((f for f in self.node_cost.values() if math.isfinite(f)), default=0.0)
+        for n, (x, y) in sorted(self.positions.items()):
             s = ent.spheres.add()
             s.pose.position.x, s.pose.position.y = float(x), float(y)
             s.pose.orientation.w = 1.0
             s.size.x = s.size.y = s.size.z = 0.15 * max(self.radius, 0.1)
-            _paint(s.color, "#d62728", 0.8)
+            r, g, b, _a = cost_colour(self.node_cost.get(n, 0.0), f_max)
+            _paint(s.color, f"#{r:02x}{g:02x}{b:02x}", 0.8)
 
     def _graph(self, update: Any) -> None:
         live = [e for e in self.edges if e not in self.deleted and e[::-1] not in self.deleted]

@@ -185,3 +185,55 @@ def test_plan_writes_the_view_beside_the_record_on_the_logs_clock(tmp_path: Path
         topics = {c.topic for c in make_reader(f).get_summary().channels.values()}
     assert not any(t.startswith("/foxglove/") for t in topics)
     assert diff_runs(log, read_log(without)).equivalent
+
+
+def test_subgoals_are_coloured_by_node_cost(tmp_path: Path) -> None:
+    """Green cheap, red dear, as in rerun: the dearest subgoal is redder than the cheapest."""
+    from movplan.events import SubgoalSampled
+
+    log, msgs = _view(tmp_path, "fig4")
+    costs = [m.event.node_cost for m in log.messages if isinstance(m.event, SubgoalSampled)]
+    spheres = next(
+        e.spheres
+        for _, _, m in msgs
+        if hasattr(m, "entities")
+        for e in m.entities
+        if e.id == "subgoals"
+    )
+    assert len(spheres) == len(costs)
+    order = sorted(range(len(costs)), key=lambda k: costs[k])
+    cheap, dear = spheres[order[0]].color, spheres[order[-1]].color
+    assert dear.r > cheap.r and cheap.g > dear.g
+
+
+def test_the_executable_modes_run_is_drawn(tmp_path: Path) -> None:
+    """The robot's motions, routes and pushes of an executable run reach the view."""
+    out = tmp_path / "x.mcap"
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "movplan",
+            "plan",
+            str(ROOT / "scenes" / "examples" / "doorway.json"),
+            "--mode",
+            "executable",
+            "-o",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stderr
+    texts, robot = [], 0
+    with out.open("rb") as f:
+        for _schema, channel, message in make_reader(f).iter_messages(log_time_order=False):
+            if channel.topic == "/foxglove/log":
+                texts.append(FoxLog.FromString(message.data).message)
+            elif channel.topic == "/foxglove/scene":
+                update = SceneUpdate.FromString(message.data)
+                robot += sum(e.id == "robot" for e in update.entities)
+    assert any(t.startswith("push crate") for t in texts)
+    assert any(t.startswith("task state 0") for t in texts)
+    assert robot >= 3  # approach, push, travel
