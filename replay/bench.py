@@ -55,12 +55,14 @@ def bench_replay(repeats: int, quick: bool) -> None:
 def validation_sweep(
     paths: list[Path],
     seeds: list[int],
-    planners: tuple[str, ...] = ("grid", "voronoi"),
+    planners: tuple[str, ...] = ("grid", "voronoi", "executable"),
     progress: Callable[[int, int], None] | None = None,
 ) -> tuple[int, list[str]]:
-    """Plan every scene with every seed and global planner, record and validate each log:
-    the runs made and the genuine logs the validator rejected (each with its first
-    violation). A validator that rejects a genuine log is wrong; this counts how often."""
+    """Plan every scene with every seed and planner (the paper mode's global planners, and
+    the executable mode), record and validate each log (the executable mode's under
+    ``--physical`` too): the runs made and the genuine logs the validator rejected (each
+    with its first violation). A validator that rejects a genuine log is wrong; this counts
+    how often."""
     rejected: list[str] = []
     runs = 0
     total = len(paths) * len(seeds) * len(planners)
@@ -70,10 +72,15 @@ def validation_sweep(
             for planner in planners:
                 for seed in seeds:
                     log = Path(tmp) / f"{runs}.mcap"
-                    params = resolve_params(scene.planner, seed=seed, global_planner=planner)
+                    executable = planner == "executable"
+                    params = resolve_params(
+                        scene.planner,
+                        seed=seed,
+                        **({"mode": "executable"} if executable else {"global_planner": planner}),
+                    )
                     with McapSink(log) as sink:
                         plan(scene, params, sink)
-                    report = validate(read_log(log))
+                    report = validate(read_log(log), physical=executable)
                     runs += 1
                     if not report.ok:
                         first = report.violations[0] if report.violations else "partial"

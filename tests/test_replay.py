@@ -451,7 +451,8 @@ def test_union_depth_is_checked_where_no_part_is_too_deep(a: float, deep: bool) 
 def test_genuine_logs_validate_across_scenes_seeds_and_planners() -> None:
     """The sweep of ``movplan bench --validation-sweep`` at a size that fits in CI: every
     bundled paper and example scene and the two smallest warehouses, seeds 0 and 1, both
-    global planners: no genuine log is rejected."""
+    global planners and the executable mode (its logs under --physical): no genuine log is
+    rejected."""
     from replay.bench import validation_sweep
 
     paths = [
@@ -461,5 +462,5 @@ def test_genuine_logs_validate_across_scenes_seeds_and_planners() -> None:
         SCENES / "bench" / "warehouse-20m-40.json",
     ]
     runs, rejected = validation_sweep(paths, [0, 1])
-    assert runs == len(paths) * 2 * 2
+    assert runs == len(paths) * 2 * 3
     assert rejected == []

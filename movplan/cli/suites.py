@@ -247,8 +247,9 @@ def bench_cmd(
     validation_sweep: Annotated[
         str | None,
         typer.Option(
-            help="Instead: plan the bundled scenes with these seeds (N..M) and both global "
-            "planners, validate every log, and count the genuine logs rejected."
+            help="Instead: plan the bundled scenes with these seeds (N..M) with both global "
+            "planners and in the executable mode, validate every log (the executable mode's "
+            "with --physical), and count the genuine logs rejected."
         ),
     ] = None,
     scale: Annotated[
