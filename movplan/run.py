@@ -108,6 +108,11 @@ COUNTERS: dict[str, type[Counters]] = {
 }
 
 
+def zero_counts(kind: type[Counters]) -> dict[str, int]:
+    """A planner's counters, each at zero, by name: what a run and the fold count into."""
+    return dict.fromkeys((f.name for f in dataclasses.fields(kind)), 0)
+
+
 def counters_key(prm: PlanParams) -> str:
     return EXECUTABLE_MODE if prm.mode == EXECUTABLE_MODE else prm.global_planner
 
@@ -257,4 +262,5 @@ __all__ = [
     "finish_run",
     "motion_to_json",
     "plan_motion",
+    "zero_counts",
 ]

@@ -43,7 +43,7 @@ from .events import (
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
-from .run import GOAL, START
+from .run import GOAL, START, ExecutableCounters, zero_counts
 
 
 @dataclass
@@ -99,20 +99,7 @@ class RunState:
     executed: list[tuple[int, PlanMotion]] = field(default_factory=list)
     route: tuple[Point, ...] = ()
     push: PushMade | None = None
-    executable: dict[str, int] = field(
-        default_factory=lambda: dict.fromkeys(
-            (
-                "routes",
-                "clear_tasks",
-                "cleared",
-                "pushes",
-                "push_candidates",
-                "longest_chain",
-                "cannot_clear",
-            ),
-            0,
-        )
-    )
+    executable: dict[str, int] = field(default_factory=lambda: zero_counts(ExecutableCounters))
 
     def apply(self, seq: int, ev: Event) -> None:
         self.seq = seq

@@ -54,7 +54,14 @@ from .events import (
 from .local_planner import Context, Motion, Runs
 from .params import PlanParams
 from .push import Push, Space
-from .run import PlanResult, Status, emit_run_start, finish_run
+from .run import (
+    ExecutableCounters,
+    PlanResult,
+    Status,
+    emit_run_start,
+    finish_run,
+    zero_counts,
+)
 from .scene import Scene
 from .world import World
 
@@ -213,21 +220,8 @@ class TaskPlanner:
         self.goal: Point = (float(scene.robot.goal[0]), float(scene.robot.goal[1]))
         self.motions: list[Motion] = []
         self.closed: set[int] = set()
-        self._walk: tuple[tuple[object, ...], tuple[np.ndarray, np.ndarray, int] | None] | None = (
-            None
-        )
-        self.counts = dict.fromkeys(
-            (
-                "routes",
-                "clear_tasks",
-                "cleared",
-                "pushes",
-                "push_candidates",
-                "longest_chain",
-                "cannot_clear",
-            ),
-            0,
-        )
+        self._walk: tuple[tuple[object, ...], WalkMap | None] | None = None
+        self.counts = zero_counts(ExecutableCounters)
         ux = [
             (math.cos(2 * math.pi * k / HEADINGS), math.sin(2 * math.pi * k / HEADINGS))
             for k in range(HEADINGS)

@@ -134,7 +134,7 @@ def test_a_voronoi_run_draws_its_diagrams_and_paths(tmp_path: Path) -> None:
     assert {"graph", "candidate", "plan", "trail"} <= ids
 
 
-def _plan(tmp_path: Path, name: str, *flags: str) -> Path:
+def _plan(tmp_path: Path, name: str, *flags: str, scene: str = "paper/fig4") -> Path:
     out = tmp_path / f"{name}{len(flags)}.mcap"
     r = subprocess.run(
         [
@@ -142,7 +142,7 @@ def _plan(tmp_path: Path, name: str, *flags: str) -> Path:
             "-m",
             "movplan",
             "plan",
-            str(ROOT / "scenes" / "paper" / "fig4.json"),
+            str(ROOT / "scenes" / f"{scene}.json"),
             "-o",
             str(out),
             *flags,
@@ -208,24 +208,7 @@ def test_subgoals_are_coloured_by_node_cost(tmp_path: Path) -> None:
 
 def test_the_executable_modes_run_is_drawn(tmp_path: Path) -> None:
     """The robot's motions, routes and pushes of an executable run reach the view."""
-    out = tmp_path / "x.mcap"
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "movplan",
-            "plan",
-            str(ROOT / "scenes" / "examples" / "doorway.json"),
-            "--mode",
-            "executable",
-            "-o",
-            str(out),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert r.returncode == 0, r.stderr
+    out = _plan(tmp_path, "x", "--mode", "executable", scene="examples/doorway")
     texts, robot = [], 0
     with out.open("rb") as f:
         for _schema, channel, message in make_reader(f).iter_messages(log_time_order=False):
