@@ -76,13 +76,18 @@ def test_the_filled_doorway_box_leaves_the_doorway_and_stays_short_of_the_goal()
 
 def test_the_paper_figures_keep_the_paper_choices() -> None:
     """Fig. 2: the lighter triangle is the one moved; Fig. 4: the robot pushes through the
-    wider passage (the triangle), not the L-shaped object."""
+    wider passage (the triangle), not the L-shaped object; Fig. 3: only light crates move."""
     res2, _ = run("paper/fig2")
     moved2 = {m.id for m in res2.motions if m.kind == "object"}
     assert moved2 == {"triangle"}
     res4, _ = run("paper/fig4")
     moved4 = {m.id for m in res4.motions if m.kind == "object"}
     assert moved4 == {"triangle"}
+    # Fig. 3: the S-shaped path, the heavy L-shapes left where they stand
+    res3, _ = run("paper/fig3")
+    moved3 = {m.id for m in res3.motions if m.kind == "object"}
+    assert moved3 and all(i.startswith("crate") for i in moved3)
+    assert res3.final_offsets["l-top"] == res3.final_offsets["l-bottom"] == (0.0, 0.0)
 
 
 def test_same_scene_and_seed_give_the_same_events() -> None:
