@@ -123,6 +123,30 @@ def test_the_paper_mode_manifest_has_no_executable_knobs() -> None:
     )
 
 
+def test_global_with_the_executable_mode_is_refused() -> None:
+    import subprocess
+    import sys
+
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "movplan",
+            "plan",
+            str(SCENES / "paper" / "fig2.json"),
+            "--mode",
+            "executable",
+            "--global",
+            "voronoi",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 2 and "--global" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+
+
 # forged logs ------------------------------------------------------------------------------
 
 

@@ -12,7 +12,7 @@ import typer
 
 from ..errors import ParamsError, SceneError
 from ..events import Event, LocalMoveAttempt, LocalMoveStarted, ShoveAsideCall
-from ..params import PlanParams, parse_param, resolve_params
+from ..params import EXECUTABLE_MODE, PlanParams, parse_param, resolve_params
 from ..planner import plan
 from ..run import PlanResult, motion_to_json
 from ..scene import load_scene
@@ -219,6 +219,9 @@ def plan_cmd(
     except ParamsError as exc:
         fail(f"bad parameter {exc}")
         return
+    if global_planner is not None and params.mode == EXECUTABLE_MODE:
+        # the executable mode plans with its own task level: the flag would do nothing
+        fail("--global chooses the paper mode's global planner; --mode executable has none")
     targets = rerun_targets(rrd, spawn, connect)
     if len(targets) > 1:
         fail("choose one rerun target: --rrd, --spawn or --connect")
