@@ -27,6 +27,13 @@ def offsets_array(ids: Sequence[str], offsets: dict[str, Any]) -> np.ndarray:
     return np.array([offsets[i] for i in ids], dtype=np.float64).reshape(-1, 2)
 
 
+def robot_gap(world: World, k: int, robot: Sequence[float], offset: Sequence[float]) -> float:
+    """How far the robot at ``robot`` is from object ``k`` at ``offset`` (negative: how
+    deep it is in): whether the robot touches what starts to move there."""
+    at = np.asarray(robot, dtype=np.float64) - np.asarray(offset, dtype=np.float64)
+    return float(union_point_separations(at[None], world.radius, world.pads[k])[0][0])
+
+
 class GeometryCheck:
     """Each motion of a call re-checked by the shared motion checker (``movplan.motion_check``:
     the exact public distance only), its problems reported against the event."""
@@ -214,14 +221,7 @@ class DriverCheck:
             )
 
     def _pushed_by_robot(self, k: int, m: PendingMotion) -> None:
-        w = self.world
-        w.offsets = self._offsets(m.offsets)
-        start = np.asarray(m.path[0], dtype=np.float64)
-        gap = float(
-            union_point_separations(
-                np.asarray(m.robot, dtype=np.float64)[None] - start[None], w.radius, w.pads[k]
-            )[0][0]
-        )
+        gap = robot_gap(self.world, k, m.robot, m.path[0])
         if gap > self.tol:
             message = (
                 f"remote push: {self.ids[k]!r} moves with the robot {gap:.3f} away "

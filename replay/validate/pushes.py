@@ -16,14 +16,12 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
-
 from movplan.events import ClearTask, PushMade, RobotMoved, TaskRoute
-from movplan.geometry import generalized_distance, union_point_separations
+from movplan.geometry import generalized_distance
 from movplan.scene import Scene
 from movplan.world import World
 
-from .calls import offsets_array
+from .calls import offsets_array, robot_gap
 from .report import Checker, close, same
 
 #: where other chain members are put while one member's motion is checked
@@ -108,7 +106,7 @@ class PushCheck:
         w = self.world
         w.offsets = offsets_array(self.ids, offsets)
         first = self.ids.index(ev.chain[0])
-        gap = self._gap_robot(first, robot)
+        gap = robot_gap(w, first, robot, w.offsets[first])
         if gap > self.tol:
             ck.add(
                 seq,
@@ -166,12 +164,6 @@ class PushCheck:
         if self.push is not None:
             self.ck.add(self.push[0], "push left without the robot's push motion")
             self.push, self.to_move = None, []
-
-    def _gap_robot(self, k: int, robot: Sequence[float]) -> float:
-        w = self.world
-        start = w.offsets[k]
-        r = np.asarray(robot, dtype=np.float64)
-        return float(union_point_separations((r - start)[None], w.radius, w.pads[k])[0][0])
 
     def _gap(self, k: int, j: int) -> float:
         w = self.world
