@@ -45,11 +45,10 @@ from movplan.events import (
     VoronoiBuilt,
     VoronoiPath,
 )
-from movplan.log_format import CLOCK_EPOCH_NS, CLOCK_NS_PER_STEP, VIEW_PREFIX
+from movplan.log_format import VIEW_PREFIX, log_time
 
 from .style import cost_colour, weight_hex
 
-EPOCH, STEP_NS = CLOCK_EPOCH_NS, CLOCK_NS_PER_STEP
 FRAME = "world"
 SCENE_TOPIC = VIEW_PREFIX + "scene"
 LOG_TOPIC = VIEW_PREFIX + "log"
@@ -150,7 +149,7 @@ class View:
     # -- the fold
 
     def draw(self, ev: Event) -> list[tuple[str, Any]]:
-        self.stamp = EPOCH + ev.step * STEP_NS
+        self.stamp = log_time(ev.step)
         out: list[tuple[str, Any]] = []
         update = self.SceneUpdate()
         name = type(ev).__name__
@@ -294,3 +293,33 @@ def view_schemas(topics: tuple[str, ...]) -> dict[str, tuple[str, bytes]]:
 
     kinds: dict[str, Any] = {SCENE_TOPIC: SceneUpdate, LOG_TOPIC: FoxLog}
     return {t: (kinds[t].DESCRIPTOR.full_name, schema_set(kinds[t].DESCRIPTOR)) for t in topics}
+
+
+class ViewWriter:
+    """The view drawn event by event into an MCAP writer: its two channels, protobuf, with
+    a sequence of their own (the run's log, beside the record; ``export foxglove``)."""
+
+    def __init__(self, writer: Any) -> None:
+        self.writer = writer
+        self.view = View()
+        self.channels = {
+            topic: writer.register_channel(
+                topic=topic,
+                message_encoding="protobuf",
+                schema_id=writer.register_schema(name=name, encoding="protobuf", data=data),
+            )
+            for topic, (name, data) in view_schemas((SCENE_TOPIC, LOG_TOPIC)).items()
+        }
+        self.sequence = 0
+
+    def emit(self, event: Event, t: int) -> None:
+        """Draw ``event`` at log time ``t``."""
+        for topic, msg in self.view.draw(event):
+            self.writer.add_message(
+                self.channels[topic],
+                log_time=t,
+                publish_time=t,
+                data=msg.SerializeToString(),
+                sequence=self.sequence,
+            )
+            self.sequence += 1

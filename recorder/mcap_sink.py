@@ -42,6 +42,7 @@ from movplan.log_format import (
 from movplan.version import __version__
 
 from .errors import WriterError, writer_errors
+from .foxglove_view import ViewWriter
 
 
 def _mcap_version() -> str:
@@ -84,7 +85,7 @@ class McapSink:
         self._channels: dict[str, int] = {}
         self.sequence = 0
         self.closed = False
-        self._view = _ViewWriter(self._writer) if foxglove else None
+        self._view = ViewWriter(self._writer) if foxglove else None
 
     def _channel(self, event: Event) -> int:
         name = type(event).__name__
@@ -150,33 +151,3 @@ class McapSink:
             self.close()
         else:
             self.abort()
-
-
-class _ViewWriter:
-    """Foxglove's view of the run, drawn event by event into the same file."""
-
-    def __init__(self, writer: Writer) -> None:
-        from .foxglove_view import LOG_TOPIC, SCENE_TOPIC, View, view_schemas
-
-        self.writer = writer
-        self.view = View()
-        self.channels = {
-            topic: writer.register_channel(
-                topic=topic,
-                message_encoding="protobuf",
-                schema_id=writer.register_schema(name=name, encoding="protobuf", data=data),
-            )
-            for topic, (name, data) in view_schemas((SCENE_TOPIC, LOG_TOPIC)).items()
-        }
-        self.sequence = 0
-
-    def emit(self, event: Event, t: int) -> None:
-        for topic, msg in self.view.draw(event):
-            self.writer.add_message(
-                self.channels[topic],
-                log_time=t,
-                publish_time=t,
-                data=msg.SerializeToString(),
-                sequence=self.sequence,
-            )
-            self.sequence += 1

@@ -12,7 +12,8 @@ from typing import IO
 
 from movplan.events import SceneLoaded
 from movplan.files import AtomicFile
-from recorder.foxglove_view import EPOCH, LOG_TOPIC, SCENE_TOPIC, STEP_NS, View, view_schemas
+from movplan.log_format import log_time
+from recorder.foxglove_view import ViewWriter
 
 from .errors import ReplayError
 from .reader import Log
@@ -28,34 +29,16 @@ def export_foxglove(log: Log, out: Path, *, force: bool = False) -> int:
     if not any(isinstance(m.event, SceneLoaded) for m in log.messages):
         raise ReplayError(f"{log.source}: no /scene message: nothing to draw")
     target = AtomicFile(out, force=force)
-    n = 0
     try:
         f: IO[bytes] = target.open("wb")
         w = Writer(f, compression=CompressionType.ZSTD)
         w.start(profile=PROFILE, library="movplan export foxglove")
-        channels = {
-            topic: w.register_channel(
-                topic=topic,
-                message_encoding="protobuf",
-                schema_id=w.register_schema(name=name, encoding="protobuf", data=data),
-            )
-            for topic, (name, data) in view_schemas((SCENE_TOPIC, LOG_TOPIC)).items()
-        }
-        view = View()
+        view = ViewWriter(w)
         for m in log.messages:
-            for topic, msg in view.draw(m.event):
-                t = EPOCH + m.event.step * STEP_NS
-                w.add_message(
-                    channels[topic],
-                    log_time=t,
-                    publish_time=t,
-                    data=msg.SerializeToString(),
-                    sequence=n,
-                )
-                n += 1
+            view.emit(m.event, log_time(m.event.step))
         w.finish()  # type: ignore[no-untyped-call]
         target.commit()
     except BaseException:
         target.discard()
         raise
-    return n
+    return view.sequence

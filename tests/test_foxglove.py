@@ -14,7 +14,9 @@ from google.protobuf import descriptor_pb2
 from mcap.reader import make_reader
 
 from movplan.events import ObjectMoved, SceneLoaded
-from replay.foxglove import EPOCH, STEP_NS, export_foxglove
+from movplan.log_format import CLOCK_EPOCH_NS as EPOCH
+from movplan.log_format import CLOCK_NS_PER_STEP as STEP_NS
+from replay.foxglove import export_foxglove
 from replay.reader import read_log
 
 from .conftest import ROOT
