@@ -22,7 +22,7 @@ re-checked by the validator's exact continuous-motion rules (``movplan.motion_ch
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -65,6 +65,11 @@ class Push:
     @property
     def end(self) -> Point:
         return (self.contact[0] + self.shift[0], self.contact[1] + self.shift[1])
+
+
+def segment(a: Point, b: Point) -> Any:
+    """The robot centre's straight path from a to b (a point when it does not move)."""
+    return shapely.LineString([a, b]) if a != b else shapely.Point(a)
 
 
 class Space:
@@ -116,9 +121,6 @@ class Space:
 
     # the movables where they stand -------------------------------------------------------
 
-    def moved(self, i: int) -> bool:
-        return bool(self.offsets[i].any())
-
     def at(self, geom: Any, i: int) -> Any:
         dx, dy = self.offsets[i]
         return affinity.translate(geom, dx, dy) if dx or dy else geom
@@ -156,7 +158,7 @@ class Space:
     def segment_clear(self, a: Point, b: Point, ignore: Sequence[int] = ()) -> bool:
         """Whether the robot's centre may move straight from a to b: clear of the immovables,
         the border and every movable not in ``ignore``."""
-        seg = shapely.LineString([a, b]) if a != b else shapely.Point(a)
+        seg = segment(a, b)
         if self.static.intersects(seg):
             return False
         tree, idx = self.tree()
@@ -181,7 +183,7 @@ class Space:
 
     def blocker(self, a: Point, b: Point) -> int | None:
         """The movable the robot's segment a-b meets first (or None)."""
-        seg = shapely.LineString([a, b]) if a != b else shapely.Point(a)
+        seg = segment(a, b)
         tree, idx = self.tree()
         hits = [idx[k] for k in tree.query(seg, predicate="intersects")]
         if not hits:
@@ -265,14 +267,18 @@ class Space:
         push may touch others to)."""
         return shapely.buffer(self.sweep(chain, np.zeros(2), shift), -0.5 * self.tol)
 
+    def _met(self, chain: Sequence[int], swept: Any) -> Iterator[int]:
+        """The movables outside the chain the swept pieces meet, in index order."""
+        tree, idx = self.tree()
+        _, found = tree.query(swept, predicate="intersects")
+        for j in sorted({idx[q] for q in found.tolist()} - set(chain)):
+            if shapely.intersects(swept, self.placed(j)).any():
+                yield j
+
     def sweep_hit(self, chain: Sequence[int], shift: np.ndarray) -> int | None:
         """The movable outside the chain a sweep by ``shift`` meets, nearest the chain's
         start (None if only the solid stops it)."""
-        swept = self._swept_inside(chain, shift)
-        tree, idx = self.tree()
-        _, found = tree.query(swept, predicate="intersects")
-        hits = sorted({idx[q] for q in found.tolist()} - set(chain))
-        hits = [j for j in hits if shapely.intersects(swept, self.placed(j)).any()]
+        hits = list(self._met(chain, self._swept_inside(chain, shift)))
         if not hits:
             return None
         start = shapely.union_all(self.sweep(chain, np.zeros(2), np.zeros(2)))
@@ -284,12 +290,7 @@ class Space:
         swept = self._swept_inside(chain, shift)
         if shapely.intersects(self.solid, swept).any():
             return False
-        tree, idx = self.tree()
-        _, found = tree.query(swept, predicate="intersects")
-        for j in sorted({idx[q] for q in found.tolist()} - set(chain)):
-            if shapely.intersects(swept, self.placed(j)).any():
-                return False
-        return True
+        return next(self._met(chain, swept), None) is None
 
     def apply(self, push: Push) -> None:
         for m in push.chain:

@@ -23,7 +23,9 @@ routes), weighted best-first by cost so far plus ``GREED`` x the route's estimat
    ``ObjectMoved`` per member, then the robot's ``push`` motion), and the route to the goal.
 
 Budgets count iterations: ``max_subtasks`` states expanded. States equal in their objects'
-offsets, the robot's nearest roadmap point and the closed objects are one.
+offsets, the robot's nearest roadmap point and the closed objects are one; once evaluated,
+so are states whose objects stand within a quarter step of another's, with the same closed
+objects and the robot in the same part of the free space.
 """
 
 from __future__ import annotations
@@ -53,7 +55,7 @@ from .events import (
 )
 from .local_planner import Context, Motion, Runs
 from .params import PlanParams
-from .push import Push, Space
+from .push import Push, Space, segment
 from .run import (
     ExecutableCounters,
     PlanResult,
@@ -207,6 +209,15 @@ class Roadmap:
     def near(self, p: Point, radius: float) -> np.ndarray:
         return np.asarray(self.tree.query_ball_point(p, radius), dtype=np.intp)
 
+    def back(self, k: int, pred: np.ndarray) -> list[Point]:
+        """The points from ``k`` back to the source of the Dijkstra whose predecessors are
+        ``pred``."""
+        out = []
+        while k >= 0:
+            out.append(self.point(k))
+            k = int(pred[k])
+        return out
+
 
 class TaskPlanner:
     def __init__(self, scene: Scene, prm: PlanParams, ctx: Context) -> None:
@@ -228,7 +239,7 @@ class TaskPlanner:
         ]
         self.headings = [np.array(u) for u in ux]
 
-    # lattice searches ---------------------------------------------------------------------
+    # roadmap searches ---------------------------------------------------------------------
 
     def _attach(
         self,
@@ -260,7 +271,7 @@ class TaskPlanner:
                     break
                 k = int(ks[o])
                 if static_only:
-                    ok = not self.space.static.intersects(_segment(p, rm.point(k)))
+                    ok = not self.space.static.intersects(segment(p, rm.point(k)))
                 else:
                     ok = self.space.segment_clear(p, rm.point(k))
                 if ok:
@@ -288,12 +299,7 @@ class TaskPlanner:
         start_at = self._attach(self.robot, dist, finite, static_only=True)
         if start_at is None:
             return None
-        k = start_at[0]
-        path = [self.robot]
-        while k >= 0:
-            path.append(self.map.point(k))
-            k = int(pred[k])
-        path.append(end)
+        path = [self.robot, *self.map.back(start_at[0], pred), end]
         return _dedupe(path), float(start_at[1])
 
     def walk_map(self) -> WalkMap | None:
@@ -324,12 +330,7 @@ class TaskPlanner:
         at = self._attach(c, dist, free, reaches=(2, 4))
         if at is None:
             return None
-        k = at[0]
-        back = [c]
-        while k >= 0:
-            back.append(self.map.point(k))
-            k = int(pred[k])
-        back.append(self.robot)
+        back = [c, *self.map.back(at[0], pred), self.robot]
         path = self._pull(_dedupe(back[::-1]))
         return path, sum(map(math.dist, path[:-1], path[1:]))
 
@@ -805,10 +806,6 @@ def _normals(shape: shapely.Geometry) -> list[np.ndarray]:
             # counter-clockwise hull: the outward normal is (e_y, -e_x); push inward
             out.append(np.array([-e[1], e[0]]) / n)
     return out
-
-
-def _segment(a: Point, b: Point) -> shapely.Geometry:
-    return shapely.LineString([a, b]) if a != b else shapely.Point(a)
 
 
 def _dedupe(path: list[Point]) -> list[Point]:

@@ -26,6 +26,7 @@ from movplan.events import (
 )
 from movplan.push import CONTACT_CONE, Space
 from movplan.scene import parse_scene
+from movplan.testing import assert_runs_equal
 from recorder.mcap_sink import McapSink
 from replay.reader import read_log
 from replay.validate import remote_pushes, validate
@@ -93,15 +94,7 @@ def test_the_paper_figures_keep_the_paper_choices() -> None:
 def test_same_scene_and_seed_give_the_same_events() -> None:
     _, a = run("paper/fig4")
     _, b = run("paper/fig4")
-    strip = [
-        dataclasses.replace(e, planning_time_s=0.0) if hasattr(e, "planning_time_s") else e
-        for e in a
-    ]
-    strip_b = [
-        dataclasses.replace(e, planning_time_s=0.0) if hasattr(e, "planning_time_s") else e
-        for e in b
-    ]
-    assert strip == strip_b
+    assert_runs_equal(a, b)  # exactly, the wall clock aside
 
 
 def test_a_search_that_finds_nothing_ends_cleanly_and_validates(tmp_path: Path) -> None:
