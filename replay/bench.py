@@ -93,17 +93,16 @@ def validation_sweep(
 def _mode_run(
     scene: Scene, mode: str, seed: int, repeats: int, tmp: Path
 ) -> tuple[str, float | None, float, bool, int]:
-    """One scene in one mode: status, cost (None without a plan), median planning time,
+    """One scene in one mode: status, cost (None without a plan), median planning time
+    (of ``repeats`` runs with no sink: the recorded run's time includes writing its log),
     whether the log validates with ``--physical``'s rules, and its remote pushes."""
     from .validate import remote_pushes
 
     params = resolve_params(scene.planner, seed=seed, mode=mode)
     path = tmp / f"{scene.name}-{mode}-{seed}.mcap"
-    with McapSink(path, force=True) as sink:
+    with McapSink(path, force=True, foxglove=False) as sink:
         res = plan(scene, params, sink)
-    times = [res.planning_time_s]
-    for _ in range(repeats - 1):
-        times.append(plan(scene, params).planning_time_s)
+    times = [plan(scene, params).planning_time_s for _ in range(repeats)]
     log = read_log(path)
     remote = remote_pushes(log) or []
     ok = validate(log, physical=True).ok
