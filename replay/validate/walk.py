@@ -69,24 +69,9 @@ RULES: dict[type[Event], str] = {
 }
 #: the events of one mode only (``params.mode``): in a run of the other they are violations
 EXECUTABLE_ONLY: frozenset[type[Event]] = frozenset({TaskRoute, ClearTask, PushMade, RobotMoved})
-PAPER_ONLY: frozenset[type[Event]] = frozenset(
-    {
-        GridBuilt,
-        SubgoalSampled,
-        EdgesAdded,
-        DijkstraRun,
-        CandidateSequence,
-        LocalMoveStarted,
-        LocalMoveAttempt,
-        SlideProgress,
-        ShoveAsideCall,
-        EdgeDeleted,
-        SubgoalPromoted,
-        VoronoiBuilt,
-        VoronoiPath,
-        VoronoiObjectsDeleted,
-    }
-)
+#: the events both modes write; every other one belongs to the paper's
+BOTH_MODES: frozenset[type[Event]] = frozenset({RunManifest, SceneLoaded, ObjectMoved, RunResult})
+PAPER_ONLY: frozenset[type[Event]] = frozenset(RULES) - EXECUTABLE_ONLY - BOTH_MODES
 
 
 def check_events(
