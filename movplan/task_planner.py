@@ -388,7 +388,7 @@ class TaskPlanner:
         clearing: list[Option] = []
         advancing: list[tuple[float, Option]] = []
         farthest: list[Option] = []
-        stopped: list[tuple[float, int, np.ndarray, tuple[int, ...], float]] = []
+        stopped: list[tuple[float, int, np.ndarray, tuple[int, ...], float, Region]] = []
         #: contacts a push could start from that the robot cannot reach
         unreached: list[Point] = []
         headings = self.headings + _normals(shape)
@@ -425,7 +425,8 @@ class TaskPlanner:
                     unreached.append(pushable)
                 continue
             approach, a_len = walk
-            before = region.covered(sp, chain)
+            reg = region.pulled() if pull else region
+            before = reg.covered(sp, chain)
             weight = sum(sp.weight[m] for m in chain)
             best: tuple[float, Option] | None = None
             steps: list[Option] = []
@@ -439,20 +440,20 @@ class TaskPlanner:
             while len(left) < whole and (not left or left[-1] > 1e-9):
                 k = len(left) + 1
                 left.append(
-                    region.covered(sp, chain, (float(u[0] * k * step), float(u[1] * k * step)))
+                    reg.covered(sp, chain, (float(u[0] * k * step), float(u[1] * k * step)))
                 )
             n, stop = self._whole_steps(chain, c, u, len(left))
             dists = [(k * step, left[k - 1]) for k in range(1, n + 1)]
             if stop:
                 hit = sp.sweep_hit(chain, u * ((n + 1) * step))
                 if hit is not None:
-                    stopped.append((a_len, hit, u, chain, n * step))
+                    stopped.append((a_len, hit, u, chain, n * step, reg))
                 # the last part-step the sweeps allow: a push stops where it meets
                 # something, not at the last whole step before it
                 last = self._as_far(chain, c, u, n * step, (n + 1) * step)
                 if last - n * step >= MIN_PART_STEP * step:
                     to = (float(u[0] * last), float(u[1] * last))
-                    dists.append((last, region.covered(sp, chain, to)))
+                    dists.append((last, reg.covered(sp, chain, to)))
             for dist, after in dists:
                 out.candidates += 1
                 push = Push(chain, c, (float(u[0] * dist), float(u[1] * dist)), weight, pull)
@@ -485,11 +486,11 @@ class TaskPlanner:
         out.options += _distinct(far, DISPLACING, taken=out.options)
         if depth < MAX_SUBTASK_DEPTH:
             tried: set[int] = set()
-            for _, y, u, chain, s0 in sorted(stopped, key=lambda t: t[0]):
+            for _, y, u, chain, s0, reg in sorted(stopped, key=lambda t: t[0]):
                 if y in tried or not sp.movable[y] or sp.weight[y] > sp.capacity:
                     continue
                 tried.add(y)
-                way = self._needed(chain, u, s0, region, longest)
+                way = self._needed(chain, u, s0, reg, longest)
                 sub = self.clear(y, Region(way, by_reach=False), depth + 1)
                 out.candidates += sub.candidates
                 out.making_way += [o for o in sub.options if not set(o.push.chain) & set(chain)]
@@ -654,8 +655,7 @@ class TaskPlanner:
                 return "interrupted", []
             expansions += 1
             self.load(node)
-            seg, x = node.blocker
-            rest = Region(_line(node.route[seg:]), by_reach=True)
+            x, rest = self.subtask(node)
             task = self.clear(x, rest)
             outcome, n = task.outcome, task.candidates
             self.counts["clear_tasks"] += 1
@@ -688,7 +688,7 @@ class TaskPlanner:
                     ctx.tick(),
                     nid,
                     sp.ids[x],
-                    seg,
+                    node.blocker[0],
                     outcome,
                     tuple(c.id for c, _ in fresh),
                     n,
@@ -697,6 +697,13 @@ class TaskPlanner:
             for child, guess in fresh:
                 heapq.heappush(heap, (child.cost + GREED * guess, child.id, child.id))
         return "no_path", []
+
+    def subtask(self, node: Node) -> tuple[int, Region]:
+        """An evaluated state's subtask: its route's first blocker, and the route from
+        where it meets it on (with the whole route, for pulls)."""
+        assert node.blocker is not None
+        seg, x = node.blocker
+        return x, Region(_line(node.route[seg:]), by_reach=True, whole=_line(node.route))
 
     def _region_key(self, node: Node) -> tuple[object, ...]:
         """A loaded state as the search tells states apart once evaluated: the objects'
@@ -795,6 +802,13 @@ class Region:
 
     geom: shapely.Geometry
     by_reach: bool
+    #: the whole route, the stretch that leads to the object as well: what a pull must
+    #: clear it out of, since a pull drags it back the way the robot came
+    whole: shapely.Geometry | None = None
+
+    def pulled(self) -> Region:
+        """The region a pull clears the object out of."""
+        return self if self.whole is None else Region(self.whole, self.by_reach)
 
     def covered(self, sp: Space, members: tuple[int, ...], shift: Point = (0.0, 0.0)) -> float:
         """How much of it the members take, moved on by ``shift``: route length, or area

@@ -27,9 +27,11 @@ from movplan.events import (
     TaskRoute,
 )
 from movplan.geometry import generalized_distance
+from movplan.local_planner import Context
 from movplan.params import from_manifest
 from movplan.push import CONTACT_CONE, Space
 from movplan.scene import parse_scene
+from movplan.task_planner import Node, Region, TaskPlanner
 from movplan.testing import assert_runs_equal
 from movplan.world import World
 from recorder.mcap_sink import McapSink
@@ -403,3 +405,31 @@ def test_a_push_the_sweeps_allow_keeps_a_sharp_corner_within_half_the_tolerance(
     moved = world.parts(0, np.array([lo, 0.0]))
     depth = -generalized_distance(moved[0], world.parts(1)[0]).distance
     assert depth <= 0.5 * tol + 1e-9
+
+
+def test_a_pull_clears_only_off_the_whole_route() -> None:
+    """A pull drags the object back the way the robot came: out of the route from the
+    blocker on, it may still stand on the stretch that leads there (the dead end's box
+    pulled straight out of the corridor's mouth is still on the robot's way in)."""
+    scene = load_scene(SCENES / "examples/dead-end.json")
+    prm = resolve_params(scene.planner, mode="executable")
+    tp = TaskPlanner(scene, prm, Context(prm, MemorySink(), scene.robot.push_capacity))
+    root = Node(0, -1, tp.robot, tp.space.offsets.copy(), frozenset(), 0.0)
+    tp.evaluate(root)
+    x, region = tp.subtask(root)
+    assert region.whole is not None
+    whole = region.whole
+    task = tp.clear(x, region)
+    pulls = [o for o in task.options if o.push.pull]
+    assert pulls
+    sp = tp.space
+    for o in pulls:
+        # a pull that is judged to clear leaves the object's reach off the whole route
+        offsets = sp.offsets.copy()
+        sp.apply(o.push)
+        on_route = sp.inflated(x).intersection(whole).length
+        sp.set_offsets(offsets)
+        assert task.outcome != "cleared" or on_route <= 1e-9, (o.push.shift, on_route)
+    # and by the stretch from the blocker on alone, one of them would have been
+    rest_only = tp.clear(x, Region(region.geom, by_reach=True))
+    assert rest_only.outcome == "cleared" and rest_only.options[0].push.pull
