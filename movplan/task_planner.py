@@ -42,7 +42,6 @@ import scipy.sparse
 import scipy.sparse.csgraph
 import scipy.spatial
 import shapely
-from shapely import affinity
 
 from .events import (
     ClearOutcome,
@@ -436,12 +435,10 @@ class TaskPlanner:
                 whole += 1
             # how much of the region each whole step leaves the chain in, up to the first
             # that clears it: feasibility need only be asked that far
-            left: list[float] = []
-            while len(left) < whole and (not left or left[-1] > 1e-9):
-                k = len(left) + 1
-                left.append(
-                    reg.covered(sp, chain, (float(u[0] * k * step), float(u[1] * k * step)))
-                )
+            ks = np.arange(1, whole + 1)
+            along = reg.covered_along(sp, chain, np.stack([u[0] * ks * step, u[1] * ks * step], 1))
+            clears = np.flatnonzero(along <= 1e-9)
+            left = along[: clears[0] + 1 if len(clears) else whole].tolist()
             n, stop = self._whole_steps(chain, c, u, len(left))
             dists = [(k * step, left[k - 1]) for k in range(1, n + 1)]
             if stop:
@@ -813,12 +810,24 @@ class Region:
     def covered(self, sp: Space, members: tuple[int, ...], shift: Point = (0.0, 0.0)) -> float:
         """How much of it the members take, moved on by ``shift``: route length, or area
         (measured with the region moved back instead, which measures the same)."""
-        geom = self.geom
-        if shift != (0.0, 0.0):
-            geom = affinity.translate(geom, -shift[0], -shift[1])
-        if self.by_reach:
-            return float(sum(geom.intersection(sp.inflated(m)).length for m in members))
-        return float(sum(geom.intersection(sp.placed(m)).area for m in members))
+        return float(self.covered_along(sp, members, np.array([shift]))[0])
+
+    def covered_along(self, sp: Space, members: tuple[int, ...], shifts: np.ndarray) -> np.ndarray:
+        """``covered`` for each of many shifts (K x 2) at once (a push's every whole step
+        in one call of each shapely function, not one call a step)."""
+        k = len(shifts)
+        many = np.full(k, self.geom, dtype=object)
+        coords = shapely.get_coordinates(many)
+        many = shapely.set_coordinates(
+            many.copy(), coords - np.repeat(shifts, len(coords) // max(k, 1), axis=0)
+        )
+        total = np.zeros(k)
+        for m in members:
+            if self.by_reach:
+                total = total + shapely.length(shapely.intersection(many, sp.inflated(m)))
+            else:
+                total = total + shapely.area(shapely.intersection(many, sp.placed(m)))
+        return total
 
 
 @dataclass

@@ -433,3 +433,31 @@ def test_a_pull_clears_only_off_the_whole_route() -> None:
     # and by the stretch from the blocker on alone, one of them would have been
     rest_only = tp.clear(x, Region(region.geom, by_reach=True))
     assert rest_only.outcome == "cleared" and rest_only.options[0].push.pull
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    shifts=st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), min_size=1, max_size=12),
+    by_reach=st.booleans(),
+)
+def test_a_region_measures_many_shifts_as_it_does_each(
+    shifts: list[tuple[float, float]], by_reach: bool
+) -> None:
+    """The batched measure of a push's steps is the region moved back by each shift and
+    intersected with the object, one at a time."""
+    sp = Space(box_scene(1.0, 0.6, 30.0), 0.01)
+    geom = (
+        shapely.LineString([(1, 1), (5, 5.5), (9, 5)])
+        if by_reach
+        else shapely.box(4.0, 3.0, 7.0, 6.0).union(shapely.box(2.0, 5.0, 3.0, 8.0))
+    )
+    region = Region(geom, by_reach=by_reach)
+    got = region.covered_along(sp, (0,), np.asarray(shifts, dtype=np.float64))
+    for (dx, dy), g in zip(shifts, got.tolist(), strict=True):
+        back = shapely.affinity.translate(geom, -dx, -dy)
+        want = (
+            back.intersection(sp.inflated(0)).length
+            if by_reach
+            else back.intersection(sp.placed(0)).area
+        )
+        assert g == pytest.approx(want, rel=1e-12, abs=1e-12)
