@@ -306,6 +306,22 @@ class Space:
             return False
         return next(self._met(chain, swept), None) is None
 
+    def stays_off_robot(
+        self, chain: Sequence[int], c: Point, shift: np.ndarray, pull: bool = False
+    ) -> bool:
+        """Whether the chain moved by ``shift`` keeps off the robot the way the motions
+        are made (and validated) one after the other: a push moves the chain while the
+        robot stands at ``c``, then the robot; a pull moves the robot, then the object up
+        to it. Relative to the chain the robot's centre goes from ``c`` by ``-shift`` (a
+        push) or ``+shift`` (a pull): a convex chain never meets it, a non-convex one's
+        other arm may (the robot in an L's inner corner, pushing it along the corner's
+        bisector, is swept over by the L's upright)."""
+        dx, dy = (
+            (float(shift[0]), float(shift[1])) if pull else (-float(shift[0]), -float(shift[1]))
+        )
+        seg = segment(c, (c[0] + dx, c[1] + dy))
+        return not any(self.inflated(m).intersects(seg) for m in chain)
+
     def apply(self, push: Push) -> None:
         for m in push.chain:
             self.offsets[m] = self.offsets[m] + np.asarray(push.shift)

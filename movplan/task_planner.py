@@ -439,7 +439,7 @@ class TaskPlanner:
             along = reg.covered_along(sp, chain, np.stack([u[0] * ks * step, u[1] * ks * step], 1))
             clears = np.flatnonzero(along <= 1e-9)
             left = along[: clears[0] + 1 if len(clears) else whole].tolist()
-            n, stop = self._whole_steps(chain, c, u, len(left))
+            n, stop = self._whole_steps(chain, c, u, len(left), pull)
             dists = [(k * step, left[k - 1]) for k in range(1, n + 1)]
             if stop:
                 hit = sp.sweep_hit(chain, u * ((n + 1) * step))
@@ -447,7 +447,7 @@ class TaskPlanner:
                     stopped.append((a_len, hit, u, chain, n * step, reg))
                 # the last part-step the sweeps allow: a push stops where it meets
                 # something, not at the last whole step before it
-                last = self._as_far(chain, c, u, n * step, (n + 1) * step)
+                last = self._as_far(chain, c, u, n * step, (n + 1) * step, pull)
                 if last - n * step >= MIN_PART_STEP * step:
                     to = (float(u[0] * last), float(u[1] * last))
                     dists.append((last, reg.covered(sp, chain, to)))
@@ -509,15 +509,21 @@ class TaskPlanner:
                 out.making_way += sub.options
         return out
 
-    def _pushable(self, chain: tuple[int, ...], c: Point, u: np.ndarray, dist: float) -> bool:
-        """Whether the robot at ``c`` can push ``chain`` ``dist`` along ``u``: the chain's
-        sweeps and the robot's capsule clear."""
+    def _pushable(
+        self, chain: tuple[int, ...], c: Point, u: np.ndarray, dist: float, pull: bool
+    ) -> bool:
+        """Whether the robot at ``c`` can push (or pull) ``chain`` ``dist`` along ``u``: the
+        chain's sweeps and the robot's capsule clear, and the chain keeps off the robot."""
         sp = self.space
         end = (c[0] + float(u[0]) * dist, c[1] + float(u[1]) * dist)
-        return sp.sweep_clear(chain, u * dist) and sp.segment_clear(c, end, chain)
+        return (
+            sp.sweep_clear(chain, u * dist)
+            and sp.segment_clear(c, end, chain)
+            and sp.stays_off_robot(chain, c, u * dist, pull)
+        )
 
     def _whole_steps(
-        self, chain: tuple[int, ...], c: Point, u: np.ndarray, limit: int
+        self, chain: tuple[int, ...], c: Point, u: np.ndarray, limit: int, pull: bool
     ) -> tuple[int, bool]:
         """How many whole steps (at most ``limit``) the robot at ``c`` can push ``chain``
         along ``u``, and whether something stops it short of ``limit``. A sweep clear that
@@ -526,12 +532,12 @@ class TaskPlanner:
         step = self.h
         if limit == 0:
             return 0, False
-        if not self._pushable(chain, c, u, step):
+        if not self._pushable(chain, c, u, step, pull):
             return 0, True
         lo, probe = 1, 2
         while lo < limit:
             at = min(probe, limit)
-            if not self._pushable(chain, c, u, at * step):
+            if not self._pushable(chain, c, u, at * step, pull):
                 hi = at
                 break
             lo, probe = at, probe * 2
@@ -539,20 +545,20 @@ class TaskPlanner:
             return limit, False
         while hi - lo > 1:
             mid = (lo + hi) // 2
-            if self._pushable(chain, c, u, mid * step):
+            if self._pushable(chain, c, u, mid * step, pull):
                 lo = mid
             else:
                 hi = mid
         return lo, True
 
     def _as_far(
-        self, chain: tuple[int, ...], c: Point, u: np.ndarray, lo: float, hi: float
+        self, chain: tuple[int, ...], c: Point, u: np.ndarray, lo: float, hi: float, pull: bool
     ) -> float:
         """The farthest push in [lo, hi) the robot can make, to ``BISECTIONS`` halvings (lo
         is known to be possible, hi not)."""
         for _ in range(BISECTIONS):
             mid = 0.5 * (lo + hi)
-            if self._pushable(chain, c, u, mid):
+            if self._pushable(chain, c, u, mid, pull):
                 lo = mid
             else:
                 hi = mid

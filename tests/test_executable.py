@@ -461,3 +461,41 @@ def test_a_region_measures_many_shifts_as_it_does_each(
             else back.intersection(sp.placed(0)).area
         )
         assert g == pytest.approx(want, rel=1e-12, abs=1e-12)
+
+
+def test_a_non_convex_object_is_not_pushed_over_the_robot() -> None:
+    """The robot in an L's inner corner, pushing it down and to the left: the sweeps clear
+    everything else and the robot's capsule clears everything else, but the L's upright
+    moves onto the robot where it stands (the validator moves the chain first). Found on
+    mog25 by ``validate --physical``."""
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "ell",
+        "workspace": {"min": [0, 0], "max": [10, 10]},
+        "robot": {"radius": 0.3, "start": [1, 1], "goal": [9, 9]},
+        "objects": [
+            {
+                "id": "ell",
+                "weight": 1.0,
+                "parts": [[[3, 3], [7, 3], [7, 4], [3, 4]], [[6, 4], [7, 4], [7, 7], [6, 7]]],
+            },
+            {"id": "box", "weight": 1.0, "parts": [[[1, 6], [2, 6], [2, 7], [1, 7]]]},
+        ],
+    }
+    space = Space(parse_scene(json.loads(json.dumps(doc)), "ell"), 0.01)
+    u = np.array([-0.5, -math.sqrt(3) / 2])
+    # a contact on the bar's top face, next to the upright
+    c = min(
+        (p for p in space.contacts(0, u, 0.05) if p[1] < 4.5),
+        key=lambda p: math.dist(p, (5.7, 4.3)),
+    )
+    shift = u * 0.3
+    end = (c[0] + shift[0], c[1] + shift[1])
+    assert space.sweep_clear((0,), shift) and space.segment_clear(c, end, (0,))
+    upright = shapely.affinity.translate(shapely.box(6, 4, 7, 7), *shift)
+    assert upright.distance(shapely.Point(c)) < 0.3 - 0.01
+    assert not space.stays_off_robot((0,), c, shift)
+    # the box, convex, pushed from behind keeps off the robot, and so does a pull of it
+    cb = space.contacts(1, u, 0.05)[0]
+    assert space.stays_off_robot((1,), cb, shift)
+    assert space.stays_off_robot((1,), space.contacts(1, -u, 0.05)[0], shift, pull=True)
