@@ -107,3 +107,15 @@ def test_no_path_says_why_and_shows_no_cost(tmp_path: Path) -> None:
     assert "why " in r.stdout and "wall is immovable" in r.stdout
     assert "cost       -" in r.stdout
     assert f"wrote      {tmp_path / 'w.mcap'}" in r.stdout and "movplan validate" in r.stdout
+
+
+def test_an_executable_run_reports_its_pushes_not_subgoals() -> None:
+    """The executable mode has no subgoals: its summary counts the pushes and pulls the plan
+    makes and the subtasks the search took (the dead end: one pull, then pushes)."""
+    r = movplan("plan", str(SCENES / "examples/dead-end.json"), "--mode", "executable")
+    assert r.returncode == 0, r.stderr
+    assert "subgoals" not in r.stdout
+    line = next(x for x in r.stdout.splitlines() if x.startswith("pushes "))
+    assert "1 pull," in line and "subtasks" in line
+    r = movplan("plan", str(SCENES / "paper/fig2.json"))
+    assert "subgoals   " in r.stdout and "pushes " not in r.stdout

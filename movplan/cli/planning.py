@@ -57,7 +57,13 @@ class WhySink:
         )
 
 
-def summary(result: PlanResult, scene_name: str, why: str = "") -> str:
+def _count(n: int, one: str, many: str) -> str:
+    return f"{n} {one if n == 1 else many}"
+
+
+def summary(result: PlanResult, scene_name: str, why: str = "", executable: bool = False) -> str:
+    """The run in a few lines; an executable-mode run reports its pushes, not subgoals (it
+    has none)."""
     c = result.counters
     cost = (
         f"total {result.cost.total:.3f} = robot path {result.cost.robot_length:.3f}"
@@ -70,7 +76,14 @@ def summary(result: PlanResult, scene_name: str, why: str = "") -> str:
         f"status     {result.status}",
         *([why] if why and result.status != "success" else []),
         f"cost       {cost}",
-        f"subgoals   {len(result.subgoals)} on the chain: {' '.join(map(str, result.subgoals))}",
+        (
+            f"pushes     {_count(c['pushes'], 'push', 'pushes')}, "
+            f"{_count(c['pulls'], 'pull', 'pulls')}, after "
+            f"{_count(c['clear_tasks'], 'subtask', 'subtasks')}"
+            if executable
+            else f"subgoals   {len(result.subgoals)} on the chain: "
+            f"{' '.join(map(str, result.subgoals))}"
+        ),
         "moved      "
         + (
             ", ".join(
@@ -250,7 +263,9 @@ def plan_cmd(
     if json_out:
         typer.echo(json.dumps(result_to_json(result), indent=2))
     else:
-        typer.echo(summary(result, sc.name, why.reason()))
+        typer.echo(
+            summary(result, sc.name, why.reason(), executable=params.mode == EXECUTABLE_MODE)
+        )
         wrote = [p for p in (out, rrd) if p is not None]
         if wrote:
             typer.echo("wrote      " + ", ".join(str(p) for p in wrote))
