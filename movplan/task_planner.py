@@ -43,6 +43,7 @@ import scipy.sparse.csgraph
 import scipy.spatial
 import shapely
 
+from .errors import ResourceError
 from .events import (
     ClearOutcome,
     ClearTask,
@@ -54,6 +55,7 @@ from .events import (
     Sink,
     TaskRoute,
 )
+from .global_planner import default_memory_limit
 from .local_planner import Context, Motion, Runs
 from .params import PlanParams
 from .push import Push, Space, segment
@@ -107,6 +109,10 @@ DISTINCT_DEG = 30.0
 #: weight of the route's estimate against the cost so far (weighted A*: above 1 trades the
 #: plan's cost for fewer states)
 GREED = 5.0
+#: bytes a roadmap point costs while planning (its coordinates, about 4 edges with their
+#: lengths and exact checks, the sparse graph, the Dijkstras' arrays): the 50 m warehouse's
+#: 57,477 points took 80 MB above the interpreter, rounded up
+BYTES_PER_POINT = 1600
 #: roadmap points within this many steps are joined (a lattice point's 8 neighbours)
 NEIGHBOUR_STEPS = 1.5
 #: how far inside the free space its edge points are, in tolerances
@@ -917,6 +923,27 @@ def _dedupe(path: list[Point]) -> list[Point]:
     return out
 
 
+def roadmap_memory(scene: Scene) -> tuple[float, float, float]:
+    """The roadmap's lattice step, its points at most (the whole workspace's lattice) and an
+    estimate of the bytes planning on it needs."""
+    h = scene.robot.radius * STEP_RADII
+    (x0, y0), (x1, y1) = scene.workspace.min, scene.workspace.max
+    points = ((x1 - x0) / h + 1) * ((y1 - y0) / h + 1)
+    return h, points, points * BYTES_PER_POINT
+
+
+def check_roadmap_memory(scene: Scene, limit: int | None) -> None:
+    """Refuse, before allocating, a roadmap that would need more than ``limit`` bytes."""
+    h, points, need = roadmap_memory(scene)
+    cap = default_memory_limit() if limit is None else limit
+    if not need <= cap:
+        raise ResourceError(
+            f"the executable mode's roadmap of up to {points:,.0f} points (every {h:g} m, half "
+            f"the robot's radius) needs about {need / 2**30:.3g} GiB, more than the limit of "
+            f"{cap / 2**30:.3g} GiB (--max-memory)"
+        )
+
+
 def plan_executable(
     scene: Scene,
     prm: PlanParams,
@@ -926,7 +953,10 @@ def plan_executable(
     runs: Runs = Runs(),
     max_memory: int | None = None,
 ) -> PlanResult:
-    """The executable mode's run: the task level of the module's docstring."""
+    """The executable mode's run: the task level of the module's docstring. A roadmap that
+    would need more than ``max_memory`` bytes (default half the machine's) is refused
+    before anything is allocated."""
+    check_roadmap_memory(scene, max_memory)
     t0 = time.perf_counter()
     ctx = Context(prm, out, scene.robot.push_capacity, runs=runs)
     world0 = World(scene)

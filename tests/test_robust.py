@@ -267,12 +267,34 @@ def test_a_png_that_cannot_be_written_leaves_no_svg_either(
         (FIG2, "--cell-size", "0.001"),
         (str(SCENES / "bench" / "warehouse-50m-200.json"), "--samples-per-cell", "100000"),
         (FIG2, "--max-memory", "0.00001"),
+        (FIG2, "--mode", "executable", "--max-memory", "0.00001"),
     ],
 )
 def test_a_grid_too_large_is_refused_before_allocating(args: tuple[str, ...]) -> None:
     t0 = time.monotonic()
     line = one_line(movplan("plan", *args))
     assert "needs about" in line and "GiB" in line and "--max-memory" in line
+    assert time.monotonic() - t0 < 30
+
+
+def test_an_executable_roadmap_too_large_is_refused_before_allocating(tmp_path: Path) -> None:
+    """A 20 km square workspace: the executable mode's lattice (every half robot radius)
+    would be 1.8e10 points; under the default limit (half the machine's memory) the run is
+    refused in one line naming the size, and no log is left looking complete."""
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "huge",
+        "workspace": {"min": [0, 0], "max": [20000, 20000]},
+        "robot": {"radius": 0.3, "start": [1, 1], "goal": [19999, 19999]},
+        "objects": [],
+    }
+    scene = tmp_path / "huge.json"
+    scene.write_text(json.dumps(doc))
+    out = tmp_path / "run.mcap"
+    t0 = time.monotonic()
+    line = one_line(movplan("plan", str(scene), "--mode", "executable", "--out", str(out)))
+    assert "roadmap" in line and "points" in line and "--max-memory" in line
+    assert not out.exists()
     assert time.monotonic() - t0 < 30
 
 
