@@ -97,8 +97,9 @@ MAX_CONTACTS = 48
 #: headings at least ``DISTINCT_DEG`` apart
 CLEARING = 3
 ADVANCING = 2
-#: and, where nothing clears, the farthest pushes on other headings
-DISPLACING = 3
+#: and, where nothing clears, the farthest push on another heading (a push that neither
+#: clears nor advances is the last resort: more of them widen the search, not deepen it)
+DISPLACING = 1
 #: subtasks within subtasks: clear Y out of the way of X's push (1 level), and how many such
 #: objects Y per subtask
 MAX_SUBTASK_DEPTH = 1
@@ -289,6 +290,44 @@ class TaskPlanner:
             tried = reach * self.h
         return None
 
+    def _attach_start(
+        self, p: Point, dist: np.ndarray, usable: np.ndarray, closed: set[int] | None
+    ) -> tuple[int, float] | None:
+        """Where a route leaves the robot at ``p``: the roadmap point it joins at the least
+        cost, its straight segment clear of the immovables and priced as the roadmap's
+        edges are (1 + the crossing's ``CROSSING + weight`` a unit length where it meets a
+        movable, none where it meets one closed or too heavy), plus ``dist`` there. A robot
+        that has just pushed stands beside the object: a segment through the object's reach
+        would make the route cross it again when a way along it is as short."""
+        rm, sp = self.map, self.space
+        shut = self.closed if closed is None else closed
+        tried = 0.0
+        for reach in ATTACH_REACH:
+            ks = rm.near(p, reach * self.h)
+            ks = ks[usable[ks]]
+            q = rm.pts[ks]
+            seg = np.hypot(q[:, 0] - p[0], q[:, 1] - p[1])
+            keep = (seg >= tried) & np.isfinite(dist[ks])
+            ks, q, seg = ks[keep], q[keep], seg[keep]
+            tried = reach * self.h
+            if not len(ks):
+                continue
+            a = np.repeat(np.asarray([p], dtype=np.float64), len(ks), 0)
+            segs = shapely.linestrings(np.stack([a, q], axis=1))
+            ok = ~shapely.intersects(sp.static, segs)
+            free = sp.segments_clear(a, q)
+            price = np.ones(len(ks))
+            for o in np.flatnonzero(ok & ~free).tolist():
+                hit = sp.blocker(p, (float(q[o, 0]), float(q[o, 1])))
+                w = math.inf if hit is None else sp.weight[hit]
+                price[o] = math.inf if hit in shut or w > sp.capacity else 1.0 + CROSSING + w
+            cost = np.where(ok, seg * price + dist[ks], math.inf)
+            order = np.lexsort((ks, cost))
+            best = int(order[0])
+            if math.isfinite(float(cost[best])):
+                return int(ks[best]), float(cost[best])
+        return None
+
     def route(
         self, target: Point | None = None, closed: set[int] | None = None
     ) -> tuple[list[Point], float] | None:
@@ -306,7 +345,7 @@ class TaskPlanner:
             g, directed=False, indices=end_at[0], return_predecessors=True
         )
         dist = dist + end_at[1]
-        start_at = self._attach(self.robot, dist, finite, static_only=True)
+        start_at = self._attach_start(self.robot, dist, finite, closed)
         if start_at is None:
             return None
         path = [self.robot, *self.map.back(start_at[0], pred), end]

@@ -499,3 +499,34 @@ def test_a_non_convex_object_is_not_pushed_over_the_robot() -> None:
     cb = space.contacts(1, u, 0.05)[0]
     assert space.stays_off_robot((1,), cb, shift)
     assert space.stays_off_robot((1,), space.contacts(1, -u, 0.05)[0], shift, pull=True)
+
+
+def test_a_route_from_beside_an_object_leaves_it_alone() -> None:
+    """The robot where a push or pull leaves it, beside the box on the goal's side of it: its
+    route to the goal does not cross the box. The segment that joins the robot to the
+    roadmap is priced as the roadmap's edges are (it crossed the box's reach, unpriced, from
+    4 of these 240 places, and the search cleared the same box again)."""
+    doc: dict[str, Any] = {
+        "format": "movplan.scene/1",
+        "name": "beside",
+        "workspace": {"min": [0, 0], "max": [10, 10]},
+        "robot": {"radius": 0.3, "start": [1, 1], "goal": [9, 9]},
+        "objects": [{"id": "box", "weight": 1.0, "parts": [[[4, 4], [6, 4], [6, 6], [4, 6]]]}],
+    }
+    tried = 0
+    for gx, gy in [(1, 5), (5, 1), (9, 5), (5, 9), (1, 1), (9, 9)]:
+        doc["robot"]["goal"] = [gx, gy]
+        scene = parse_scene(json.loads(json.dumps(doc)), "beside")
+        prm = resolve_params(scene.planner, mode="executable")
+        tp = TaskPlanner(scene, prm, Context(prm, MemorySink(), scene.robot.push_capacity))
+        for k in range(16):
+            a = 2 * math.pi * k / 16
+            for c in tp.space.contacts(0, np.array([math.cos(a), math.sin(a)]), 0.05)[:5]:
+                if (c[0] - 5) * (gx - 5) + (c[1] - 5) * (gy - 5) <= 0:
+                    continue
+                tp.robot = c
+                found = tp.route()
+                assert found is not None
+                assert tp.first_blocker(found[0]) is None, (c, (gx, gy))
+                tried += 1
+    assert tried == 240
