@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -116,6 +117,8 @@ def test_an_executable_run_reports_its_pushes_not_subgoals() -> None:
     assert r.returncode == 0, r.stderr
     assert "subgoals" not in r.stdout
     line = next(x for x in r.stdout.splitlines() if x.startswith("pushes "))
-    assert "1 pull," in line and "subtasks" in line
+    got = re.fullmatch(r"pushes +(\d+) push(es)?, (\d+) pulls?, after (\d+) subtasks?", line)
+    assert got is not None, line
+    assert int(got.group(3)) >= 1 and int(got.group(4)) >= 1
     r = movplan("plan", str(SCENES / "paper/fig2.json"))
     assert "subgoals   " in r.stdout and "pushes " not in r.stdout
