@@ -316,10 +316,8 @@ class Space:
         push) or ``+shift`` (a pull): a convex chain never meets it, a non-convex one's
         other arm may (the robot in an L's inner corner, pushing it along the corner's
         bisector, is swept over by the L's upright)."""
-        dx, dy = (
-            (float(shift[0]), float(shift[1])) if pull else (-float(shift[0]), -float(shift[1]))
-        )
-        seg = segment(c, (c[0] + dx, c[1] + dy))
+        way = 1.0 if pull else -1.0
+        seg = segment(c, (c[0] + way * float(shift[0]), c[1] + way * float(shift[1])))
         return not any(self.inflated(m).intersects(seg) for m in chain)
 
     def apply(self, push: Push) -> None:

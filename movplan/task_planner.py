@@ -259,12 +259,15 @@ class TaskPlanner:
         usable: np.ndarray,
         *,
         static_only: bool = False,
+        priced: set[int] | None = None,
         reaches: Sequence[int] = ATTACH_REACH,
     ) -> tuple[int, float] | None:
         """The roadmap point the robot at ``p`` joins (by a clear straight segment) at the
         least cost, and that cost: the segment's length, plus ``dist`` there if given.
         ``static_only``: the segment need only clear the immovables and the border (a
-        route's ends may cross movables: they are what the route is to clear)."""
+        route's ends may cross movables: they are what the route is to clear). ``priced``
+        (the closed objects): as ``static_only``, the segment priced as the roadmap's edges
+        are where it meets a movable (``_join_prices``)."""
         rm = self.map
         tried = 0.0
         for reach in reaches:
@@ -275,13 +278,19 @@ class TaskPlanner:
             q = rm.pts[ks]
             seg = np.hypot(q[:, 0] - p[0], q[:, 1] - p[1])
             keep = seg >= tried
-            ks, seg = ks[keep], seg[keep]
-            cost = seg + (dist[ks] if dist is not None else 0.0)
+            ks, q, seg = ks[keep], q[keep], seg[keep]
+            base = dist[ks] if dist is not None else 0.0
+            if priced is not None:
+                cost = seg * self._join_prices(p, q, priced) + base
+            else:
+                cost = seg + base
             for o in np.lexsort((ks, cost)).tolist():
                 if not math.isfinite(float(cost[o])):
                     break
                 k = int(ks[o])
-                if static_only:
+                if priced is not None:
+                    ok = True  # the price holds the checks
+                elif static_only:
                     ok = not self.space.static.intersects(segment(p, rm.point(k)))
                 else:
                     ok = self.space.segment_clear(p, rm.point(k))
@@ -290,43 +299,24 @@ class TaskPlanner:
             tried = reach * self.h
         return None
 
-    def _attach_start(
-        self, p: Point, dist: np.ndarray, usable: np.ndarray, closed: set[int] | None
-    ) -> tuple[int, float] | None:
-        """Where a route leaves the robot at ``p``: the roadmap point it joins at the least
-        cost, its straight segment clear of the immovables and priced as the roadmap's
-        edges are (1 + the crossing's ``CROSSING + weight`` a unit length where it meets a
-        movable, none where it meets one closed or too heavy), plus ``dist`` there. A robot
-        that has just pushed stands beside the object: a segment through the object's reach
-        would make the route cross it again when a way along it is as short."""
-        rm, sp = self.map, self.space
-        shut = self.closed if closed is None else closed
-        tried = 0.0
-        for reach in ATTACH_REACH:
-            ks = rm.near(p, reach * self.h)
-            ks = ks[usable[ks]]
-            q = rm.pts[ks]
-            seg = np.hypot(q[:, 0] - p[0], q[:, 1] - p[1])
-            keep = (seg >= tried) & np.isfinite(dist[ks])
-            ks, q, seg = ks[keep], q[keep], seg[keep]
-            tried = reach * self.h
-            if not len(ks):
-                continue
-            a = np.repeat(np.asarray([p], dtype=np.float64), len(ks), 0)
-            segs = shapely.linestrings(np.stack([a, q], axis=1))
-            ok = ~shapely.intersects(sp.static, segs)
-            free = sp.segments_clear(a, q)
-            price = np.ones(len(ks))
-            for o in np.flatnonzero(ok & ~free).tolist():
-                hit = sp.blocker(p, (float(q[o, 0]), float(q[o, 1])))
-                w = math.inf if hit is None else sp.weight[hit]
-                price[o] = math.inf if hit in shut or w > sp.capacity else 1.0 + CROSSING + w
-            cost = np.where(ok, seg * price + dist[ks], math.inf)
-            order = np.lexsort((ks, cost))
-            best = int(order[0])
-            if math.isfinite(float(cost[best])):
-                return int(ks[best]), float(cost[best])
-        return None
+    def _join_prices(self, p: Point, q: np.ndarray, shut: set[int]) -> np.ndarray:
+        """What a unit length of each segment from ``p`` to a point of ``q`` costs: inf
+        through the immovables or the border, 1 where it meets no movable, and where it
+        does ``1 + CROSSING + weight`` of the first it meets (inf if that one is ``shut``
+        or too heavy), as the roadmap's edges are priced. A robot that has just pushed
+        stands beside the object: unpriced, its route's first segment could cut through
+        the object's reach and the search would clear the same object again."""
+        sp = self.space
+        a = np.repeat(np.asarray([p], dtype=np.float64), len(q), 0)
+        ok = ~shapely.intersects(sp.static, shapely.linestrings(np.stack([a, q], axis=1)))
+        free = sp.segments_clear(a, q)
+        price = np.where(ok, 1.0, math.inf)
+        for o in np.flatnonzero(ok & ~free).tolist():
+            hit = sp.blocker(p, (float(q[o, 0]), float(q[o, 1])))
+            w = math.inf if hit is None else sp.weight[hit]
+            price[o] = math.inf if hit in shut or w > sp.capacity else 1.0 + CROSSING + w
+        out: np.ndarray = price
+        return out
 
     def route(
         self, target: Point | None = None, closed: set[int] | None = None
@@ -335,7 +325,8 @@ class TaskPlanner:
         roadmap, crossing the movables at their cost (``closed`` ones not at all, default
         the state's); None if the target is closed off."""
         end = self.goal if target is None else target
-        pen = self.map.penalty(self.closed if closed is None else closed)
+        shut = self.closed if closed is None else closed
+        pen = self.map.penalty(shut)
         g = self.map.graph(pen)
         finite = np.isfinite(pen)
         end_at = self._attach(end, None, finite, static_only=True)
@@ -345,7 +336,7 @@ class TaskPlanner:
             g, directed=False, indices=end_at[0], return_predecessors=True
         )
         dist = dist + end_at[1]
-        start_at = self._attach_start(self.robot, dist, finite, closed)
+        start_at = self._attach(self.robot, dist, finite, priced=shut)
         if start_at is None:
             return None
         path = [self.robot, *self.map.back(start_at[0], pred), end]
