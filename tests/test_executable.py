@@ -307,18 +307,23 @@ def test_a_paper_event_in_an_executable_run_is_caught(tmp_path: Path) -> None:
 # the push geometry ------------------------------------------------------------------------
 
 
+def room(name: str, objects: list[dict[str, Any]], goal: tuple[float, float] = (9, 9)) -> Any:
+    """A 10 m square room with ``objects``, the robot (radius 0.3) from (1, 1) to ``goal``."""
+    doc = {
+        "format": "movplan.scene/1",
+        "name": name,
+        "workspace": {"min": [0, 0], "max": [10, 10]},
+        "robot": {"radius": 0.3, "start": [1, 1], "goal": list(goal)},
+        "objects": objects,
+    }
+    return parse_scene(json.loads(json.dumps(doc)), name)
+
+
 def box_scene(w: float, h: float, angle: float) -> Any:
     poly = shapely.affinity.rotate(shapely.box(-w / 2, -h / 2, w / 2, h / 2), angle)
     pts = [list(map(float, p)) for p in shapely.get_coordinates(shapely.orient_polygons(poly))[:-1]]
     pts = [[x + 5.0, y + 5.0] for x, y in pts]
-    doc = {
-        "format": "movplan.scene/1",
-        "name": "box",
-        "workspace": {"min": [0, 0], "max": [10, 10]},
-        "robot": {"radius": 0.3, "start": [1, 1], "goal": [9, 9]},
-        "objects": [{"id": "b", "weight": 1.0, "parts": [pts]}],
-    }
-    return parse_scene(doc, "box")
+    return room("box", [{"id": "b", "weight": 1.0, "parts": [pts]}])
 
 
 @settings(max_examples=40, deadline=None)
@@ -378,12 +383,9 @@ def test_a_push_the_sweeps_allow_keeps_a_sharp_corner_within_half_the_tolerance(
     tri = [[0.0, 0.0], [-math.cos(half), math.sin(half)], [-math.cos(half), -math.sin(half)]]
     rot = shapely.affinity.rotate(shapely.Polygon(tri), tilt, origin=(0, 0))
     pts = [[x + 5.0, y + 5.0] for x, y in shapely.get_coordinates(rot)[:-1].tolist()]
-    doc = {
-        "format": "movplan.scene/1",
-        "name": "tip",
-        "workspace": {"min": [0, 0], "max": [10, 10]},
-        "robot": {"radius": 0.3, "start": [1, 1], "goal": [9, 9]},
-        "objects": [
+    scene = room(
+        "tip",
+        [
             {
                 "id": "t",
                 "weight": 1.0,
@@ -391,8 +393,7 @@ def test_a_push_the_sweeps_allow_keeps_a_sharp_corner_within_half_the_tolerance(
             },
             {"id": "b", "weight": 1.0, "parts": [[[6, 3], [8, 3], [8, 7], [6, 7]]]},
         ],
-    }
-    scene = parse_scene(json.loads(json.dumps(doc)), "tip")
+    )
     tol = 0.01
     space = Space(scene, tol)
     u = np.array([1.0, 0.0])
@@ -468,21 +469,13 @@ def test_a_non_convex_object_is_not_pushed_over_the_robot() -> None:
     everything else and the robot's capsule clears everything else, but the L's upright
     moves onto the robot where it stands (the validator moves the chain first). Found on
     mog25 by ``validate --physical``."""
-    doc = {
-        "format": "movplan.scene/1",
-        "name": "ell",
-        "workspace": {"min": [0, 0], "max": [10, 10]},
-        "robot": {"radius": 0.3, "start": [1, 1], "goal": [9, 9]},
-        "objects": [
-            {
-                "id": "ell",
-                "weight": 1.0,
-                "parts": [[[3, 3], [7, 3], [7, 4], [3, 4]], [[6, 4], [7, 4], [7, 7], [6, 7]]],
-            },
-            {"id": "box", "weight": 1.0, "parts": [[[1, 6], [2, 6], [2, 7], [1, 7]]]},
-        ],
-    }
-    space = Space(parse_scene(json.loads(json.dumps(doc)), "ell"), 0.01)
+    ell = [[[3, 3], [7, 3], [7, 4], [3, 4]], [[6, 4], [7, 4], [7, 7], [6, 7]]]
+    box = [[[1, 6], [2, 6], [2, 7], [1, 7]]]
+    objects = [
+        {"id": "ell", "weight": 1.0, "parts": ell},
+        {"id": "box", "weight": 1.0, "parts": box},
+    ]
+    space = Space(room("ell", objects), 0.01)
     u = np.array([-0.5, -math.sqrt(3) / 2])
     # a contact on the bar's top face, next to the upright
     c = min(
@@ -506,17 +499,10 @@ def test_a_route_from_beside_an_object_leaves_it_alone() -> None:
     route to the goal does not cross the box. The segment that joins the robot to the
     roadmap is priced as the roadmap's edges are (it crossed the box's reach, unpriced, from
     4 of these 240 places, and the search cleared the same box again)."""
-    doc: dict[str, Any] = {
-        "format": "movplan.scene/1",
-        "name": "beside",
-        "workspace": {"min": [0, 0], "max": [10, 10]},
-        "robot": {"radius": 0.3, "start": [1, 1], "goal": [9, 9]},
-        "objects": [{"id": "box", "weight": 1.0, "parts": [[[4, 4], [6, 4], [6, 6], [4, 6]]]}],
-    }
+    box = [{"id": "box", "weight": 1.0, "parts": [[[4, 4], [6, 4], [6, 6], [4, 6]]]}]
     tried = 0
     for gx, gy in [(1, 5), (5, 1), (9, 5), (5, 9), (1, 1), (9, 9)]:
-        doc["robot"]["goal"] = [gx, gy]
-        scene = parse_scene(json.loads(json.dumps(doc)), "beside")
+        scene = room("beside", box, goal=(gx, gy))
         prm = resolve_params(scene.planner, mode="executable")
         tp = TaskPlanner(scene, prm, Context(prm, MemorySink(), scene.robot.push_capacity))
         for k in range(16):
