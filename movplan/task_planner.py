@@ -23,9 +23,9 @@ routes), weighted best-first by cost so far plus ``GREED`` x the route's estimat
    ``ObjectMoved`` per member, then the robot's ``push`` motion), and the route to the goal.
 
 Budgets count iterations: ``max_subtasks`` states expanded. States equal in their objects'
-offsets, the robot's nearest roadmap point and the closed objects are one; once evaluated,
-so are states whose objects stand within a quarter step of another's, with the same closed
-objects and the robot in the same part of the free space.
+offsets, the robot's nearest roadmap point and the closed objects are one; so are states
+whose objects stand within a quarter step of another's, with the same closed objects and
+the robot in the same part of the free space. Each state is routed when it is made.
 """
 
 from __future__ import annotations
@@ -634,7 +634,6 @@ class TaskPlanner:
     def evaluate(self, node: Node) -> None:
         """The node's route and its first blocker; emits ``TaskRoute``."""
         ctx, sp = self.ctx, self.space
-        node.evaluated = True
         self.load(node)
         found = self.route()
         self.counts["routes"] += 1
@@ -658,34 +657,36 @@ class TaskPlanner:
 
     def run(self, cancel: Callable[[], bool] | None) -> tuple[Status, list[Node]]:
         """Weighted best-first over task states: cost so far plus ``GREED`` x the route's
-        estimate. A state is evaluated (its route found) only when it comes first: until
-        then it stands in the queue with its parent's estimate, less the crossing its push
-        took off the route when it clears."""
+        estimate. A state is evaluated (its route found) when it is made, so that it waits
+        in the queue with its own estimate: a push that lets the robot walk on, or opens a
+        shorter way, ranks by the route it opens, not by its parent's."""
         ctx, sp = self.ctx, self.space
         root = Node(0, -1, self.robot, sp.offsets.copy(), frozenset(), 0.0)
         nodes = [root]
-        heap: list[tuple[float, int, int]] = [(0.0, 0, 0)]
+        heap: list[tuple[float, int, int]] = []
         seen = {self._key(root)}
         regions: set[tuple[object, ...]] = set()
+
+        def admit(node: Node) -> None:
+            self.load(node)
+            same = self._region_key(node)
+            if same in regions:
+                # the objects where another state had them, the robot free to walk to
+                # where it stood there: nothing new to try
+                return
+            regions.add(same)
+            self.evaluate(node)
+            if node.route:
+                # a route that meets no movable is the plan's last leg, its cost exact: the
+                # state stands for the goal reached, at the plan's whole cost
+                weight = 1.0 if node.blocker is None else GREED
+                heapq.heappush(heap, (node.cost + weight * node.estimate, node.id, node.id))
+
+        admit(root)
         expansions = 0
         while heap:
             _, _, nid = heapq.heappop(heap)
             node = nodes[nid]
-            if not node.evaluated:
-                self.load(node)
-                same = self._region_key(node)
-                if same in regions:
-                    # the objects where another state had them, the robot free to walk
-                    # to where it stood there: nothing new to try
-                    continue
-                regions.add(same)
-                self.evaluate(node)
-                if not node.route:
-                    continue
-                f = node.cost + GREED * node.estimate
-                if heap and f > heap[0][0]:
-                    heapq.heappush(heap, (f, nid, nid))
-                    continue
             if node.blocker is None:
                 return "success", self._branch(nodes, node)
             if expansions >= self.prm.max_subtasks:
@@ -701,27 +702,25 @@ class TaskPlanner:
             self.counts["cleared"] += outcome == "cleared"
             self.counts["cannot_clear"] += outcome == "cannot_clear"
             self.counts["push_candidates"] += n
-            crossing = rest.covered(sp, (x,)) * (CROSSING + sp.weight[x])
-            children: list[tuple[Node, float]] = []
+            children: list[Node] = []
             for opt in task.options + task.making_way:
                 offsets = sp.offsets.copy()
                 for m in opt.push.chain:
                     offsets[m] += np.asarray(opt.push.shift)
-                child = Node(0, nid, opt.push.end, offsets, node.closed, node.cost + opt.cost, opt)
-                took = crossing if outcome == "cleared" and opt in task.options[:CLEARING] else 0
-                children.append((child, max(0.0, node.estimate - took)))
+                children.append(
+                    Node(0, nid, opt.push.end, offsets, node.closed, node.cost + opt.cost, opt)
+                )
             # and the same state with x kept out of the routes: go around it instead
-            keep_out = Node(0, nid, node.robot, node.offsets, node.closed | {x}, node.cost)
-            children.append((keep_out, node.estimate))
+            children.append(Node(0, nid, node.robot, node.offsets, node.closed | {x}, node.cost))
             fresh = []
-            for child, guess in children:
+            for child in children:
                 key = self._key(child)
                 if key in seen:
                     continue
                 seen.add(key)
                 child.id = len(nodes)
                 nodes.append(child)
-                fresh.append((child, guess))
+                fresh.append(child)
             ctx.sink.emit(
                 ClearTask(
                     ctx.tick(),
@@ -729,12 +728,12 @@ class TaskPlanner:
                     sp.ids[x],
                     node.blocker[0],
                     outcome,
-                    tuple(c.id for c, _ in fresh),
+                    tuple(c.id for c in fresh),
                     n,
                 )
             )
-            for child, guess in fresh:
-                heapq.heappush(heap, (child.cost + GREED * guess, child.id, child.id))
+            for child in fresh:
+                admit(child)
         return "no_path", []
 
     def subtask(self, node: Node) -> tuple[int, Region]:
@@ -907,7 +906,6 @@ class Node:
     route: list[Point] = field(default_factory=list)
     estimate: float = math.inf
     blocker: tuple[int, int] | None = None
-    evaluated: bool = False
 
 
 def _distinct(options: list[Option], k: int, taken: Sequence[Option] = ()) -> list[Option]:

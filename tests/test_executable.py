@@ -516,3 +516,47 @@ def test_a_route_from_beside_an_object_leaves_it_alone() -> None:
                 assert tp.first_blocker(found[0]) is None, (c, (gx, gy))
                 tried += 1
     assert tried == 240
+
+
+def test_every_state_is_routed_before_the_next_expansion() -> None:
+    """A state is routed when its parent's expansion makes it, so that it waits in the queue
+    with its own estimate: each expansion's routed children have their ``TaskRoute`` before
+    the next ``ClearTask``, and each routed state was made by the expansion just before."""
+    res, events = run("bench/moghaddam-2016/mog07")
+    assert res.status == "success"
+    expansions = [e for e in events if isinstance(e, ClearTask)]
+    assert len(expansions) >= 3
+    last: ClearTask | None = None
+    routed = 0
+    for e in events:
+        if isinstance(e, ClearTask):
+            last = e
+        elif isinstance(e, TaskRoute) and e.parent >= 0:
+            assert last is not None and e.node in last.children, (e.node, last)
+            routed += 1
+    assert routed > len(expansions)
+
+
+def test_a_state_whose_route_is_free_ranks_by_its_whole_plan() -> None:
+    """A state whose route meets no movable is one leg from the goal, that leg's cost exact:
+    the plan found is the cheapest (cost so far + route) of all such states routed, not the
+    one nearest the goal. On Fig. 2 the search weighted by ``GREED`` alone took a costlier
+    push (15.99 against 12.93)."""
+    scene = load_scene(SCENES / "paper/fig2.json")
+    prm = resolve_params(scene.planner, mode="executable")
+    tp = TaskPlanner(scene, prm, Context(prm, MemorySink(), scene.robot.push_capacity))
+    routed: list[Node] = []
+    evaluate = tp.evaluate
+
+    def keep(node: Node) -> None:
+        evaluate(node)
+        routed.append(node)
+
+    tp.evaluate = keep  # type: ignore[method-assign]
+    status, branch = tp.run(None)
+    assert status == "success"
+    free = [n for n in routed if n.route and n.blocker is None]
+    assert len(free) >= 2
+    best = min(n.cost + n.estimate for n in free)
+    assert branch[-1].cost + branch[-1].estimate == best
+    assert any(n.cost + n.estimate > best + 1.0 for n in free)
