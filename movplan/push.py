@@ -43,6 +43,9 @@ Point = tuple[float, float]
 CONTACT_CONE = 45.0
 #: offset outlines kept (their points and ways in) before the cache starts again
 RIM_CACHE = 4096
+#: shrunk sweeps kept before the cache starts again: a state's subtask probes the pushes
+#: its siblings' did wherever the chain stands where it stood (2 of 3 on mog05)
+SWEEP_CACHE = 8192
 #: overlap (in squared tolerances) a member moved on by twice the tolerance must make with
 #: another object for that one to be ahead of it: touching side by side makes none
 AHEAD_AREA = 0.01
@@ -129,6 +132,7 @@ class Space:
         self.offsets = np.zeros((len(self.ids), 2))
         self._tree: Any = None
         self._rims: dict[tuple[int, float, float, float], Any] = {}
+        self._swept: dict[tuple[tuple[int, ...], bytes, bytes], Any] = {}
         self._placed_at: dict[int, tuple[tuple[float, float], Any]] = {}
         self._inflated_at: dict[int, tuple[tuple[float, float], Any]] = {}
 
@@ -277,9 +281,17 @@ class Space:
 
     def _swept_inside(self, chain: Sequence[int], shift: np.ndarray) -> Any:
         """The sweep by ``shift``, each piece shrunk by half the tolerance (the depth a
-        push may touch others to)."""
-        by = [-k for m in chain for k in self.shrink[m]]
-        return shapely.buffer(self.sweep(chain, np.zeros(2), shift), np.asarray(by))
+        push may touch others to); kept per chain, where it stands, and shift."""
+        members = tuple(chain)
+        key = (members, self.offsets[list(members)].tobytes(), np.asarray(shift).tobytes())
+        got = self._swept.get(key)
+        if got is None:
+            by = [-k for m in members for k in self.shrink[m]]
+            got = shapely.buffer(self.sweep(members, np.zeros(2), shift), np.asarray(by))
+            if len(self._swept) > SWEEP_CACHE:
+                self._swept.clear()
+            self._swept[key] = got
+        return got
 
     def _met(self, chain: Sequence[int], swept: Any) -> Iterator[int]:
         """The movables outside the chain the swept pieces meet, in index order."""

@@ -560,3 +560,34 @@ def test_a_state_whose_route_is_free_ranks_by_its_whole_plan() -> None:
     best = min(n.cost + n.estimate for n in free)
     assert branch[-1].cost + branch[-1].estimate == best
     assert any(n.cost + n.estimate > best + 1.0 for n in free)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    heading=st.floats(0, 2 * math.pi),
+    far=st.floats(0.05, 3.0),
+    moved=st.tuples(*[st.one_of(st.just(0.0), st.floats(0.01, 2.0), st.floats(-2.0, -0.01))] * 2),
+)
+def test_a_kept_sweep_is_the_sweep_from_where_the_chain_stands(
+    heading: float, far: float, moved: tuple[float, float]
+) -> None:
+    """The shrunk sweeps a subtask's probes share are kept per chain, offset and shift: the
+    one given after the chain has moved is the one made afresh there, not the one kept from
+    before."""
+    scene = room("two", [box("a", 3, 3), box("b", 6, 6)])
+    space = Space(scene, 0.01)
+    shift = np.array([math.cos(heading), math.sin(heading)]) * far
+    before = space._swept_inside((0,), shift)
+    space.offsets[0] += np.asarray(moved)
+    space.offsets[1] -= np.asarray(moved)  # what is not in the chain does not matter
+    kept = space._swept_inside((0,), shift)
+    fresh = Space(scene, 0.01)
+    fresh.set_offsets(space.offsets)
+    made = fresh._swept_inside((0,), shift)
+    assert all(shapely.equals_exact(kept, made, 0.0))
+    assert bool(all(shapely.equals_exact(kept, before, 0.0))) == (moved == (0.0, 0.0))
+    assert space._swept_inside((0,), shift) is kept
+
+
+def box(name: str, x: float, y: float) -> dict[str, Any]:
+    return {"id": name, "weight": 1.0, "parts": [[[x, y], [x + 1, y], [x + 1, y + 1], [x, y + 1]]]}
