@@ -200,13 +200,31 @@ class Space:
 
     def blocker(self, a: Point, b: Point) -> int | None:
         """The movable the robot's segment a-b meets first (or None)."""
-        seg = segment(a, b)
+        return self.blockers(a, np.asarray([b], dtype=np.float64))[0]
+
+    def blockers(self, a: Point, bs: np.ndarray) -> list[int | None]:
+        """``blocker`` of each segment from ``a`` to a point of ``bs`` (K x 2), in one tree
+        query: the movable nearest ``a`` of those each meets."""
+        segs = shapely.linestrings(np.stack([np.broadcast_to(a, bs.shape), bs], axis=1))
+        still = (bs[:, 0] == a[0]) & (bs[:, 1] == a[1])
+        if still.any():
+            segs[still] = shapely.Point(a)
         tree, idx = self.tree()
-        hits = [idx[k] for k in tree.query(seg, predicate="intersects")]
-        if not hits:
-            return None
+        seg_i, obj_k = tree.query(segs, predicate="intersects")
+        out: list[int | None] = [None] * len(bs)
+        if not len(seg_i):
+            return out
         start = shapely.Point(a)
-        return int(min(hits, key=lambda i: (float(self.inflated(i).distance(start)), i)))
+        near: dict[int, float] = {}
+        for si, k in zip(seg_i.tolist(), obj_k.tolist(), strict=True):
+            i = idx[k]
+            d = near.get(i)
+            if d is None:
+                d = near[i] = float(self.inflated(i).distance(start))
+            got = out[si]
+            if got is None or (d, i) < (near[got], got):
+                out[si] = i
+        return out
 
     # pushes ------------------------------------------------------------------------------
 

@@ -311,8 +311,8 @@ class TaskPlanner:
         ok = ~shapely.intersects(sp.static, shapely.linestrings(np.stack([a, q], axis=1)))
         free = sp.segments_clear(a, q)
         price = np.where(ok, 1.0, math.inf)
-        for o in np.flatnonzero(ok & ~free).tolist():
-            hit = sp.blocker(p, (float(q[o, 0]), float(q[o, 1])))
+        crossing = np.flatnonzero(ok & ~free)
+        for o, hit in zip(crossing.tolist(), sp.blockers(p, q[crossing]), strict=True):
             w = math.inf if hit is None else sp.weight[hit]
             price[o] = math.inf if hit in shut or w > sp.capacity else 1.0 + CROSSING + w
         out: np.ndarray = price

@@ -591,3 +591,26 @@ def test_a_kept_sweep_is_the_sweep_from_where_the_chain_stands(
 
 def box(name: str, x: float, y: float) -> dict[str, Any]:
     return {"id": name, "weight": 1.0, "parts": [[[x, y], [x + 1, y], [x + 1, y + 1], [x, y + 1]]]}
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    a=st.tuples(st.floats(0.5, 9.5), st.floats(0.5, 9.5)),
+    bs=st.lists(st.tuples(st.floats(0.5, 9.5), st.floats(0.5, 9.5)), min_size=1, max_size=12),
+)
+def test_the_blockers_of_many_segments_are_each_ones_nearest_movable(
+    a: tuple[float, float], bs: list[tuple[float, float]]
+) -> None:
+    """``Space.blockers`` (one tree query for a fan of segments) gives, for each, the movable
+    nearest its start of those whose reach it meets, as asking about each alone would."""
+    scene = room("four", [box("a", 2, 2), box("b", 2.6, 3.4), box("c", 6, 6), box("d", 6, 2)])
+    space = Space(scene, 0.01)
+    ends = np.asarray([a, *bs], dtype=np.float64)  # the first: the segment that stands still
+    got = space.blockers(a, ends)
+    for b, hit in zip(ends.tolist(), got, strict=True):
+        seg = shapely.LineString([a, b]) if tuple(b) != a else shapely.Point(a)
+        met = [i for i in range(4) if space.inflated(i).intersects(seg)]
+        want = min(
+            met, key=lambda i: (space.inflated(i).distance(shapely.Point(a)), i), default=None
+        )
+        assert hit == want
