@@ -74,7 +74,8 @@ class Push:
 
 def segment(a: Point, b: Point) -> Any:
     """The robot centre's straight path from a to b (a point when it does not move)."""
-    return shapely.LineString([a, b]) if a != b else shapely.Point(a)
+    # shapely.linestrings makes the same line in about half LineString's time
+    return shapely.linestrings([a, b]) if a != b else shapely.Point(a)
 
 
 class Space:
@@ -131,6 +132,7 @@ class Space:
         ]
         self.offsets = np.zeros((len(self.ids), 2))
         self._tree: Any = None
+        self._placed_tree: Any = None
         self._rims: dict[tuple[int, float, float, float], Any] = {}
         self._swept: dict[tuple[tuple[int, ...], bytes, bytes], Any] = {}
         self._placed_at: dict[int, tuple[tuple[float, float], Any]] = {}
@@ -162,7 +164,7 @@ class Space:
 
     def set_offsets(self, offsets: np.ndarray) -> None:
         self.offsets = np.asarray(offsets, dtype=np.float64).copy()
-        self._tree = None
+        self._tree = self._placed_tree = None
 
     def tree(self) -> tuple[Any, list[int]]:
         """An STR tree of the movables' offset shapes where they stand, and its indices."""
@@ -170,6 +172,15 @@ class Space:
             idx = [i for i, m in enumerate(self.movable) if m]
             self._tree = (shapely.STRtree([self.inflated(i) for i in idx]), idx)
         tree: tuple[Any, list[int]] = self._tree
+        return tree
+
+    def placed_tree(self) -> tuple[Any, list[int]]:
+        """An STR tree of the movables' shapes where they stand (not offset), and its
+        indices: what a sweep must not meet."""
+        if self._placed_tree is None:
+            idx = [i for i, m in enumerate(self.movable) if m]
+            self._placed_tree = (shapely.STRtree([self.placed(i) for i in idx]), idx)
+        tree: tuple[Any, list[int]] = self._placed_tree
         return tree
 
     def segment_clear(self, a: Point, b: Point, ignore: Sequence[int] = ()) -> bool:
@@ -313,11 +324,9 @@ class Space:
 
     def _met(self, chain: Sequence[int], swept: Any) -> Iterator[int]:
         """The movables outside the chain the swept pieces meet, in index order."""
-        tree, idx = self.tree()
+        tree, idx = self.placed_tree()
         _, found = tree.query(swept, predicate="intersects")
-        for j in sorted({idx[q] for q in found.tolist()} - set(chain)):
-            if shapely.intersects(swept, self.placed(j)).any():
-                yield j
+        yield from sorted({idx[q] for q in found.tolist()} - set(chain))
 
     def sweep_hit(self, chain: Sequence[int], shift: np.ndarray) -> int | None:
         """The movable outside the chain a sweep by ``shift`` meets, nearest the chain's
@@ -353,7 +362,7 @@ class Space:
     def apply(self, push: Push) -> None:
         for m in push.chain:
             self.offsets[m] = self.offsets[m] + np.asarray(push.shift)
-        self._tree = None
+        self._tree = self._placed_tree = None
 
 
 def _corner_factor(coords: np.ndarray) -> float:

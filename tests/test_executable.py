@@ -614,3 +614,15 @@ def test_the_blockers_of_many_segments_are_each_ones_nearest_movable(
             met, key=lambda i: (space.inflated(i).distance(shapely.Point(a)), i), default=None
         )
         assert hit == want
+
+
+@settings(max_examples=40, deadline=None)
+@given(heading=st.floats(0, 2 * math.pi), far=st.floats(0.05, 4.0))
+def test_a_sweep_meets_the_objects_whose_shapes_it_meets(heading: float, far: float) -> None:
+    """``Space._met`` (a tree of the shapes where they stand) gives, in index order, the
+    movables outside the chain whose shapes the shrunk sweep meets: each one asked alone."""
+    scene = room("four", [box("a", 2, 2), box("b", 2.6, 3.4), box("c", 6, 6), box("d", 6, 2)])
+    space = Space(scene, 0.01)
+    swept = space._swept_inside((0,), np.array([math.cos(heading), math.sin(heading)]) * far)
+    want = [j for j in (1, 2, 3) if shapely.intersects(swept, space.placed(j)).any()]
+    assert list(space._met((0,), swept)) == want
