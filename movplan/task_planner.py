@@ -73,6 +73,8 @@ from .world import World
 Point = tuple[float, float]
 #: distances and predecessors over the free roadmap from the robot, and its roadmap point
 WalkMap = tuple[np.ndarray, np.ndarray, int]
+#: the robot's paths (and their lengths) to points, over one walk map
+Walks = dict[Point, tuple[list[Point], float] | None]
 
 #: lattice step, in robot radii
 STEP_RADII = 0.5
@@ -114,6 +116,8 @@ GREED = 5.0
 #: lengths and exact checks, the sparse graph, the Dijkstras' arrays): the 50 m warehouse's
 #: 57,477 points took 80 MB above the interpreter, rounded up
 BYTES_PER_POINT = 1600
+#: walk maps kept (two arrays of the roadmap's size each): more than a state's children
+WALK_MAPS = 16
 #: roadmap points within this many steps are joined (a lattice point's 8 neighbours)
 NEIGHBOUR_STEPS = 1.5
 #: how far inside the free space its edge points are, in tolerances
@@ -239,10 +243,11 @@ class TaskPlanner:
         self.goal: Point = (float(scene.robot.goal[0]), float(scene.robot.goal[1]))
         self.motions: list[Motion] = []
         self.closed: set[int] = set()
-        self._walk: tuple[tuple[object, ...], WalkMap | None] | None = None
-        #: the robot's paths to contact points from where it stands (``walk_to``), kept as
-        #: long as the walk map: headings share most of an object's contact points
-        self._walks: dict[Point, tuple[list[Point], float] | None] = {}
+        #: the last ``WALK_MAPS`` walk maps, each with the robot's paths to contact points
+        #: from where it stands (``walk_to``): headings share most of an object's contact
+        #: points, and a state is routed when it is made, then expanded later
+        self._walk_maps: dict[tuple[object, ...], tuple[WalkMap | None, Walks]] = {}
+        self._walks: Walks = {}
         self.counts = zero_counts(ExecutableCounters)
         ux = [
             (math.cos(2 * math.pi * k / HEADINGS), math.sin(2 * math.pi * k / HEADINGS))
@@ -344,12 +349,16 @@ class TaskPlanner:
 
     def walk_map(self) -> WalkMap | None:
         """Distances and predecessors over the free roadmap from the robot's point (kept
-        until the robot or an object moves)."""
+        for the last ``WALK_MAPS`` places of the robot and the objects)."""
         key = (self.robot, self.space.offsets.tobytes())
-        if self._walk is None or self._walk[0] != key:
-            self._walk = (key, self._walk_map())
-            self._walks = {}
-        return self._walk[1]
+        got = self._walk_maps.pop(key, None)
+        if got is None:
+            got = (self._walk_map(), {})
+            if len(self._walk_maps) >= WALK_MAPS:
+                del self._walk_maps[next(iter(self._walk_maps))]
+        self._walk_maps[key] = got
+        self._walks = got[1]
+        return got[0]
 
     def _walk_map(self) -> WalkMap | None:
         free = self.map.free()

@@ -626,3 +626,38 @@ def test_a_sweep_meets_the_objects_whose_shapes_it_meets(heading: float, far: fl
     swept = space._swept_inside((0,), np.array([math.cos(heading), math.sin(heading)]) * far)
     want = [j for j in (1, 2, 3) if shapely.intersects(swept, space.placed(j)).any()]
     assert list(space._met((0,), swept)) == want
+
+
+def test_a_walk_map_is_kept_for_the_places_it_was_made_for() -> None:
+    """The robot's walk maps are kept per place of the robot and the objects: back where it
+    stood, the robot gets the map made there (and its paths to contacts), equal to one made
+    afresh; past ``WALK_MAPS`` other places, the oldest is made again."""
+    import movplan.task_planner as task_planner
+
+    scene = room("two", [box("a", 3, 3), box("b", 6, 6)])
+    prm = resolve_params(scene.planner, mode="executable")
+    tp = TaskPlanner(scene, prm, Context(prm, MemorySink(), scene.robot.push_capacity))
+    first = tp.walk_map()
+    assert first is not None
+    tp.walk_to(first, (4.5, 3.5))
+    paths = tp._walks
+    places = [(1.0 + 0.25 * k, 1.0) for k in range(1, task_planner.WALK_MAPS)]
+    for p in places:
+        tp.robot = p
+        there = tp.walk_map()
+        assert there is not None
+        tp.walk_to(there, (4.5, 3.5))
+    tp.robot = (1.0, 1.0)
+    assert tp.walk_map() is first and tp._walks is paths
+    fresh = TaskPlanner(scene, prm, Context(prm, MemorySink(), scene.robot.push_capacity))
+    made = fresh.walk_map()
+    assert made is not None and np.array_equal(made[0], first[0]) and made[2] == first[2]
+    # the robot back at (1, 1) made its map the newest: two more places push out the two
+    # oldest
+    for p in [(8.0, 1.0), (8.0, 2.0)]:
+        tp.robot = p
+        tp.walk_map()
+    tp.robot = places[2]
+    assert tp.walk_map() is not None and (4.5, 3.5) in tp._walks  # still kept
+    tp.robot = places[0]
+    assert tp.walk_map() is not None and tp._walks == {}  # made again
