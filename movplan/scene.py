@@ -329,6 +329,34 @@ def import_namosim_scene(
         raise SceneError(source, explain(exc.problems, doc)) from None
 
 
+#: the axes a scene can be mirrored along: left to right, top to bottom
+MIRRORS = ("x", "y")
+
+
+def mirrored(doc: dict[str, Any], axis: str) -> dict[str, Any]:
+    """A scene document mirrored across its workspace's middle, left to right (``axis``
+    "x") or top to bottom ("y"): the same problem facing the other way, which a planner's
+    lattices and headings meet differently (what it solves should not hang on that). Each
+    part's points are reversed, to keep their turn; everything else is kept."""
+    if axis not in MIRRORS:
+        raise ValueError(f"axis must be one of {MIRRORS}, got {axis!r}")
+    k = MIRRORS.index(axis)
+    lo, hi = doc["workspace"]["min"][k], doc["workspace"]["max"][k]
+
+    def flip(p: list[float]) -> list[float]:
+        q = list(p)
+        # a point on the border stays on it (lo + hi - hi can round to just below lo)
+        q[k] = min(max(lo + hi - q[k], lo), hi)
+        return q
+
+    out: dict[str, Any] = json.loads(json.dumps(doc))
+    out["robot"]["start"] = flip(doc["robot"]["start"])
+    out["robot"]["goal"] = flip(doc["robot"]["goal"])
+    for obj, was in zip(out["objects"], doc["objects"], strict=True):
+        obj["parts"] = [[flip(p) for p in reversed(part)] for part in was["parts"]]
+    return out
+
+
 def load_scene(path: str | Path) -> Scene:
     """Read and check a scene file; every failure is a :class:`SceneError` naming the file.
     A ``.svg`` file is a namosim scenario, imported with the default rules

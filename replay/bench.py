@@ -11,7 +11,7 @@ from pathlib import Path
 from movplan.bench import paper_scenes
 from movplan.params import resolve_params
 from movplan.planner import plan
-from movplan.scene import Scene, load_scene, parse_scene
+from movplan.scene import Scene, load_scene, mirrored, parse_scene
 from movplan.warehouse import make_warehouse
 from recorder.mcap_sink import McapSink
 
@@ -111,10 +111,15 @@ def _mode_run(
 
 
 def bench_modes(
-    repeats: int, quick: bool, echo: Callable[[str], None], warehouses: int = 30
+    repeats: int,
+    quick: bool,
+    echo: Callable[[str], None],
+    warehouses: int = 30,
+    mirror: str | None = None,
 ) -> None:
     """#18's targets, both modes side by side: the doorways, the paper's figures, the
-    Moghaddam worlds (seed 0), and random warehouses (how many plans push remotely)."""
+    Moghaddam worlds (seed 0), and random warehouses (how many plans push remotely);
+    ``mirror`` ("x" or "y"): every scene mirrored so (``movplan.scene.mirrored``)."""
     from movplan.bundled import scenes_root
 
     root = scenes_root()
@@ -124,11 +129,16 @@ def bench_modes(
     paths += worlds[:3] if quick else worlds
     modes = ("chen-hwang", "executable")
     rows: dict[str, list[tuple[str, float | None, float, bool, int]]] = {m: [] for m in modes}
-    echo(f"modes: each scene with seed 0 (planning time: median of {repeats})")
+
+    def prepared(scene: Scene) -> Scene:
+        return scene if mirror is None else parse_scene(mirrored(scene.document, mirror))
+
+    facing = "" if mirror is None else f", every scene mirrored along {mirror}"
+    echo(f"modes: each scene with seed 0 (planning time: median of {repeats}){facing}")
     echo(f"  {'scene':<16} {'chen-hwang':<38} executable")
     with tempfile.TemporaryDirectory() as tmp:
         for path in paths:
-            scene = load_scene(path)
+            scene = prepared(load_scene(path))
             cells = []
             for mode in modes:
                 row = _mode_run(scene, mode, 0, repeats, Path(tmp))
@@ -156,7 +166,7 @@ def bench_modes(
         for mode in modes:
             remote_plans = solved = 0
             for seed in range(n):
-                wh = parse_scene(make_warehouse(20.0, 60, seed=seed))
+                wh = prepared(parse_scene(make_warehouse(20.0, 60, seed=seed)))
                 status, _, _, _, remote = _mode_run(wh, mode, 0, 1, Path(tmp))
                 solved += status == "success"
                 remote_plans += remote > 0

@@ -122,3 +122,13 @@ def test_an_executable_run_reports_its_pushes_not_subgoals() -> None:
     assert int(got.group(3)) >= 1 and int(got.group(4)) >= 1
     r = movplan("plan", str(SCENES / "paper/fig2.json"))
     assert "subgoals   " in r.stdout and "pushes " not in r.stdout
+
+
+def test_bench_mirror_goes_with_modes_along_x_or_y() -> None:
+    for args, said in [
+        (("bench", "--mirror", "x"), "--mirror goes with --modes"),
+        (("bench", "--modes", "--mirror", "z"), "--mirror must be one of x, y, got 'z'"),
+    ]:
+        r = movplan(*args)
+        assert r.returncode == 2
+        assert r.stderr.strip().splitlines() == [f"movplan: {said}"]

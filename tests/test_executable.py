@@ -661,3 +661,23 @@ def test_a_walk_map_is_kept_for_the_places_it_was_made_for() -> None:
     assert tp.walk_map() is not None and (4.5, 3.5) in tp._walks  # still kept
     tp.robot = places[0]
     assert tp.walk_map() is not None and tp._walks == {}  # made again
+
+
+@pytest.mark.parametrize("axis", ["x", "y"])
+def test_the_paper_figures_mirrored_keep_the_paper_choices(axis: str) -> None:
+    """The same problems facing the other way (``movplan.scene.mirrored``): the roadmap's
+    lattice meets them differently, the choices must not change. Fig. 2 and Fig. 4: the
+    triangle; Fig. 3: only light crates."""
+    from movplan.scene import mirrored
+
+    for name, check in [
+        ("fig2", lambda moved: moved == {"triangle"}),
+        ("fig4", lambda moved: moved == {"triangle"}),
+        ("fig3", lambda moved: moved and all(i.startswith("crate") for i in moved)),
+    ]:
+        doc = json.loads((SCENES / "paper" / f"{name}.json").read_text())
+        scene = parse_scene(mirrored(doc, axis), name)
+        sink = MemorySink()
+        res = plan(scene, resolve_params(scene.planner, mode="executable"), sink=sink)
+        assert res.status == "success", (name, axis)
+        assert check({m.id for m in res.motions if m.kind == "object"}), (name, axis)

@@ -305,3 +305,48 @@ def test_thousands_of_overlapping_copies_are_reported_briefly() -> None:
     assert all("overlaps object" in p for p in problems[:50])
     left = 2001 * 2000 // 2 - 50  # every pair overlaps; 50 of them were checked
     assert problems[-1] == f"objects: {left} more pairs of objects whose boxes overlap, not checked"
+
+
+@pytest.mark.parametrize("axis", ["x", "y"])
+def test_a_scene_mirrored_is_the_same_problem_facing_the_other_way(axis: str) -> None:
+    """Every bundled scene mirrored loads (its parts keep their turn), the robot's start and
+    goal and every part's points mirrored across the workspace's middle, the areas the same;
+    mirrored twice, it is the document it was (to rounding)."""
+    from movplan.scene import mirrored
+
+    k = "xy".index(axis)
+    for path in BUNDLED:
+        doc = json.loads(path.read_text())
+        lo, hi = doc["workspace"]["min"][k], doc["workspace"]["max"][k]
+        flipped = mirrored(doc, axis)
+        scene, mirror = parse_scene(doc), parse_scene(flipped, str(path))
+        assert mirror.robot.start[k] == pytest.approx(lo + hi - scene.robot.start[k])
+        assert mirror.robot.goal[1 - k] == scene.robot.goal[1 - k]
+        for a, b in zip(scene.objects, mirror.objects, strict=True):
+            assert a.id == b.id and a.weight == b.weight
+            for pa, pb in zip(a.parts, b.parts, strict=True):
+                assert sorted((lo + hi - pa[:, k]).round(9)) == sorted(pb[:, k].round(9))
+                assert area(pa) == pytest.approx(area(pb))
+        assert rounded(mirrored(flipped, axis)) == rounded(doc)  # to rounding
+
+
+def rounded(v: Any) -> Any:
+    if isinstance(v, float):
+        return round(v, 9)
+    if isinstance(v, list):
+        return [rounded(x) for x in v]
+    if isinstance(v, dict):
+        return {k: rounded(x) for k, x in v.items()}
+    return v
+
+
+def area(poly: np.ndarray) -> float:
+    x, y = poly[:, 0], poly[:, 1]
+    return float(abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) / 2)
+
+
+def test_a_scene_mirrors_only_along_x_or_y() -> None:
+    from movplan.scene import mirrored
+
+    with pytest.raises(ValueError, match="axis"):
+        mirrored(json.loads(BUNDLED[0].read_text()), "z")

@@ -18,7 +18,7 @@ import typer
 
 from ..errors import ParamsError, SceneError
 from ..params import parse_param
-from ..scene import iter_scene_files
+from ..scene import MIRRORS, iter_scene_files
 from .app import fail, read_log_or_fail
 
 
@@ -271,6 +271,13 @@ def bench_cmd(
             "warehouses): status, cost, time, --physical validity, remote pushes."
         ),
     ] = False,
+    mirror: Annotated[
+        str | None,
+        typer.Option(
+            help="With --modes: every scene mirrored along x (left to right) or y (top to "
+            "bottom) first, the same problems facing the other way."
+        ),
+    ] = None,
 ) -> None:
     """Benchmarks: generalized distance throughput, planning times, Dijkstra repair."""
     from recorder.bench import bench_sinks, bench_suite
@@ -282,10 +289,14 @@ def bench_cmd(
 
     if repeats < 1:
         fail(f"--repeats must be >= 1, got {repeats}")
+    if mirror is not None and not modes:
+        fail("--mirror goes with --modes")
+    if mirror is not None and mirror not in MIRRORS:
+        fail(f"--mirror must be one of {', '.join(MIRRORS)}, got {mirror!r}")
     if modes:
         from replay.bench import bench_modes
 
-        bench_modes(repeats, quick, typer.echo)
+        bench_modes(repeats, quick, typer.echo, mirror=mirror)
         raise typer.Exit(0)
     if scale:
         from ..scale import run_scale, run_worlds
