@@ -314,12 +314,14 @@ class TaskPlanner:
         sp = self.space
         a = np.repeat(np.asarray([p], dtype=np.float64), len(q), 0)
         ok = ~shapely.intersects(sp.static, shapely.linestrings(np.stack([a, q], axis=1)))
-        free = sp.segments_clear(a, q)
         price = np.where(ok, 1.0, math.inf)
-        crossing = np.flatnonzero(ok & ~free)
-        for o, hit in zip(crossing.tolist(), sp.blockers(p, q[crossing]), strict=True):
-            w = math.inf if hit is None else sp.weight[hit]
-            price[o] = math.inf if hit in shut or w > sp.capacity else 1.0 + CROSSING + w
+        # the segments clear of the solid: one tree query tells which meet no movable
+        # (price 1) and which movable the others meet first
+        inside = np.flatnonzero(ok)
+        for o, hit in zip(inside.tolist(), sp.blockers(p, q[inside]), strict=True):
+            if hit is not None:
+                w = sp.weight[hit]
+                price[o] = math.inf if hit in shut or w > sp.capacity else 1.0 + CROSSING + w
         out: np.ndarray = price
         return out
 
