@@ -30,6 +30,7 @@ import numpy as np
 import shapely
 from shapely import affinity
 
+from .reach import Part, Pieces, first_contacts
 from .scene import Scene
 
 #: segments per quarter circle of every offset shape
@@ -117,6 +118,22 @@ class Space:
         box = shapely.box(x0, y0, x1, y1)
         outside = box.buffer(4 * r + 1.0, join_style="mitre").difference(box)
         self.solid = shapely.unary_union([*walls_in, outside])
+        # the solid and the movables' parts as half-planes, for ``reach``
+        self._solid_pieces = Pieces.from_polygons(
+            [np.asarray(w.exterior.coords) for w in walls_in if not w.is_empty],
+            [
+                (np.array([1.0, 0.0]), x0),
+                (np.array([-1.0, 0.0]), -x1),
+                (np.array([0.0, 1.0]), y0),
+                (np.array([0.0, -1.0]), -y1),
+            ],
+        )
+        movable_parts = [
+            (i, c) for i, m in enumerate(self.movable) if m for c in self.part_coords[i]
+        ]
+        self._part_owner = np.array([i for i, _ in movable_parts], dtype=np.intp)
+        self._movable_pieces = Pieces.from_polygons([c for _, c in movable_parts])
+        self._reach_parts = [[Part(c) for c in parts] for parts in self.part_coords]
         shapely.prepare(self.solid)
         # the robot's centre keeps the radius from the border (the validator allows no
         # penetration of it) and ``d`` from the immovables
@@ -133,6 +150,7 @@ class Space:
         self.offsets = np.zeros((len(self.ids), 2))
         self._tree: Any = None
         self._placed_tree: Any = None
+        self._reach_pieces: tuple[Pieces, np.ndarray] | None = None
         self._rims: dict[tuple[int, float, float, float], Any] = {}
         self._swept: dict[tuple[tuple[int, ...], bytes, bytes], Any] = {}
         self._placed_at: dict[int, tuple[tuple[float, float], Any]] = {}
@@ -164,7 +182,7 @@ class Space:
 
     def set_offsets(self, offsets: np.ndarray) -> None:
         self.offsets = np.asarray(offsets, dtype=np.float64).copy()
-        self._tree = self._placed_tree = None
+        self._tree = self._placed_tree = self._reach_pieces = None
 
     def tree(self) -> tuple[Any, list[int]]:
         """An STR tree of the movables' offset shapes where they stand, and its indices."""
@@ -359,10 +377,90 @@ class Space:
         seg = segment(c, (c[0] + way * float(shift[0]), c[1] + way * float(shift[1])))
         return not any(self.inflated(m).intersects(seg) for m in chain)
 
+    def _pieces(self) -> tuple[Pieces, np.ndarray]:
+        """The solid and the movables' parts where they stand, as half-planes, and the
+        object each is a part of (-1: the solid)."""
+        if self._reach_pieces is None:
+            owner = self._part_owner
+            moved = self._movable_pieces.take(np.arange(len(owner)), self.offsets[owner])
+            self._reach_pieces = (
+                self._solid_pieces.join(moved),
+                np.concatenate([np.full(len(self._solid_pieces), -1), owner]),
+            )
+        return self._reach_pieces
+
+    def reach(
+        self,
+        chains: Sequence[tuple[int, ...]],
+        cs: np.ndarray,
+        us: np.ndarray,
+        most: float,
+        pull: bool = False,
+    ) -> np.ndarray:
+        """How far the robot at ``cs[h]`` can push (or pull) ``chains[h]`` along unit
+        ``us[h]``, for each h: a push by ``dist`` (at most ``most``) is possible, its
+        sweeps clear (``sweep_clear``), the robot's capsule clear (``segment_clear``) and
+        the chain off the robot (``stays_off_robot``), exactly when ``dist`` is less than
+        the answer (inf: possible all the way to ``most``). Each of the three is a first
+        contact found at once (``movplan.reach``), not a sweep asked at each probed
+        length, and every heading of a subtask is asked in one go."""
+        h_count = len(chains)
+        best = np.full(h_count, np.inf)
+        if not h_count:
+            return best
+        pieces, owner = self._pieces()
+        groups: dict[tuple[int, ...], list[int]] = {}
+        for h, chain in enumerate(chains):
+            groups.setdefault(chain, []).append(h)
+        for chain, hs in groups.items():
+            if not self.sweep_clear(chain, np.zeros(2)):
+                best[hs] = 0.0
+                continue
+            skip = np.isin(owner, chain) if len(chain) > 1 else owner == chain[0]
+            for m in chain:
+                for part, k in zip(self._reach_parts[m], self.shrink[m], strict=True):
+                    got = first_contacts(part.moved(self.offsets[m]), k, us[hs], most, pieces, skip)
+                    best[hs] = np.minimum(best[hs], got)
+        # the robot's centre: ahead along the push, clear of all but the chain; and,
+        # relative to the chain, the way it goes while the other moves
+        ahead = shapely.linestrings(np.stack([cs, cs + most * us], axis=1))
+        best = np.minimum(best, _entries(np.full(h_count, self.static), ahead, cs, us))
+        tree, idx = self.tree()
+        ray_i, obj_k = tree.query(ahead, predicate="intersects")
+        keep = [
+            (r, idx[q])
+            for r, q in zip(ray_i.tolist(), obj_k.tolist(), strict=True)
+            if idx[q] not in chains[r]
+        ]
+        way = 1.0 if pull else -1.0
+        back = shapely.linestrings(np.stack([cs, cs + way * most * us], axis=1))
+        own = [(h, m) for h, chain in enumerate(chains) for m in chain]
+        for rays, found, sign in ((ahead, keep, 1.0), (back, own, way)):
+            if not found:
+                continue
+            r_idx = np.array([f[0] for f in found], dtype=np.intp)
+            geoms = np.array([self.inflated(f[1]) for f in found], dtype=object)
+            got = _entries(geoms, rays[r_idx], cs[r_idx], sign * us[r_idx])
+            np.minimum.at(best, r_idx, got)
+        result: np.ndarray = best
+        return result
+
     def apply(self, push: Push) -> None:
         for m in push.chain:
             self.offsets[m] = self.offsets[m] + np.asarray(push.shift)
-        self._tree = self._placed_tree = None
+        self._tree = self._placed_tree = self._reach_pieces = None
+
+
+def _entries(geoms: np.ndarray, rays: np.ndarray, cs: np.ndarray, us: np.ndarray) -> np.ndarray:
+    """How far along each ray (from ``cs[i]`` along unit ``us[i]``) it first meets
+    ``geoms[i]``; inf where it does not."""
+    met = shapely.intersection(geoms, rays)
+    pts, which = shapely.get_coordinates(met, return_index=True)
+    out = np.full(len(rays), np.inf)
+    if len(which):
+        along = np.einsum("kd,kd->k", pts - cs[which], us[which])
+        np.minimum.at(out, which, np.maximum(along, 0.0))
+    return out
 
 
 def _corner_factor(coords: np.ndarray) -> float:

@@ -34,8 +34,9 @@ import heapq
 import itertools
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import scipy.sparse
@@ -75,6 +76,9 @@ Point = tuple[float, float]
 WalkMap = tuple[np.ndarray, np.ndarray, int]
 #: the robot's paths (and their lengths) to points, over one walk map
 Walks = dict[Point, tuple[list[Point], float] | None]
+#: a heading tried in a subtask: the heading, the chain, the contact pushed from and the
+#: walk there; or, with no contact, the contact an access subtask may open (or None)
+Try = tuple[np.ndarray, tuple[int, ...], Point | None, Any]
 
 #: lattice step, in robot radii
 STEP_RADII = 0.5
@@ -93,6 +97,9 @@ CROSSING = 1.0
 #: a push's last part-step, found by halving, when it is at least this part of a step
 BISECTIONS = 6
 MIN_PART_STEP = 0.1
+#: pull headings asked about at a time: the robot grasps only where no push clears x, and
+#: the first pull that does ends the subtask's pulls
+PULL_BATCH = 4
 #: contacts tried per heading (nearest the centroid's line first)
 MAX_CONTACTS = 48
 #: children of a subtask: the cheapest clearing pushes, or else the best advancing ones, on
@@ -439,84 +446,89 @@ class TaskPlanner:
         unreached: list[Point] = []
         headings = self.headings + _normals(shape)
         pulls = self.prm.manipulation == "push-pull"
-        for u, pull in itertools.chain(
-            ((u, False) for u in headings), ((u, True) for u in headings if pulls)
-        ):
-            if pull and clearing:
-                # the robot grasps only where no push clears x
-                break
-            # a pull drags x alone (nothing it would drive ahead follows the robot)
-            chain = (
-                ((x,) if sp.weight[x] <= sp.capacity + 1e-9 else None) if pull else sp.chain(x, u)
-            )
-            if chain is None:
-                continue
-            # the first contact the robot reaches and can push (or pull) from by one step;
-            # a pull holds x on the side it goes to
-            walk = None
-            pushable: Point | None = None
-            cs = sp.contacts(x, -u if pull else u, 0.5 * step)[:MAX_CONTACTS]
-            starts = np.asarray(cs, dtype=np.float64).reshape(-1, 2)
-            movable_from = sp.segments_clear(starts, starts + u * step, chain)
-            for c, ok in zip(cs, movable_from.tolist(), strict=True):
-                if not ok:
-                    continue
-                pushable = pushable or c
-                walk = self.walk_to(maps, c)
-                if walk is not None:
+        whole = 0  # whole steps a push along u may take before it passes ``longest``
+        while whole * step < longest:
+            whole += 1
+        for pull in (False, True) if pulls else (False,):
+            for batch in _batches(headings, PULL_BATCH if pull else len(headings)):
+                if pull and clearing:
+                    # the robot grasps only where no push clears x
                     break
-            if walk is None:
-                # a push from here would move: the robot is what cannot get there
-                if pushable is not None and sp.sweep_clear(chain, u * step):
-                    unreached.append(pushable)
-                continue
-            approach, a_len = walk
-            reg = region.pulled() if pull else region
-            before = reg.covered(sp, chain)
-            weight = sum(sp.weight[m] for m in chain)
-            best: tuple[float, Option] | None = None
-            steps: list[Option] = []
-            done = False
-            whole = 0  # whole steps a push along u may take before it passes ``longest``
-            while whole * step < longest:
-                whole += 1
-            # how much of the region each whole step leaves the chain in, up to the first
-            # that clears it: feasibility need only be asked that far
-            ks = np.arange(1, whole + 1)
-            along = reg.covered_along(sp, chain, np.stack([u[0] * ks * step, u[1] * ks * step], 1))
-            clears = np.flatnonzero(along <= 1e-9)
-            left = along[: clears[0] + 1 if len(clears) else whole].tolist()
-            n, stop = self._whole_steps(chain, c, u, len(left), pull)
-            dists = [(k * step, left[k - 1]) for k in range(1, n + 1)]
-            if stop:
-                hit = sp.sweep_hit(chain, u * ((n + 1) * step))
-                if hit is not None:
-                    stopped.append((a_len, hit, u, chain, n * step, reg))
-                # the last part-step the sweeps allow: a push stops where it meets
-                # something, not at the last whole step before it
-                last = self._as_far(chain, c, u, n * step, (n + 1) * step, pull)
-                if last - n * step >= MIN_PART_STEP * step:
-                    to = (float(u[0] * last), float(u[1] * last))
-                    dists.append((last, reg.covered(sp, chain, to)))
-            for dist, after in dists:
-                out.candidates += 1
-                push = Push(chain, c, (float(u[0] * dist), float(u[1] * dist)), weight, pull)
-                option = Option(push, approach, a_len + push.distance * (1.0 + weight))
-                steps.append(option)
-                if after <= 1e-9:
-                    clearing.append(option)
-                    done = True
-                    break
-                gain = before - after
-                if gain > 1e-6 and (best is None or gain > best[0] + 1e-9):
-                    best = (gain, option)
-            if best is not None and not done:
-                advancing.append(best)
-            if steps and not done:
-                # the farthest push on this heading, and the one half as far
-                for o in {id(o): o for o in (steps[-1], steps[(len(steps) - 1) // 2])}.values():
-                    if best is None or best[1] is not o:
-                        farthest.append(o)
+                tries = self._tries(x, batch, maps, pull)
+                reach = sp.reach(
+                    [t[1] for t in tries if t[2] is not None],
+                    np.array([t[2] for t in tries if t[2] is not None]).reshape(-1, 2),
+                    np.array([t[0] for t in tries if t[2] is not None]).reshape(-1, 2),
+                    (whole + 1) * step,
+                    pull,
+                ).tolist()
+                for u, chain, c, walk in tries:
+                    if pull and clearing:
+                        break
+                    if c is None:
+                        # a push from there would move: the robot is what cannot get there
+                        if walk is not None:
+                            unreached.append(walk)
+                        continue
+                    far = reach.pop(0)
+                    approach, a_len = walk
+                    reg = region.pulled() if pull else region
+                    before = reg.covered(sp, chain)
+                    weight = sum(sp.weight[m] for m in chain)
+                    best: tuple[float, Option] | None = None
+                    steps: list[Option] = []
+                    done = False
+                    # how much of the region each whole step leaves the chain in, up to
+                    # the first that clears it or the first the push cannot make: only
+                    # that far is asked
+                    if not step < far:
+                        asked = 0
+                    elif math.isfinite(far):
+                        asked = min(whole, int(far // step) + 1)
+                    else:
+                        asked = whole
+                    ks = np.arange(1, asked + 1)
+                    along = reg.covered_along(
+                        sp, chain, np.stack([u[0] * ks * step, u[1] * ks * step], 1)
+                    )
+                    clears = np.flatnonzero(along <= 1e-9)
+                    left = along[: clears[0] + 1 if len(clears) else asked].tolist()
+                    limit = len(left) if len(clears) or asked == whole else whole
+                    n, stop = _whole_steps(far, step, limit)
+                    dists = [(k * step, left[k - 1]) for k in range(1, n + 1)]
+                    if stop:
+                        hit = sp.sweep_hit(chain, u * ((n + 1) * step))
+                        if hit is not None:
+                            stopped.append((a_len, hit, u, chain, n * step, reg))
+                        # the last part-step the sweeps allow: a push stops where it meets
+                        # something, not at the last whole step before it
+                        last = _as_far(far, n * step, (n + 1) * step)
+                        if last - n * step >= MIN_PART_STEP * step:
+                            to = (float(u[0] * last), float(u[1] * last))
+                            dists.append((last, reg.covered(sp, chain, to)))
+                    for dist, after in dists:
+                        out.candidates += 1
+                        push = Push(
+                            chain, c, (float(u[0] * dist), float(u[1] * dist)), weight, pull
+                        )
+                        option = Option(push, approach, a_len + push.distance * (1.0 + weight))
+                        steps.append(option)
+                        if after <= 1e-9:
+                            clearing.append(option)
+                            done = True
+                            break
+                        gain = before - after
+                        if gain > 1e-6 and (best is None or gain > best[0] + 1e-9):
+                            best = (gain, option)
+                    if best is not None and not done:
+                        advancing.append(best)
+                    if steps and not done:
+                        # the farthest push on this heading, and the one half as far
+                        for o in {
+                            id(o): o for o in (steps[-1], steps[(len(steps) - 1) // 2])
+                        }.values():
+                            if best is None or best[1] is not o:
+                                farthest.append(o)
         if clearing:
             out.outcome = "cleared"
             out.options = _distinct(sorted(clearing, key=lambda o: o.cost), CLEARING)
@@ -556,60 +568,42 @@ class TaskPlanner:
                 out.making_way += sub.options
         return out
 
-    def _pushable(
-        self, chain: tuple[int, ...], c: Point, u: np.ndarray, dist: float, pull: bool
-    ) -> bool:
-        """Whether the robot at ``c`` can push (or pull) ``chain`` ``dist`` along ``u``: the
-        chain's sweeps and the robot's capsule clear, and the chain keeps off the robot."""
-        sp = self.space
-        end = (c[0] + float(u[0]) * dist, c[1] + float(u[1]) * dist)
-        return (
-            sp.sweep_clear(chain, u * dist)
-            and sp.segment_clear(c, end, chain)
-            and sp.stays_off_robot(chain, c, u * dist, pull)
-        )
-
-    def _whole_steps(
-        self, chain: tuple[int, ...], c: Point, u: np.ndarray, limit: int, pull: bool
-    ) -> tuple[int, bool]:
-        """How many whole steps (at most ``limit``) the robot at ``c`` can push ``chain``
-        along ``u``, and whether something stops it short of ``limit``. A sweep clear that
-        far is clear nearer, so steps 1, 2, 4, ... until one is not, then halving: about
-        twice the logarithm of the answer in sweeps, not the answer itself."""
-        step = self.h
-        if limit == 0:
-            return 0, False
-        if not self._pushable(chain, c, u, step, pull):
-            return 0, True
-        lo, probe = 1, 2
-        while lo < limit:
-            at = min(probe, limit)
-            if not self._pushable(chain, c, u, at * step, pull):
-                hi = at
-                break
-            lo, probe = at, probe * 2
-        else:
-            return limit, False
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if self._pushable(chain, c, u, mid * step, pull):
-                lo = mid
-            else:
-                hi = mid
-        return lo, True
-
-    def _as_far(
-        self, chain: tuple[int, ...], c: Point, u: np.ndarray, lo: float, hi: float, pull: bool
-    ) -> float:
-        """The farthest push in [lo, hi) the robot can make, to ``BISECTIONS`` halvings (lo
-        is known to be possible, hi not)."""
-        for _ in range(BISECTIONS):
-            mid = 0.5 * (lo + hi)
-            if self._pushable(chain, c, u, mid, pull):
-                lo = mid
-            else:
-                hi = mid
-        return lo
+    def _tries(
+        self, x: int, headings: Sequence[np.ndarray], maps: WalkMap, pull: bool
+    ) -> list[Try]:
+        """For each heading x may be pushed (or pulled) on: the chain, and the first
+        contact the robot reaches and can push from by one step with the walk there
+        ((approach, length)); or, when it reaches none, no contact and the first one it
+        could push from were it there (None if none), which an access subtask may open.
+        A pull holds x on the side it goes to and drags x alone (nothing it would drive
+        ahead follows the robot)."""
+        sp, step = self.space, self.h
+        out: list[Try] = []
+        for u in headings:
+            chain = (
+                ((x,) if sp.weight[x] <= sp.capacity + 1e-9 else None) if pull else sp.chain(x, u)
+            )
+            if chain is None:
+                continue
+            walk = None
+            pushable: Point | None = None
+            cs = sp.contacts(x, -u if pull else u, 0.5 * step)[:MAX_CONTACTS]
+            starts = np.asarray(cs, dtype=np.float64).reshape(-1, 2)
+            movable_from = sp.segments_clear(starts, starts + u * step, chain)
+            for c, ok in zip(cs, movable_from.tolist(), strict=True):
+                if not ok:
+                    continue
+                pushable = pushable or c
+                walk = self.walk_to(maps, c)
+                if walk is not None:
+                    out.append((u, chain, c, walk))
+                    break
+            if walk is None:
+                unreached = (
+                    pushable if pushable is not None and sp.sweep_clear(chain, u * step) else None
+                )
+                out.append((u, chain, None, unreached))
+        return out
 
     def _needed(
         self, chain: tuple[int, ...], u: np.ndarray, s0: float, region: Region, longest: float
@@ -939,6 +933,50 @@ def _distinct(options: list[Option], k: int, taken: Sequence[Option] = ()) -> li
 
 def _line(path: list[Point]) -> shapely.Geometry:
     return shapely.LineString(path) if len(path) > 1 else shapely.Point(path[0])
+
+
+def _batches(items: list[np.ndarray], size: int) -> Iterator[list[np.ndarray]]:
+    for i in range(0, len(items), max(size, 1)):
+        yield items[i : i + size]
+
+
+def _whole_steps(reach: float, step: float, limit: int) -> tuple[int, bool]:
+    """How many whole steps (at most ``limit``) a push that can go less than ``reach``
+    takes, and whether something stops it short of ``limit``. Asked as the probes of a
+    sweep would be (steps 1, 2, 4, ... until one is not possible, then halving), so that
+    the answer is the probes' to the last bit."""
+    if limit == 0:
+        return 0, False
+    if not step < reach:
+        return 0, True
+    lo, probe = 1, 2
+    while lo < limit:
+        at = min(probe, limit)
+        if not at * step < reach:
+            hi = at
+            break
+        lo, probe = at, probe * 2
+    else:
+        return limit, False
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if mid * step < reach:
+            lo = mid
+        else:
+            hi = mid
+    return lo, True
+
+
+def _as_far(reach: float, lo: float, hi: float) -> float:
+    """The farthest push in [lo, hi) less than ``reach``, to ``BISECTIONS`` halvings (lo is
+    known to be possible, hi not)."""
+    for _ in range(BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        if mid < reach:
+            lo = mid
+        else:
+            hi = mid
+    return lo
 
 
 def _normals(shape: shapely.Geometry) -> list[np.ndarray]:

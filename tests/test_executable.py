@@ -370,6 +370,80 @@ def test_a_sweep_clear_that_far_is_clear_nearer(
             assert space.sweep_clear((0,), u * far * t)
 
 
+def clutter(boxes: list[tuple[float, float, float, float, float, bool]]) -> Any:
+    """A room with an L (two parts) in the middle and the boxes (x, y, w, h, angle,
+    movable) that do not overlap what is already there."""
+    ell = [[[4, 4], [6, 4], [6, 4.6], [4, 4.6]], [[5.4, 4.6], [6, 4.6], [6, 6], [5.4, 6]]]
+    objects: list[dict[str, Any]] = [{"id": "ell", "weight": 1.0, "parts": ell}]
+    # and not on the robot's start and goal
+    robot = [shapely.Point(1, 1).buffer(0.35), shapely.Point(9, 9).buffer(0.35)]
+    taken = shapely.union_all([shapely.Polygon(p) for p in ell] + robot).buffer(0.02)
+    for i, (x, y, w, h, angle, movable) in enumerate(boxes):
+        poly = shapely.affinity.translate(
+            shapely.affinity.rotate(shapely.box(-w / 2, -h / 2, w / 2, h / 2), angle), x, y
+        )
+        if poly.intersects(taken) or not shapely.box(0.05, 0.05, 9.95, 9.95).contains(poly):
+            continue
+        taken = taken.union(poly.buffer(0.02))
+        pts = [list(map(float, q)) for q in shapely.get_coordinates(poly)[:-1]]
+        obj: dict[str, Any] = {"id": f"b{i}", "parts": [pts]}
+        obj.update({"weight": 1.0} if movable else {"movable": False})
+        objects.append(obj)
+    return room("clutter", objects)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    boxes=st.lists(
+        st.tuples(
+            st.floats(1.0, 9.0),
+            st.floats(1.0, 9.0),
+            st.floats(0.3, 1.5),
+            st.floats(0.3, 1.5),
+            st.floats(0, 180),
+            st.booleans(),
+        ),
+        max_size=8,
+    ),
+    first=st.integers(0, 8),
+    heading=st.floats(0, 2 * math.pi),
+    pull=st.booleans(),
+)
+def test_a_push_is_possible_exactly_as_far_as_its_reach(
+    boxes: list[tuple[float, float, float, float, float, bool]],
+    first: int,
+    heading: float,
+    pull: bool,
+) -> None:
+    """``Space.reach``, a first contact found at once, against the three questions it
+    stands for asked at many lengths: sweeps clear, the robot's capsule clear, the chain
+    off the robot. A push of ``dist`` is possible exactly when ``dist`` is less than the
+    reach."""
+    space = Space(clutter(boxes), 0.01)
+    movable = [i for i, m in enumerate(space.movable) if m]
+    x = movable[first % len(movable)]
+    u = np.array([math.cos(heading), math.sin(heading)])
+    chain = (x,) if pull else space.chain(x, u)
+    if chain is None:
+        return
+    contacts = space.contacts(x, -u if pull else u, 0.05)
+    if not contacts:
+        return
+    c = contacts[0]
+    most = 6.0
+    got = float(space.reach([chain], np.array([c]), np.array([u]), most, pull)[0])
+    for dist in np.linspace(0.01, most, 60).tolist():
+        if math.isfinite(got) and abs(dist - got) < 1e-6:
+            continue
+        end = (c[0] + u[0] * dist, c[1] + u[1] * dist)
+        possible = (
+            space.sweep_clear(chain, u * dist)
+            and space.segment_clear(c, end, chain)
+            and space.stays_off_robot(chain, c, u * dist, pull)
+        )
+        assert possible == (dist < got), (dist, got)
+
+
 @settings(max_examples=25, deadline=None)
 @given(tip=st.floats(10.0, 150.0), tilt=st.floats(-30.0, 30.0))
 def test_a_push_the_sweeps_allow_keeps_a_sharp_corner_within_half_the_tolerance(
