@@ -147,6 +147,8 @@ class Space:
             s.buffer(self.d, quad_segs=QUAD_SEGS) if m else None
             for s, m in zip(self.shape, self.movable, strict=True)
         ]
+        #: each object grown by the tolerance: what touches it
+        self.near0 = [s.buffer(tol) for s in self.shape]
         self.offsets = np.zeros((len(self.ids), 2))
         self._tree: Any = None
         self._placed_tree: Any = None
@@ -155,6 +157,7 @@ class Space:
         self._swept: dict[tuple[tuple[int, ...], bytes, bytes], Any] = {}
         self._placed_at: dict[int, tuple[tuple[float, float], Any]] = {}
         self._inflated_at: dict[int, tuple[tuple[float, float], Any]] = {}
+        self._near_at: dict[int, tuple[tuple[float, float], Any]] = {}
 
     # the movables where they stand -------------------------------------------------------
 
@@ -214,15 +217,21 @@ class Space:
         self, a: np.ndarray, b: np.ndarray, ignore: Sequence[int] = ()
     ) -> np.ndarray:
         """``segment_clear`` of many segments a[k]-b[k] at once."""
+        return self.segments_clear_each(a, b, [ignore] * len(a))
+
+    def segments_clear_each(
+        self, a: np.ndarray, b: np.ndarray, ignores: Sequence[Sequence[int]]
+    ) -> np.ndarray:
+        """``segment_clear`` of many segments a[k]-b[k] at once, each with its own
+        ``ignores[k]``."""
         if not len(a):
             return np.zeros(0, dtype=bool)
         segs = shapely.linestrings(np.stack([a, b], axis=1))
         ok = ~shapely.intersects(self.static, segs)
         tree, idx = self.tree()
         seg_i, obj_k = tree.query(segs, predicate="intersects")
-        keep = set(ignore)
         for si, k in zip(seg_i.tolist(), obj_k.tolist(), strict=True):
-            if idx[k] not in keep:
+            if idx[k] not in ignores[si]:
                 ok[si] = False
         result: np.ndarray = ok
         return result
@@ -303,7 +312,7 @@ class Space:
             m = members[k]
             k += 1
             here = self.placed(m)
-            near = here.buffer(self.tol)
+            near = self._cached(self._near_at, self.near0[m], m)
             for j in sorted(idx[q] for q in tree.query(near, predicate="intersects")):
                 if j in members:
                     continue

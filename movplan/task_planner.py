@@ -578,19 +578,26 @@ class TaskPlanner:
         A pull holds x on the side it goes to and drags x alone (nothing it would drive
         ahead follows the robot)."""
         sp, step = self.space, self.h
-        out: list[Try] = []
+        asked: list[tuple[np.ndarray, tuple[int, ...], list[Point]]] = []
         for u in headings:
             chain = (
                 ((x,) if sp.weight[x] <= sp.capacity + 1e-9 else None) if pull else sp.chain(x, u)
             )
-            if chain is None:
-                continue
+            if chain is not None:
+                asked.append(
+                    (u, chain, sp.contacts(x, -u if pull else u, 0.5 * step)[:MAX_CONTACTS])
+                )
+        # whether a push from each contact would move the chain by one step, all at once
+        starts = np.array([c for _, _, cs in asked for c in cs], dtype=np.float64).reshape(-1, 2)
+        ahead = np.array([u for u, _, cs in asked for _ in cs]).reshape(-1, 2)
+        ignores = [chain for _, chain, cs in asked for _ in cs]
+        movable_from = iter(sp.segments_clear_each(starts, starts + ahead * step, ignores).tolist())
+        out: list[Try] = []
+        for u, chain, cs in asked:
+            oks = [next(movable_from) for _ in cs]
             walk = None
             pushable: Point | None = None
-            cs = sp.contacts(x, -u if pull else u, 0.5 * step)[:MAX_CONTACTS]
-            starts = np.asarray(cs, dtype=np.float64).reshape(-1, 2)
-            movable_from = sp.segments_clear(starts, starts + u * step, chain)
-            for c, ok in zip(cs, movable_from.tolist(), strict=True):
+            for c, ok in zip(cs, oks, strict=True):
                 if not ok:
                     continue
                 pushable = pushable or c
