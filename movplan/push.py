@@ -288,17 +288,20 @@ class Space:
             self._rims[key] = got
         return got
 
-    def contacts(self, i: int, u: np.ndarray, spacing: float) -> list[Point]:
+    def contacts(
+        self, i: int, u: np.ndarray, spacing: float, limit: int | None = None
+    ) -> list[Point]:
         """Where the robot's centre may touch object ``i`` to push it along ``u``: points of
         the offset outline (every ``spacing``) whose way into the object is within
         ``CONTACT_CONE`` of ``u``, nearest the line along ``u`` through the centroid first
-        (the push that turns an object least, were it free to turn)."""
+        (the push that turns an object least, were it free to turn); the first ``limit``."""
         pts, inward, c = self._rim(i, spacing)
         n = len(pts)
         ok = inward @ u >= math.cos(math.radians(CONTACT_CONE))
         across = np.abs((pts - c) @ np.array([-u[1], u[0]]))
         order = np.lexsort((np.arange(n), across))
-        return [(float(pts[k, 0]), float(pts[k, 1])) for k in order if ok[k]]
+        order = order[ok[order]][:limit]
+        return [(float(x), float(y)) for x, y in pts[order].tolist()]
 
     def chain(self, first: int, u: np.ndarray) -> tuple[int, ...] | None:
         """The objects a push of ``first`` along ``u`` drives from its start: the movables

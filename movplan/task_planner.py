@@ -585,7 +585,7 @@ class TaskPlanner:
             )
             if chain is not None:
                 asked.append(
-                    (u, chain, sp.contacts(x, -u if pull else u, 0.5 * step)[:MAX_CONTACTS])
+                    (u, chain, sp.contacts(x, -u if pull else u, 0.5 * step, MAX_CONTACTS))
                 )
         # whether a push from each contact would move the chain by one step, all at once
         starts = np.array([c for _, _, cs in asked for c in cs], dtype=np.float64).reshape(-1, 2)
