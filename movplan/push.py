@@ -28,7 +28,6 @@ from typing import Any
 
 import numpy as np
 import shapely
-from shapely import affinity
 
 from .reach import Part, Pieces, first_contacts
 from .scene import Scene
@@ -71,6 +70,12 @@ class Push:
     @property
     def end(self) -> Point:
         return (self.contact[0] + self.shift[0], self.contact[1] + self.shift[1])
+
+
+def moved(geom: Any, by: np.ndarray) -> Any:
+    """``geom`` translated by ``by``: the coordinates affinity.translate gives, in a
+    quarter of its time (one call into shapely, not a Python affine transform)."""
+    return shapely.transform(geom, lambda xy: xy + by)
 
 
 def segment(a: Point, b: Point) -> Any:
@@ -163,7 +168,7 @@ class Space:
 
     def at(self, geom: Any, i: int) -> Any:
         dx, dy = self.offsets[i]
-        return affinity.translate(geom, dx, dy) if dx or dy else geom
+        return moved(geom, np.array([dx, dy])) if dx or dy else geom
 
     def inflated(self, i: int) -> Any:
         g = self.inflated0[i]
@@ -323,7 +328,7 @@ class Space:
                 if not near.intersects(other):
                     continue
                 # ahead: moving m on along u (twice the tolerance) runs it into j
-                pushed = affinity.translate(here, *(u * (2 * self.tol)))
+                pushed = moved(here, u * (2 * self.tol))
                 if pushed.intersection(other).area > AHEAD_AREA * self.tol**2:
                     members.append(j)
                     weight += self.weight[j]
