@@ -100,6 +100,9 @@ MIN_PART_STEP = 0.1
 #: pull headings asked about at a time: the robot grasps only where no push clears x, and
 #: the first pull that does ends the subtask's pulls
 PULL_BATCH = 4
+#: contacts per heading whose first step is checked for all headings at once (the rest of a
+#: heading's only when the robot reaches none of these)
+FIRST_CONTACTS = 8
 #: contacts tried per heading (nearest the centroid's line first)
 MAX_CONTACTS = 48
 #: children of a subtask: the cheapest clearing pushes, or else the best advancing ones, on
@@ -587,18 +590,18 @@ class TaskPlanner:
                 asked.append(
                     (u, chain, sp.contacts(x, -u if pull else u, 0.5 * step, MAX_CONTACTS))
                 )
-        # whether a push from each contact would move the chain by one step, all at once
-        starts = np.array([c for _, _, cs in asked for c in cs], dtype=np.float64).reshape(-1, 2)
-        ahead = np.array([u for u, _, cs in asked for _ in cs]).reshape(-1, 2)
-        ignores = [chain for _, chain, cs in asked for _ in cs]
-        movable_from = iter(sp.segments_clear_each(starts, starts + ahead * step, ignores).tolist())
+        # whether a push from each contact would move the chain by one step: the first few
+        # of every heading at once (the robot mostly reaches one of them), the rest of a
+        # heading's only if it needs them
+        oks = self._movable_from(asked, 0, FIRST_CONTACTS)
         out: list[Try] = []
-        for u, chain, cs in asked:
-            oks = [next(movable_from) for _ in cs]
+        for h, (u, chain, cs) in enumerate(asked):
             walk = None
             pushable: Point | None = None
-            for c, ok in zip(cs, oks, strict=True):
-                if not ok:
+            for k, c in enumerate(cs):
+                if k == len(oks[h]):
+                    oks[h] += self._movable_from([asked[h]], k, len(cs))[0]
+                if not oks[h][k]:
                     continue
                 pushable = pushable or c
                 walk = self.walk_to(maps, c)
@@ -611,6 +614,22 @@ class TaskPlanner:
                 )
                 out.append((u, chain, None, unreached))
         return out
+
+    def _movable_from(
+        self, asked: list[tuple[np.ndarray, tuple[int, ...], list[Point]]], lo: int, hi: int
+    ) -> list[list[bool]]:
+        """For each heading asked, whether the robot at each of its contacts lo..hi-1 would
+        move the chain by one step (one segment query for all)."""
+        step = self.h
+        segs = [(c, u, chain) for u, chain, cs in asked for c in cs[lo:hi]]
+        starts = np.array([c for c, _, _ in segs], dtype=np.float64).reshape(-1, 2)
+        ahead = np.array([u for _, u, _ in segs]).reshape(-1, 2)
+        flat = iter(
+            self.space.segments_clear_each(
+                starts, starts + ahead * step, [chain for _, _, chain in segs]
+            ).tolist()
+        )
+        return [[next(flat) for _ in cs[lo:hi]] for _, _, cs in asked]
 
     def _needed(
         self, chain: tuple[int, ...], u: np.ndarray, s0: float, region: Region, longest: float
