@@ -593,22 +593,30 @@ class TaskPlanner:
         # whether a push from each contact would move the chain by one step: the first few
         # of every heading at once (the robot mostly reaches one of them), the rest of a
         # heading's only if it needs them
-        oks = self._movable_from(asked, 0, FIRST_CONTACTS)
+        found: list[tuple[Point | None, Any, Point | None]] = [(None, None, None)] * len(asked)
+        pending = list(range(len(asked)))
+        for lo, hi in ((0, FIRST_CONTACTS), (FIRST_CONTACTS, MAX_CONTACTS)):
+            oks = self._movable_from([asked[h] for h in pending], lo, hi)
+            still = []
+            for h, ok in zip(pending, oks, strict=True):
+                pushable, walk, at = found[h]
+                for c, can in zip(asked[h][2][lo:hi], ok, strict=True):
+                    if not can:
+                        continue
+                    pushable = pushable or c
+                    walk = self.walk_to(maps, c)
+                    if walk is not None:
+                        at = c
+                        break
+                found[h] = (pushable, walk, at)
+                if walk is None:
+                    still.append(h)
+            pending = still
         out: list[Try] = []
-        for h, (u, chain, cs) in enumerate(asked):
-            walk = None
-            pushable: Point | None = None
-            for k, c in enumerate(cs):
-                if k == len(oks[h]):
-                    oks[h] += self._movable_from([asked[h]], k, len(cs))[0]
-                if not oks[h][k]:
-                    continue
-                pushable = pushable or c
-                walk = self.walk_to(maps, c)
-                if walk is not None:
-                    out.append((u, chain, c, walk))
-                    break
-            if walk is None:
+        for (u, chain, _), (pushable, walk, at) in zip(asked, found, strict=True):
+            if walk is not None:
+                out.append((u, chain, at, walk))
+            else:
                 unreached = (
                     pushable if pushable is not None and sp.sweep_clear(chain, u * step) else None
                 )
