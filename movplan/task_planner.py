@@ -120,8 +120,9 @@ MAKING_WAY = 2
 ACCESS = 2
 DISTINCT_DEG = 30.0
 #: weight of the route's estimate against the cost so far (weighted A*: above 1 trades the
-#: plan's cost for fewer states)
-GREED = 5.0
+#: plan's cost for fewer states); 10 since session 10 (5 before): from 6.5 to 12 the search
+#: reaches the puzzles mirrored mog15 worlds need within the budget, the others unchanged
+GREED = 10.0
 #: bytes a roadmap point costs while planning (its coordinates, about 4 edges with their
 #: lengths and exact checks, the sparse graph, the Dijkstras' arrays): the 50 m warehouse's
 #: 57,477 points took 80 MB above the interpreter, rounded up
