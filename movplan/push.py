@@ -158,6 +158,7 @@ class Space:
         self._tree: Any = None
         self._placed_tree: Any = None
         self._reach_pieces: tuple[Pieces, np.ndarray] | None = None
+        self._touch: dict[int, list[int]] = {}
         self._rims: dict[tuple[int, float, float, float], Any] = {}
         self._swept: dict[tuple[tuple[int, ...], bytes, bytes], Any] = {}
         self._placed_at: dict[int, tuple[tuple[float, float], Any]] = {}
@@ -191,6 +192,7 @@ class Space:
     def set_offsets(self, offsets: np.ndarray) -> None:
         self.offsets = np.asarray(offsets, dtype=np.float64).copy()
         self._tree = self._placed_tree = self._reach_pieces = None
+        self._touch = {}
 
     def tree(self) -> tuple[Any, list[int]]:
         """An STR tree of the movables' offset shapes where they stand, and its indices."""
@@ -314,27 +316,38 @@ class Space:
         capacity. Immovables ahead are not members: ``sweep_clear`` refuses the push."""
         members = [first]
         weight = self.weight[first]
-        tree, idx = self.tree()
         k = 0
         while k < len(members):
             m = members[k]
             k += 1
-            here = self.placed(m)
-            near = self._cached(self._near_at, self.near0[m], m)
-            for j in sorted(idx[q] for q in tree.query(near, predicate="intersects")):
+            pushed = None
+            for j in self._touching(m):
                 if j in members:
                     continue
-                other = self.placed(j)
-                if not near.intersects(other):
-                    continue
                 # ahead: moving m on along u (twice the tolerance) runs it into j
-                pushed = moved(here, u * (2 * self.tol))
-                if pushed.intersection(other).area > AHEAD_AREA * self.tol**2:
+                if pushed is None:
+                    pushed = moved(self.placed(m), u * (2 * self.tol))
+                if pushed.intersection(self.placed(j)).area > AHEAD_AREA * self.tol**2:
                     members.append(j)
                     weight += self.weight[j]
                     if weight > self.capacity + 1e-9:
                         return None
         return tuple(members)
+
+    def _touching(self, m: int) -> list[int]:
+        """The movables that touch movable ``m`` where they stand (within the tolerance),
+        in index order; kept until an object moves (every heading of a subtask asks)."""
+        got = self._touch.get(m)
+        if got is None:
+            tree, idx = self.tree()
+            near = self._cached(self._near_at, self.near0[m], m)
+            got = [
+                j
+                for j in sorted(idx[q] for q in tree.query(near, predicate="intersects"))
+                if j != m and near.intersects(self.placed(j))
+            ]
+            self._touch[m] = got
+        return got
 
     def sweep(self, chain: Sequence[int], a: np.ndarray, b: np.ndarray) -> Any:
         """The area the chain's members cover translated from ``a`` to ``b``: each convex
@@ -466,6 +479,7 @@ class Space:
         for m in push.chain:
             self.offsets[m] = self.offsets[m] + np.asarray(push.shift)
         self._tree = self._placed_tree = self._reach_pieces = None
+        self._touch = {}
 
 
 def _entries(geoms: np.ndarray, rays: np.ndarray, cs: np.ndarray, us: np.ndarray) -> np.ndarray:
