@@ -90,6 +90,9 @@ LATTICE_MARGIN = 0.07
 #: nearest rings first: a goal in a pocket narrower than the lattice sees resolve is joined
 #: by a longer straight segment
 ATTACH_REACH = (2, 4, 8)
+#: roadmap points a point joins by, cheapest first, whose segments are checked at once
+#: before the rest are (the first mostly serves; an unreachable point asks them all)
+ATTACH_FIRST = 4
 #: headings tried for each push, evenly spaced, besides the object's edge normals
 HEADINGS = 16
 #: route cost per unit length inside a movable's reach, on top of 1: ``1 + weight``
@@ -300,20 +303,39 @@ class TaskPlanner:
                 cost = seg * self._join_prices(p, q, priced) + base
             else:
                 cost = seg + base
-            for o in np.lexsort((ks, cost)).tolist():
-                if not math.isfinite(float(cost[o])):
-                    break
-                k = int(ks[o])
-                if priced is not None:
-                    ok = True  # the price holds the checks
+            order = np.lexsort((ks, cost))
+            order = order[np.isfinite(cost[order])]
+            if priced is not None and len(order):
+                # the price holds the checks
+                return int(ks[order[0]]), float(cost[order[0]])
+            # the cheapest whose segment is clear: the first few asked at once, then the rest
+            for lo, hi in ((0, ATTACH_FIRST), (ATTACH_FIRST, len(order))):
+                chunk = order[lo:hi]
+                if not len(chunk):
+                    continue
+                ends = rm.pts[ks[chunk]]
+                starts = np.repeat(np.asarray([p], dtype=np.float64), len(chunk), 0)
+                if (seg[chunk] == 0).any():
+                    # a point on the roadmap joins it by no segment at all
+                    ok = np.array(
+                        [self._joins(p, rm.point(int(ks[o])), static_only) for o in chunk]
+                    )
                 elif static_only:
-                    ok = not self.space.static.intersects(segment(p, rm.point(k)))
+                    segs = shapely.linestrings(np.stack([starts, ends], axis=1))
+                    ok = ~shapely.intersects(self.space.static, segs)
                 else:
-                    ok = self.space.segment_clear(p, rm.point(k))
-                if ok:
-                    return k, float(cost[o])
+                    ok = self.space.segments_clear(starts, ends)
+                first = np.flatnonzero(ok)
+                if len(first):
+                    o = int(chunk[first[0]])
+                    return int(ks[o]), float(cost[o])
             tried = reach * self.h
         return None
+
+    def _joins(self, p: Point, q: Point, static_only: bool) -> bool:
+        if static_only:
+            return not self.space.static.intersects(segment(p, q))
+        return self.space.segment_clear(p, q)
 
     def _join_prices(self, p: Point, q: np.ndarray, shut: set[int]) -> np.ndarray:
         """What a unit length of each segment from ``p`` to a point of ``q`` costs: inf
