@@ -126,6 +126,16 @@ DISTINCT_DEG = 30.0
 #: plan's cost for fewer states); 10 since session 10 (5 before): from 6.5 to 12 the search
 #: reaches the puzzles mirrored mog15 worlds need within the budget, the others unchanged
 GREED = 10.0
+#: once a plan is found after ``IMPROVE_FROM`` expansions or more, the search goes on for
+#: this many expansions again per expansion it took (at most ``IMPROVE_MAX``) and returns
+#: the cheapest plan found by then: the first is the greedy search's, often not its best
+#: (mog01 99.55 against 54.4 seven expansions on). A plan the first subtask finds (the
+#: route's one blocker cleared) is returned as found: that is the paper's own choice on
+#: Figs. 2-4, which a cheaper plan by this mode's costs would overturn on Fig. 4 (the
+#: L-shape pushed, 9.12, against the wider passage's triangle, 12.13)
+IMPROVE = 1.0
+IMPROVE_MAX = 10
+IMPROVE_FROM = 2
 #: bytes a roadmap point costs while planning (its coordinates, about 4 edges with their
 #: lengths and exact checks, the sparse graph, the Dijkstras' arrays): the 50 m warehouse's
 #: 57,477 points took 80 MB above the interpreter, rounded up
@@ -721,7 +731,8 @@ class TaskPlanner:
         """Weighted best-first over task states: cost so far plus ``GREED`` x the route's
         estimate. A state is evaluated (its route found) when it is made, so that it waits
         in the queue with its own estimate: a push that lets the robot walk on, or opens a
-        shorter way, ranks by the route it opens, not by its parent's."""
+        shorter way, ranks by the route it opens, not by its parent's. After the first plan
+        the search goes on a while (``IMPROVE``) and returns the cheapest plan found."""
         ctx, sp = self.ctx, self.space
         root = Node(0, -1, self.robot, sp.offsets.copy(), frozenset(), 0.0)
         nodes = [root]
@@ -746,13 +757,29 @@ class TaskPlanner:
 
         admit(root)
         expansions = 0
+        best: Node | None = None
+        stop_at = 0
+        exhausted = False
         while heap:
             _, _, nid = heapq.heappop(heap)
             node = nodes[nid]
             if node.blocker is None:
-                return "success", self._branch(nodes, node)
+                # a plan, at its exact cost: kept if the cheapest yet
+                if best is None:
+                    more = min(int(IMPROVE * expansions), IMPROVE_MAX)
+                    stop_at = expansions + (more if expansions >= IMPROVE_FROM else 0)
+                if best is None or node.cost + node.estimate < best.cost + best.estimate:
+                    best = node
+                continue
+            if best is not None:
+                if expansions >= stop_at:
+                    break
+                if node.cost + node.estimate >= best.cost + best.estimate:
+                    # its route alone costs what the best plan does
+                    continue
             if expansions >= self.prm.max_subtasks:
-                return "budget_exhausted", []
+                exhausted = True
+                break
             if cancel is not None and cancel():
                 return "interrupted", []
             expansions += 1
@@ -796,7 +823,9 @@ class TaskPlanner:
             )
             for child in fresh:
                 admit(child)
-        return "no_path", []
+        if best is not None:
+            return "success", self._branch(nodes, best)
+        return ("budget_exhausted" if exhausted else "no_path"), []
 
     def subtask(self, node: Node) -> tuple[int, Region]:
         """An evaluated state's subtask: its route's first blocker, and the route from

@@ -755,3 +755,20 @@ def test_the_paper_figures_mirrored_keep_the_paper_choices(axis: str) -> None:
         res = plan(scene, resolve_params(scene.planner, mode="executable"), sink=sink)
         assert res.status == "success", (name, axis)
         assert check({m.id for m in res.motions if m.kind == "object"}), (name, axis)
+
+
+def test_after_the_first_plan_the_search_looks_on_for_a_cheaper_one(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """mog01: the greedy search's first plan, found after 7 expansions, costs 99.55; as many
+    expansions again find one costing 54.37, which is returned. With the improvement off
+    the first plan is returned, after exactly the expansions that found it."""
+    import movplan.task_planner as task_planner
+
+    better, _ = run("bench/moghaddam-2016/mog01")
+    monkeypatch.setattr(task_planner, "IMPROVE", 0.0)
+    first, _ = run("bench/moghaddam-2016/mog01")
+    assert better.status == first.status == "success"
+    assert better.cost.total < first.cost.total - 1.0
+    found = first.counters["clear_tasks"]
+    assert found < better.counters["clear_tasks"] <= found + min(found, task_planner.IMPROVE_MAX)
