@@ -36,7 +36,7 @@ import math
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse
@@ -75,10 +75,9 @@ Point = tuple[float, float]
 #: distances and predecessors over the free roadmap from the robot, and its roadmap point
 WalkMap = tuple[np.ndarray, np.ndarray, int]
 #: the robot's paths (and their lengths) to points, over one walk map
-Walks = dict[Point, tuple[list[Point], float] | None]
-#: a heading tried in a subtask: the heading, the chain, the contact pushed from and the
-#: walk there; or, with no contact, the contact an access subtask may open (or None)
-Try = tuple[np.ndarray, tuple[int, ...], Point | None, Any]
+#: a path of the robot and its length
+Walk = tuple[list[Point], float]
+Walks = dict[Point, Walk | None]
 
 #: lattice step, in robot radii
 STEP_RADII = 0.5
@@ -491,23 +490,25 @@ class TaskPlanner:
                     # the robot grasps only where no push clears x
                     break
                 tries = self._tries(x, batch, maps, pull)
+                reached = [t for t in tries if t.contact is not None and t.walk is not None]
                 reach = sp.reach(
-                    [t[1] for t in tries if t[2] is not None],
-                    np.array([t[2] for t in tries if t[2] is not None]).reshape(-1, 2),
-                    np.array([t[0] for t in tries if t[2] is not None]).reshape(-1, 2),
+                    [t.chain for t in reached],
+                    np.array([t.contact for t in reached]).reshape(-1, 2),
+                    np.array([t.heading for t in reached]).reshape(-1, 2),
                     (whole + 1) * step,
                     pull,
                 ).tolist()
-                for u, chain, c, walk in tries:
+                for t in tries:
                     if pull and clearing:
                         break
-                    if c is None:
+                    if t.contact is None or t.walk is None:
                         # a push from there would move: the robot is what cannot get there
-                        if walk is not None:
-                            unreached.append(walk)
+                        if t.unreached is not None:
+                            unreached.append(t.unreached)
                         continue
                     far = reach.pop(0)
-                    approach, a_len = walk
+                    u, chain, c = t.heading, t.chain, t.contact
+                    approach, a_len = t.walk
                     reg = region.pulled() if pull else region
                     before = reg.covered(sp, chain)
                     weight = sum(sp.weight[m] for m in chain)
@@ -626,7 +627,9 @@ class TaskPlanner:
         # whether a push from each contact would move the chain by one step: the first few
         # of every heading at once (the robot mostly reaches one of them), the rest of a
         # heading's only if it needs them
-        found: list[tuple[Point | None, Any, Point | None]] = [(None, None, None)] * len(asked)
+        found: list[tuple[Point | None, Walk | None, Point | None]] = [(None, None, None)] * len(
+            asked
+        )
         pending = list(range(len(asked)))
         for lo, hi in ((0, FIRST_CONTACTS), (FIRST_CONTACTS, MAX_CONTACTS)):
             oks = self._movable_from([asked[h] for h in pending], lo, hi)
@@ -648,12 +651,10 @@ class TaskPlanner:
         out: list[Try] = []
         for (u, chain, _), (pushable, walk, at) in zip(asked, found, strict=True):
             if walk is not None:
-                out.append((u, chain, at, walk))
+                out.append(Try(u, chain, at, walk, None))
             else:
-                unreached = (
-                    pushable if pushable is not None and sp.sweep_clear(chain, u * step) else None
-                )
-                out.append((u, chain, None, unreached))
+                could = pushable is not None and sp.sweep_clear(chain, u * step)
+                out.append(Try(u, chain, None, None, pushable if could else None))
         return out
 
     def _movable_from(
@@ -960,6 +961,19 @@ class Region:
             else:
                 total = total + shapely.area(shapely.intersection(many, sp.placed(m)))
         return total
+
+
+class Try(NamedTuple):
+    """A heading tried in a subtask."""
+
+    heading: np.ndarray
+    chain: tuple[int, ...]
+    #: the first contact the robot reaches and can push (or pull) from, and the walk there
+    contact: Point | None
+    walk: Walk | None
+    #: when it reaches none: the first contact a push would move from, were the robot
+    #: there (an access subtask may open the way), or None
+    unreached: Point | None
 
 
 @dataclass
