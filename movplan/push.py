@@ -29,7 +29,8 @@ from typing import Any
 import numpy as np
 import shapely
 
-from .reach import Part, Pieces, first_contacts
+from .geometry import Padded, ccw, concat, pad, translate
+from .reach import first_contacts
 from .scene import Scene
 
 #: segments per quarter circle of every offset shape
@@ -123,22 +124,26 @@ class Space:
         box = shapely.box(x0, y0, x1, y1)
         outside = box.buffer(4 * r + 1.0, join_style="mitre").difference(box)
         self.solid = shapely.unary_union([*walls_in, outside])
-        # the solid and the movables' parts as half-planes, for ``reach``
-        self._solid_pieces = Pieces.from_polygons(
-            [np.asarray(w.exterior.coords) for w in walls_in if not w.is_empty],
-            [
-                (np.array([1.0, 0.0]), x0),
-                (np.array([-1.0, 0.0]), -x1),
-                (np.array([0.0, 1.0]), y0),
-                (np.array([0.0, -1.0]), -y1),
-            ],
-        )
+        # the solid (its frame as four slabs, as ``outside`` is) and the movables' parts as
+        # padded convex polygons, for ``reach``
+        m_out = 4 * r + 1.0
+        frame = [
+            shapely.box(x0 - m_out, y0 - m_out, x0, y1 + m_out),
+            shapely.box(x1, y0 - m_out, x1 + m_out, y1 + m_out),
+            shapely.box(x0, y0 - m_out, x1, y0),
+            shapely.box(x0, y1, x1, y1 + m_out),
+        ]
+        solid_parts = [
+            ccw(np.asarray(g.exterior.coords)[:-1]) for g in [*walls_in, *frame] if not g.is_empty
+        ]
         movable_parts = [
             (i, c) for i, m in enumerate(self.movable) if m for c in self.part_coords[i]
         ]
+        k = max(len(c) for c in [*solid_parts, *(c for _, c in movable_parts)])
+        self._solid_pieces = pad(solid_parts, k)
         self._part_owner = np.array([i for i, _ in movable_parts], dtype=np.intp)
-        self._movable_pieces = Pieces.from_polygons([c for _, c in movable_parts])
-        self._reach_parts = [[Part(c) for c in parts] for parts in self.part_coords]
+        self._movable_pieces = pad([c for _, c in movable_parts], k) if movable_parts else None
+        self._reach_parts = [[pad([c]) for c in parts] for parts in self.part_coords]
         shapely.prepare(self.solid)
         # the robot's centre keeps the radius from the border (the validator allows no
         # penetration of it) and ``d`` from the immovables
@@ -157,7 +162,7 @@ class Space:
         self.offsets = np.zeros((len(self.ids), 2))
         self._tree: Any = None
         self._placed_tree: Any = None
-        self._reach_pieces: tuple[Pieces, np.ndarray] | None = None
+        self._reach_pieces: tuple[Padded, np.ndarray] | None = None
         self._touch: dict[int, list[int]] = {}
         self._rims: dict[tuple[int, float, float, float], Any] = {}
         self._swept: dict[tuple[tuple[int, ...], bytes, bytes], Any] = {}
@@ -407,15 +412,18 @@ class Space:
         seg = segment(c, (c[0] + way * float(shift[0]), c[1] + way * float(shift[1])))
         return not any(self.inflated(m).intersects(seg) for m in chain)
 
-    def _pieces(self) -> tuple[Pieces, np.ndarray]:
-        """The solid and the movables' parts where they stand, as half-planes, and the
-        object each is a part of (-1: the solid)."""
+    def _pieces(self) -> tuple[Padded, np.ndarray]:
+        """The solid's pieces and the movables' parts where they stand, and the object
+        each is a part of (-1: the solid)."""
         if self._reach_pieces is None:
             owner = self._part_owner
-            moved = self._movable_pieces.take(np.arange(len(owner)), self.offsets[owner])
+            solid = self._solid_pieces
+            if self._movable_pieces is not None:
+                there = translate(self._movable_pieces, self.offsets[owner])
+                solid = concat([solid, there])
             self._reach_pieces = (
-                self._solid_pieces.join(moved),
-                np.concatenate([np.full(len(self._solid_pieces), -1), owner]),
+                solid,
+                np.concatenate([np.full(len(self._solid_pieces.count), -1), owner]),
             )
         return self._reach_pieces
 
@@ -449,7 +457,9 @@ class Space:
             skip = np.isin(owner, chain) if len(chain) > 1 else owner == chain[0]
             for m in chain:
                 for part, k in zip(self._reach_parts[m], self.shrink[m], strict=True):
-                    got = first_contacts(part.moved(self.offsets[m]), k, us[hs], most, pieces, skip)
+                    got = first_contacts(
+                        translate(part, self.offsets[m]), k, us[hs], most, pieces, skip
+                    )
                     best[hs] = np.minimum(best[hs], got)
         # the robot's centre: ahead along the push, clear of all but the chain; and,
         # relative to the chain, the way it goes while the other moves

@@ -125,8 +125,19 @@ def minkowski_pieces(pa: Padded, pb: Padded) -> Padded:
 
 
 def translate(pd: Padded, offset: Array) -> Padded:
-    """The same polygons moved by ``offset``: only the start points and offsets change."""
+    """The same polygons moved by ``offset`` (2,), or each by its own row of it (P, 2):
+    only the start points and offsets change."""
     o = np.asarray(offset, dtype=np.float64)
+    if o.ndim == 2:
+        return Padded(
+            pd.start + o[:, None, :],
+            pd.unit,
+            pd.length,
+            pd.normal,
+            pd.offset + np.einsum("pkd,pd->pk", pd.normal, o),
+            pd.along + np.einsum("pkd,pd->pk", pd.unit, o),
+            pd.count,
+        )
     return Padded(
         pd.start + o,
         pd.unit,
