@@ -196,6 +196,10 @@ class Space:
 
     def set_offsets(self, offsets: np.ndarray) -> None:
         self.offsets = np.asarray(offsets, dtype=np.float64).copy()
+        self._moved()
+
+    def _moved(self) -> None:
+        """Forget what holds only while every object stands where it stood."""
         self._tree = self._placed_tree = self._reach_pieces = None
         self._touch = {}
 
@@ -488,8 +492,7 @@ class Space:
     def apply(self, push: Push) -> None:
         for m in push.chain:
             self.offsets[m] = self.offsets[m] + np.asarray(push.shift)
-        self._tree = self._placed_tree = self._reach_pieces = None
-        self._touch = {}
+        self._moved()
 
 
 def _entries(geoms: np.ndarray, rays: np.ndarray, cs: np.ndarray, us: np.ndarray) -> np.ndarray:
