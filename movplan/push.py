@@ -85,6 +85,15 @@ def segment(a: Point, b: Point) -> Any:
     return shapely.linestrings([a, b]) if a != b else shapely.Point(a)
 
 
+def segments(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``segment`` of each a[k] to b[k] (K x 2 each), made at once."""
+    segs: np.ndarray = shapely.linestrings(np.stack([a, b], axis=1))
+    still = (a == b).all(axis=1)
+    if still.any():
+        segs[still] = shapely.points(a[still])
+    return segs
+
+
 class Space:
     """The scene in shapely, with every movable object's current offset.
 
@@ -242,7 +251,7 @@ class Space:
         ``ignores[k]``."""
         if not len(a):
             return np.zeros(0, dtype=bool)
-        segs = shapely.linestrings(np.stack([a, b], axis=1))
+        segs = segments(a, b)
         ok = ~shapely.intersects(self.static, segs)
         tree, idx = self.tree()
         seg_i, obj_k = tree.query(segs, predicate="intersects")
@@ -252,6 +261,12 @@ class Space:
         result: np.ndarray = ok
         return result
 
+    def segments_off_static(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether each robot centre's segment a[k]-b[k] clears the immovables and the
+        border (the movables aside)."""
+        result: np.ndarray = ~shapely.intersects(self.static, segments(a, b))
+        return result
+
     def blocker(self, a: Point, b: Point) -> int | None:
         """The movable the robot's segment a-b meets first (or None)."""
         return self.blockers(a, np.asarray([b], dtype=np.float64))[0]
@@ -259,10 +274,7 @@ class Space:
     def blockers(self, a: Point, bs: np.ndarray) -> list[int | None]:
         """``blocker`` of each segment from ``a`` to a point of ``bs`` (K x 2), in one tree
         query: the movable nearest ``a`` of those each meets."""
-        segs = shapely.linestrings(np.stack([np.broadcast_to(a, bs.shape), bs], axis=1))
-        still = (bs[:, 0] == a[0]) & (bs[:, 1] == a[1])
-        if still.any():
-            segs[still] = shapely.Point(a)
+        segs = segments(np.broadcast_to(np.asarray(a, dtype=np.float64), bs.shape), bs)
         tree, idx = self.tree()
         seg_i, obj_k = tree.query(segs, predicate="intersects")
         out: list[int | None] = [None] * len(bs)

@@ -59,7 +59,7 @@ from .events import (
 from .global_planner import default_memory_limit
 from .local_planner import Context, Motion, Runs
 from .params import PlanParams
-from .push import Push, Space, segment
+from .push import Push, Space
 from .run import (
     ExecutableCounters,
     PlanResult,
@@ -324,14 +324,8 @@ class TaskPlanner:
                     continue
                 ends = rm.pts[ks[chunk]]
                 starts = np.repeat(np.asarray([p], dtype=np.float64), len(chunk), 0)
-                if (seg[chunk] == 0).any():
-                    # a point on the roadmap joins it by no segment at all
-                    ok = np.array(
-                        [self._joins(p, rm.point(int(ks[o])), static_only) for o in chunk]
-                    )
-                elif static_only:
-                    segs = shapely.linestrings(np.stack([starts, ends], axis=1))
-                    ok = ~shapely.intersects(self.space.static, segs)
+                if static_only:
+                    ok = self.space.segments_off_static(starts, ends)
                 else:
                     ok = self.space.segments_clear(starts, ends)
                 first = np.flatnonzero(ok)
@@ -340,11 +334,6 @@ class TaskPlanner:
                     return int(ks[o]), float(cost[o])
             tried = reach * self.h
         return None
-
-    def _joins(self, p: Point, q: Point, static_only: bool) -> bool:
-        if static_only:
-            return not self.space.static.intersects(segment(p, q))
-        return self.space.segment_clear(p, q)
 
     def _join_prices(self, p: Point, q: np.ndarray, shut: set[int]) -> np.ndarray:
         """What a unit length of each segment from ``p`` to a point of ``q`` costs: inf
@@ -355,7 +344,7 @@ class TaskPlanner:
         the object's reach and the search would clear the same object again."""
         sp = self.space
         a = np.repeat(np.asarray([p], dtype=np.float64), len(q), 0)
-        ok = ~shapely.intersects(sp.static, shapely.linestrings(np.stack([a, q], axis=1)))
+        ok = sp.segments_off_static(a, q)
         price = np.where(ok, 1.0, math.inf)
         # the segments clear of the solid: one tree query tells which meet no movable
         # (price 1) and which movable the others meet first
