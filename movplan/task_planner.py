@@ -480,13 +480,15 @@ class TaskPlanner:
                     break
                 tries = self._tries(x, batch, maps, pull)
                 reached = [t for t in tries if t.contact is not None and t.walk is not None]
-                reach = sp.reach(
-                    [t.chain for t in reached],
-                    np.array([t.contact for t in reached]).reshape(-1, 2),
-                    np.array([t.heading for t in reached]).reshape(-1, 2),
-                    (whole + 1) * step,
-                    pull,
-                ).tolist()
+                reach = iter(
+                    sp.reach(
+                        [t.chain for t in reached],
+                        np.array([t.contact for t in reached]).reshape(-1, 2),
+                        np.array([t.heading for t in reached]).reshape(-1, 2),
+                        (whole + 1) * step,
+                        pull,
+                    ).tolist()
+                )
                 for t in tries:
                     if pull and clearing:
                         break
@@ -495,7 +497,7 @@ class TaskPlanner:
                         if t.unreached is not None:
                             unreached.append(t.unreached)
                         continue
-                    far = reach.pop(0)
+                    far = next(reach)
                     u, chain, c = t.heading, t.chain, t.contact
                     approach, a_len = t.walk
                     reg = region.pulled() if pull else region
