@@ -281,6 +281,23 @@ class VoronoiPath(Event):
 
 
 @dataclass(frozen=True, slots=True)
+class VoronoiEdgesDeleted(Event):
+    """Edges of the current diagram that no later candidate path of it takes
+    (``voronoi_candidates`` ``distinct``, format r5): those under a ``stretch`` where L
+    failed, from one subgoal of a path to the next. Not ``carried``: the failure was on
+    this diagram's last path, and the edges are that path's whose length along it overlaps
+    the stretch's. ``carried``: the failure was on an earlier diagram's path, and the edges
+    are this diagram's that pass within ``voronoi_spacing`` of the stretch (the same
+    passage: L would fail there again)."""
+
+    topic: ClassVar[str] = "/voronoi/edges_deleted"
+    level: int
+    edges: tuple[tuple[int, int], ...]
+    stretch: tuple[Point, Point]
+    carried: bool
+
+
+@dataclass(frozen=True, slots=True)
 class VoronoiObjectsDeleted(Event):
     """The lightest objects left, deleted from the next diagram (they stay in the world)."""
 
@@ -389,6 +406,7 @@ EVENT_TYPES: tuple[type[Event], ...] = (
     SubgoalPromoted,
     VoronoiBuilt,
     VoronoiPath,
+    VoronoiEdgesDeleted,
     VoronoiObjectsDeleted,
     TaskRoute,
     ClearTask,
@@ -475,6 +493,7 @@ __all__ = [
     "SubgoalSampled",
     "TaskRoute",
     "VoronoiBuilt",
+    "VoronoiEdgesDeleted",
     "VoronoiObjectsDeleted",
     "VoronoiPath",
     "blocked_by",

@@ -22,6 +22,12 @@ History (``CHANGELOG.md`` says more):
   from earlier logs: none made), and its manifest ``manipulation`` (absent from an earlier
   executable-mode manifest: ``push``). Earlier logs stay valid
   (``revisions/RobotMoved.r3.schema.json``).
+- ``movplan.log/1`` r5: the Voronoi planner's ``voronoi_candidates`` (default ``distinct``):
+  ``VoronoiEdgesDeleted`` (topic ``/voronoi/edges_deleted``), the counter
+  ``diagram_edges_deleted``, and the scene's ``planner`` block gains the knob
+  (``revisions/SceneLoaded.r4.schema.json``). A Voronoi manifest records the knob; one
+  without it (r0-r4) tested Yen's k shortest paths and reads back as ``k-shortest``. Grid and
+  executable-mode runs write the messages r4 wrote.
 
 The schemas a log carries are generated from the event annotations (``movplan.codec``) and
 must equal the files checked in under ``movplan/schemas/log-1/``: a test holds the two equal,

@@ -74,6 +74,10 @@ EXECUTABLE_KNOBS = ("mode", "max_subtasks", "manipulation")
 #: rotated")
 MANIPULATIONS = ("push-pull", "push")
 AT_LEAST_ONE = {"minimum": 1}
+#: how the Voronoi planner picks a diagram's next candidate path after one fails
+VORONOI_CANDIDATES = ("distinct", "k-shortest")
+#: the knobs only the Voronoi planner reads (and only its manifests record)
+VORONOI_KNOBS = ("voronoi_candidates",)
 
 
 @dataclass(frozen=True, slots=True)
@@ -150,7 +154,15 @@ class PlanParams:
         **POSITIVE,
     )
     voronoi_paths: int = _knob(
-        6, int, "voronoi: candidate paths (k shortest) tested per diagram", **AT_LEAST_ONE
+        6, int, "voronoi: candidate paths tested per diagram", **AT_LEAST_ONE
+    )
+    voronoi_candidates: str = _knob(
+        "distinct",
+        str,
+        "voronoi: how a diagram's candidate paths follow each other: distinct (each the "
+        "shortest path avoiding the diagram edges where L failed before, on this diagram or an "
+        "earlier one) or k-shortest (Yen's k shortest simple paths, in order of length)",
+        choices=VORONOI_CANDIDATES,
     )
     voronoi_links: int = _knob(
         3, int, "voronoi: diagram nodes s and t are joined to", **AT_LEAST_ONE
@@ -195,20 +207,28 @@ class PlanParams:
     def manifest(self) -> dict[str, Any]:
         """The parameters as a run's manifest records them: the executable mode's knobs
         (``EXECUTABLE_KNOBS``) only in its runs, so a paper-mode manifest is the one every
-        log before the mode had (a manifest without ``mode`` reads back as the paper's)."""
+        log before the mode had (a manifest without ``mode`` reads back as the paper's); the
+        Voronoi planner's later knobs (``VORONOI_KNOBS``) only in its runs, so a grid run's
+        manifest is unchanged."""
         out = self.to_dict()
         if out["mode"] == PAPER_MODE:
             for k in EXECUTABLE_KNOBS:
+                del out[k]
+        if self.mode != PAPER_MODE or self.global_planner != "voronoi":
+            for k in VORONOI_KNOBS:
                 del out[k]
         return out
 
 
 def from_manifest(recorded: dict[str, Any]) -> PlanParams:
     """The parameters a run's manifest records. An executable-mode manifest written before
-    ``manipulation`` (log format r2, r3) is of a robot that only pushed."""
+    ``manipulation`` (log format r2, r3) is of a robot that only pushed; a Voronoi run's
+    written before ``voronoi_candidates`` (r0-r4) tested Yen's k shortest paths."""
     values = dict(recorded)
     if values.get("mode") == EXECUTABLE_MODE:
         values.setdefault("manipulation", "push")
+    elif values.get("global_planner") == "voronoi":
+        values.setdefault("voronoi_candidates", "k-shortest")
     return PlanParams(**values)
 
 

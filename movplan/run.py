@@ -84,6 +84,8 @@ class VoronoiCounters(Counters):
     objects_deleted: int
     subgoals: int
     edges: int
+    #: edges of the diagrams deleted where L failed (``voronoi_candidates`` ``distinct``)
+    diagram_edges_deleted: int
 
 
 @dataclass(frozen=True, slots=True)

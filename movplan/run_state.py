@@ -41,6 +41,7 @@ from .events import (
     SubgoalSampled,
     TaskRoute,
     VoronoiBuilt,
+    VoronoiEdgesDeleted,
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
@@ -81,13 +82,23 @@ class RunState:
     attempt: Attempt | None = None
     robot: Point = (0.0, 0.0)
     offsets: dict[str, Point] = field(default_factory=dict)
-    #: the Voronoi diagram of the current level, and the weights deleted so far
+    #: the Voronoi diagram of the current level, its edges deleted so far (each (u, v) with
+    #: u < v), and the weights deleted so far
     diagram: VoronoiBuilt | None = None
+    diagram_deleted: list[tuple[int, int]] = field(default_factory=list)
     deleted_weights: list[float] = field(default_factory=list)
     #: what the run counted so far, as its counters name it
     counts: dict[str, int] = field(
         default_factory=lambda: dict.fromkeys(
-            ("local_calls", "deletions", "dijkstra_repairs", "shove_aside_calls", "candidates"), 0
+            (
+                "local_calls",
+                "deletions",
+                "dijkstra_repairs",
+                "shove_aside_calls",
+                "candidates",
+                "diagram_edges_deleted",
+            ),
+            0,
         )
     )
     #: costs of the reached calls so far (the result's once it is in)
@@ -159,6 +170,12 @@ def _voronoi_path(st: RunState, seq: int, ev: VoronoiPath) -> None:
 
 def _diagram(st: RunState, seq: int, ev: VoronoiBuilt) -> None:
     st.diagram = ev
+    st.diagram_deleted = []
+
+
+def _diagram_edges_deleted(st: RunState, seq: int, ev: VoronoiEdgesDeleted) -> None:
+    st.diagram_deleted.extend(ev.edges)
+    st.counts["diagram_edges_deleted"] += len(ev.edges)
 
 
 def _objects_deleted(st: RunState, seq: int, ev: VoronoiObjectsDeleted) -> None:
@@ -278,6 +295,7 @@ _APPLY: dict[type[Event], Callable[[RunState, int, Any], None]] = {
     SubgoalPromoted: _promoted,
     VoronoiBuilt: _diagram,
     VoronoiPath: _voronoi_path,
+    VoronoiEdgesDeleted: _diagram_edges_deleted,
     VoronoiObjectsDeleted: _objects_deleted,
     TaskRoute: _route,
     ClearTask: _clear,

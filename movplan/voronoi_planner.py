@@ -11,8 +11,10 @@ outline (clearance of at least ``voronoi_pocket`` times the robot radius). Those
 medial axis of the object's pockets: the paths into and out of a concave object's enclosure.
 
 The search, as the paper describes it. Build the diagram of all objects, as if immovable;
-test its candidate paths in order of length (k shortest simple paths, Yen's algorithm) with
-the local planner L, from the initial state each time. When no untested path is left, delete
+test its candidate paths with the local planner L, from the initial state each time: the
+shortest path, then (``voronoi_candidates``) the shortest avoiding the edges where L failed
+(``distinct``), or the next of Yen's k shortest simple paths (``k-shortest``; see
+``Candidates`` for why they are not distinct). When no untested path is left, delete
 the lightest set of objects (all objects of the least weight still present) from the diagram
 -- they stay in the world for L -- and build the next. The search ends with a path, or when
 the diagram of the immovable objects alone has no untested path left.
@@ -34,10 +36,12 @@ from scipy.spatial import Voronoi
 from .dijkstra import shortest_path
 from .errors import ResourceError
 from .events import (
+    Point,
     Sink,
     SubgoalPromoted,
     SubgoalSampled,
     VoronoiBuilt,
+    VoronoiEdgesDeleted,
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
@@ -253,6 +257,89 @@ def k_shortest_paths(
     return found
 
 
+class Candidates:
+    """A diagram's candidate paths, one after another (``voronoi_candidates``).
+
+    ``k-shortest``: Yen's k shortest simple paths, in order of length, whatever L found on
+    them. On a diagram sampled from outlines they are near copies of one another (on a
+    25 m warehouse all six shortest paths of every diagram differ by a few tenths of a
+    metre and fail in the same passage), and the paper prizes the diagram for the opposite:
+    "it does not examine similar paths, because the edges of the Voronoi diagram are
+    topologically distinct".
+
+    ``distinct``: each path is the shortest of the diagram less the edges deleted so far:
+    those under the stretch of a path where L failed (the paper's incremental repair of the
+    grid, on the diagram), and, when the diagram is built, its edges that pass within
+    ``width`` of a stretch where L failed on an earlier diagram (deleting the lightest
+    objects reshapes the diagram elsewhere, not in a passage between two objects both
+    kept). A path is then never a near copy of one that failed."""
+
+    def __init__(
+        self, d: Diagram, how: str, k: int, failed: list[tuple[Point, Point]], width: float
+    ) -> None:
+        self.d = d
+        self.distinct = how == "distinct"
+        #: the edges deleted so far, each both ways
+        self.deleted: set[tuple[int, int]] = set()
+        #: the deletions the diagram starts with: (stretch, edges) for each earlier failure
+        self.carried: list[tuple[tuple[Point, Point], tuple[tuple[int, int], ...]]] = []
+        self._yen: list[tuple[float, list[int]]] = []
+        if not self.distinct:
+            self._yen = k_shortest_paths(d.adj, START, GOAL, k, d.nodes)[::-1]
+            return
+        self._nbrs = [[(y, g) for y, (g, _line) in a.items()] for a in d.adj]
+        self._to_t = np.hypot(*(d.nodes - d.nodes[GOAL]).T).tolist()
+        if failed:
+            pairs = [(a, b) for a, nb in enumerate(d.adj) for b in sorted(nb) if a < b]
+            polylines = [d.adj[a][b][1] for a, b in pairs]
+            lines = shapely.linestrings(
+                np.concatenate([np.asarray(p) for p in polylines]),
+                indices=np.repeat(np.arange(len(pairs)), [len(p) for p in polylines]),
+            )
+            tree = shapely.STRtree(lines)
+            for stretch in failed:
+                seg = shapely.LineString(stretch)
+                hit = tree.query(seg, predicate="dwithin", distance=width)
+                edges = tuple(sorted(pairs[int(i)] for i in hit))
+                if edges:
+                    self.carried.append((stretch, edges))
+                    self._delete(edges)
+
+    def next(self) -> tuple[float, list[int]] | None:
+        """The next path to test, None when there is none."""
+        if not self.distinct:
+            return self._yen.pop() if self._yen else None
+        return shortest_path(
+            self._nbrs.__getitem__,
+            START,
+            GOAL,
+            banned_edges=self.deleted,
+            heuristic=self._to_t.__getitem__,
+        )
+
+    def failed(self, path: list[int], stretches: int, k: int) -> tuple[tuple[int, int], ...]:
+        """L failed on stretch ``k`` (of ``stretches`` of equal length) of ``path``: the edges
+        deleted for the paths after it (none for ``k-shortest``)."""
+        if not self.distinct:
+            return ()
+        lens = [self.d.adj[a][b][0] for a, b in itertools.pairwise(path)]
+        arc = np.concatenate([[0.0], np.cumsum(lens)]).tolist()
+        lo, hi = arc[-1] * (k - 1) / stretches, arc[-1] * k / stretches
+        edges = tuple(
+            sorted(
+                (min(a, b), max(a, b))
+                for i, (a, b) in enumerate(itertools.pairwise(path))
+                if arc[i] < hi and arc[i + 1] > lo
+            )
+        )
+        self._delete(edges)
+        return edges
+
+    def _delete(self, edges: tuple[tuple[int, int], ...]) -> None:
+        self.deleted.update(edges)
+        self.deleted.update((b, a) for a, b in edges)
+
+
 #: subgoals one Voronoi path may be cut into (each is a call of L)
 MAX_WAYPOINTS = 100_000
 
@@ -317,6 +404,7 @@ def plan_voronoi(
         "deepest_recursion": 0,
         "candidates": 0,
         "objects_deleted": 0,
+        "diagram_edges_deleted": 0,
         "subgoals": 0,
         "edges": 0,
     }
@@ -325,6 +413,8 @@ def plan_voronoi(
     chain: list[int] = []
     motions: list[Motion] = []
     final = world0.offsets.copy()
+    #: the stretches (subgoal to subgoal) where L failed, for the diagrams after
+    failed: list[tuple[Point, Point]] = []
     for level in range(len(weights) + 1):
         if status is not None:
             break
@@ -359,9 +449,17 @@ def plan_voronoi(
                 graph_edges,
             )
         )
-        for rank, (length, path) in enumerate(
-            k_shortest_paths(diagram.adj, START, GOAL, prm.voronoi_paths, diagram.nodes)
-        ):
+        cands = Candidates(
+            diagram, prm.voronoi_candidates, prm.voronoi_paths, failed, prm.voronoi_spacing
+        )
+        for stretch, edges in cands.carried:
+            counters["diagram_edges_deleted"] += len(edges)
+            out.emit(VoronoiEdgesDeleted(ctx.tick(), level, edges, stretch, True))
+        for rank in range(prm.voronoi_paths):
+            got = cands.next()
+            if got is None:
+                break
+            length, path = got
             points = _waypoints(diagram, path, prm.cell_size)
             ids = [START] + list(range(next_node, next_node + len(points) - 2)) + [GOAL]
             for node, p in zip(ids[1:-1], points[1:-1], strict=True):
@@ -375,7 +473,9 @@ def plan_voronoi(
             world = world0.copy()
             pieces: list[Motion] = []
             ok = True
-            for u, v, pu, pv in zip(ids, ids[1:], points, points[1:], strict=False):
+            for k, (u, v, pu, pv) in enumerate(
+                zip(ids, ids[1:], points, points[1:], strict=False), start=1
+            ):
                 if cancel is not None and cancel():
                     status = "interrupted"
                     break
@@ -386,6 +486,11 @@ def plan_voronoi(
                 res = call_local(world, (u, v), pu, pv, ctx)
                 if not res.reached:
                     ok = False
+                    edges = cands.failed(path, len(points) - 1, k)
+                    if edges:
+                        failed.append((pu, pv))
+                        counters["diagram_edges_deleted"] += len(edges)
+                        out.emit(VoronoiEdgesDeleted(ctx.tick(), level, edges, (pu, pv), False))
                     break
                 world.offsets = res.offsets.copy()
                 pieces.extend(res.motions)

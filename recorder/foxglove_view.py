@@ -44,6 +44,7 @@ from movplan.events import (
     SubgoalSampled,
     TaskRoute,
     VoronoiBuilt,
+    VoronoiEdgesDeleted,
     VoronoiPath,
 )
 from movplan.log_format import VIEW_PREFIX, log_time
@@ -200,6 +201,10 @@ class View:
             self.deleted = []
             self._graph(update)
             out.append((LOG_TOPIC, self._log(f"Voronoi diagram, level {ev.level}", name)))
+        elif isinstance(ev, VoronoiEdgesDeleted):
+            self.deleted.extend(ev.edges)
+            self._graph(update)
+            out.append((LOG_TOPIC, self._log(f"Voronoi edges {list(ev.edges)} deleted", name)))
         elif isinstance(ev, CandidateSequence):
             pts = [self.positions[n] for n in ev.nodes if n in self.positions]
             self._line(self._entity(update, "candidate"), pts, 0, "#ff7f0e", 2.0)

@@ -36,6 +36,7 @@ from movplan.events import (
     SubgoalSampled,
     TaskRoute,
     VoronoiBuilt,
+    VoronoiEdgesDeleted,
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
@@ -447,9 +448,27 @@ class RerunDrawer:
             "/world/voronoi/diagram",
             rr.LineStrips2D(strips, colors=[style.VORONOI], radii=0.015),
         )
+        self.log("/world/voronoi/deleted", rr.LineStrips2D([]))
         self.text(
             f"Voronoi diagram {ev.level} around {len(ev.objects)} objects: "
             f"{len(ev.nodes)} nodes, {len(ev.edges)} edges"
+        )
+
+    def on_VoronoiEdgesDeleted(self, ev: VoronoiEdgesDeleted) -> None:
+        d = self.run.diagram
+        if d is not None:
+            nodes = np.asarray(d.nodes, dtype=np.float64).reshape(-1, 2)
+            ends = np.array(self.run.diagram_deleted, dtype=np.intp).reshape(-1, 2)
+            strips: Any = nodes[ends]
+            self.log(
+                "/world/voronoi/deleted",
+                rr.LineStrips2D(strips, colors=[style.DELETED], radii=0.03),
+            )
+        (ax, ay), (bx, by) = ev.stretch
+        where = "on an earlier diagram" if ev.carried else "on the last path"
+        self.text(
+            f"Voronoi: L failed {where} from ({ax:.2f}, {ay:.2f}) to ({bx:.2f}, {by:.2f}); "
+            f"{len(ev.edges)} edge(s) of diagram {ev.level} deleted"
         )
 
     def on_VoronoiPath(self, ev: VoronoiPath) -> None:
@@ -541,6 +560,7 @@ HANDLERS: dict[type[Event], Callable[[RerunDrawer, Any], None]] = {
     SubgoalPromoted: RerunDrawer.on_SubgoalPromoted,
     VoronoiBuilt: RerunDrawer.on_VoronoiBuilt,
     VoronoiPath: RerunDrawer.on_VoronoiPath,
+    VoronoiEdgesDeleted: RerunDrawer.on_VoronoiEdgesDeleted,
     VoronoiObjectsDeleted: RerunDrawer.on_VoronoiObjectsDeleted,
     TaskRoute: RerunDrawer.on_TaskRoute,
     ClearTask: RerunDrawer.on_ClearTask,

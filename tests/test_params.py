@@ -12,7 +12,14 @@ from pathlib import Path
 import pytest
 
 from movplan.errors import ParamsError
-from movplan.params import KNOBS, PlanParams, parse_param, planner_schema
+from movplan.params import (
+    KNOBS,
+    VORONOI_KNOBS,
+    PlanParams,
+    from_manifest,
+    parse_param,
+    planner_schema,
+)
 from movplan.scene import PLANNER_KEYS
 from replay.reader import read_log
 
@@ -49,6 +56,7 @@ def test_every_parameter_is_settable_from_the_command_line(tmp_path: Path) -> No
         "voronoi_spacing": 0.2,
         "voronoi_pocket": 1.5,
         "voronoi_paths": 4,
+        "voronoi_candidates": "k-shortest",
         "voronoi_links": 2,
         "max_subtasks": 30,
         "manipulation": "push",
@@ -57,26 +65,34 @@ def test_every_parameter_is_settable_from_the_command_line(tmp_path: Path) -> No
         "max_shove_steps": 1500,
     }
     assert set(wanted) == set(KNOBS)
-    out = tmp_path / "run.mcap"
-    args = [f"--param={k}={v}" for k, v in wanted.items()]
-    r = subprocess.run(
+    # the Voronoi planner's later knobs are recorded only in its runs: a second run has them
+    voronoi = {"global_planner": "voronoi", "voronoi_candidates": "k-shortest"}
+    for i, (run, recorded) in enumerate(
         [
-            sys.executable,
-            "-m",
-            "movplan",
-            "plan",
-            str(SCENES / "paper" / "fig4.json"),
-            *args,
-            "--out",
-            str(out),
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    assert r.returncode in (0, 1), r.stderr
-    manifest = read_log(out).manifest
-    assert manifest is not None and manifest.params == wanted
+            (wanted, {k: v for k, v in wanted.items() if k not in VORONOI_KNOBS}),
+            (voronoi, {**PlanParams().manifest(), **voronoi}),
+        ]
+    ):
+        out = tmp_path / f"run{i}.mcap"
+        args = [f"--param={k}={v}" for k, v in run.items()]
+        r = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "movplan",
+                "plan",
+                str(SCENES / "paper" / "fig4.json"),
+                *args,
+                "--out",
+                str(out),
+            ],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert r.returncode in (0, 1), r.stderr
+        manifest = read_log(out).manifest
+        assert manifest is not None and manifest.params == recorded
 
 
 def test_a_paper_mode_manifest_is_the_one_logs_had_before_the_mode(tmp_path: Path) -> None:
@@ -88,6 +104,20 @@ def test_a_paper_mode_manifest_is_the_one_logs_had_before_the_mode(tmp_path: Pat
     executable = paper.replace(mode="executable")
     assert executable.manifest()["mode"] == "executable"
     assert PlanParams(**executable.manifest()) == executable
+
+
+def test_only_a_voronoi_manifest_records_how_its_candidates_follow() -> None:
+    """A grid run's manifest is the one it had before ``voronoi_candidates``; a Voronoi
+    run's records it, and a Voronoi manifest written before it (r0-r4) reads back as the
+    k shortest paths those runs tested."""
+    grid = PlanParams()
+    assert "voronoi_candidates" not in grid.manifest()
+    voronoi = grid.replace(global_planner="voronoi")
+    assert voronoi.manifest()["voronoi_candidates"] == "distinct"
+    assert from_manifest(voronoi.manifest()) == voronoi
+    old = {k: v for k, v in voronoi.manifest().items() if k != "voronoi_candidates"}
+    assert from_manifest(old).voronoi_candidates == "k-shortest"
+    assert from_manifest(grid.manifest()) == grid
 
 
 @pytest.mark.parametrize(

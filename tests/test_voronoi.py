@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from hypothesis import given, settings
@@ -13,9 +14,20 @@ from hypothesis import strategies as st
 
 from movplan import MemorySink, load_scene, plan, resolve_params
 from movplan.check import check_plan
-from movplan.events import VoronoiBuilt, VoronoiObjectsDeleted, VoronoiPath
+from movplan.events import (
+    LocalMoveAttempt,
+    Point,
+    VoronoiBuilt,
+    VoronoiEdgesDeleted,
+    VoronoiObjectsDeleted,
+    VoronoiPath,
+)
+from movplan.params import PlanParams
+from movplan.run import PlanResult
+from movplan.scene import Scene, parse_scene
 from movplan.testing import assert_runs_equal
 from movplan.voronoi_planner import k_shortest_paths
+from movplan.warehouse import make_warehouse
 from recorder.record import record_plan
 from replay.reader import read_log
 from replay.validate import validate
@@ -96,7 +108,11 @@ def test_voronoi_solves_figs_3_and_4_soundly() -> None:
 
 
 def test_lightest_objects_are_deleted_first() -> None:
-    scene, params, result, sink = run(SCENES / "paper" / "fig2.json")
+    # Yen's candidates find no path on Fig. 2 (every diagram's six fail where the first
+    # did), so the search goes through every diagram down to the immovables'
+    scene, params, result, sink = run(
+        SCENES / "paper" / "fig2.json", voronoi_candidates="k-shortest"
+    )
     deleted = sink.of(VoronoiObjectsDeleted)
     assert [d.weight for d in deleted] == sorted(d.weight for d in deleted)
     assert deleted and deleted[0].objects == ("triangle",)
@@ -149,3 +165,126 @@ def test_validator_catches_a_wrong_deletion(tmp_path: Path) -> None:
     write_raw(msgs, bad)
     found = [str(v) for v in validate(read_log(bad)).violations]
     assert any("is not the lightest left" in v for v in found), found
+
+
+def _warehouse(**overrides: object) -> tuple[Scene, PlanParams, PlanResult, MemorySink]:
+    """The 25 m generated warehouse (125 crates, seed 0), planned with the Voronoi planner."""
+    scene = parse_scene(make_warehouse(25.0, 125, 0))
+    params = resolve_params(scene.planner, global_planner="voronoi", **overrides)
+    sink = MemorySink()
+    return scene, params, plan(scene, params, sink), sink
+
+
+def _failed_stretches(sink: MemorySink, level: int) -> list[tuple[Point, Point]]:
+    """Where L failed on each path of diagram ``level``: the ends of the stretch it was on."""
+    out: list[tuple[Point, Point]] = []
+    path: VoronoiPath | None = None
+    for ev in sink.events:
+        if isinstance(ev, VoronoiPath):
+            path = ev if ev.level == level else None
+        elif isinstance(ev, LocalMoveAttempt) and path is not None and ev.outcome != "reached":
+            k = path.nodes.index(ev.edge[1])
+            out.append((path.points[k - 1], path.points[k]))
+    return out
+
+
+def test_yens_candidates_are_near_copies_that_fail_in_one_passage() -> None:
+    """The behaviour ``distinct`` replaces: on a warehouse, every one of the first diagram's
+    k shortest paths fails on the same stretch, and the run spends its budget on copies."""
+    _, params, result, sink = _warehouse(voronoi_candidates="k-shortest", max_local_calls=200)
+    stretches = _failed_stretches(sink, 0)
+    assert len(stretches) == params.voronoi_paths
+    assert all(math.dist(s[1], stretches[0][1]) < 0.5 for s in stretches)
+    assert result.status == "budget_exhausted"
+
+
+def test_distinct_candidates_never_fail_twice_on_one_stretch(tmp_path: Path) -> None:
+    scene, params, result, sink = _warehouse()
+    assert params.voronoi_candidates == "distinct"
+    assert result.status == "success"
+    assert check_plan(scene, result, params) == []
+    failed = _failed_stretches(sink, 0)
+    assert len(failed) >= 1
+    assert len({(tuple(a), tuple(b)) for a, b in failed}) == len(failed)
+    # each path after a deletion avoids every edge deleted before it in its diagram
+    deleted: set[tuple[int, int]] = set()
+    deletions = 0
+    for ev in sink.events:
+        if isinstance(ev, VoronoiBuilt):
+            deleted = set()
+        elif isinstance(ev, VoronoiEdgesDeleted):
+            deleted.update(ev.edges)
+            deletions += 1
+        elif isinstance(ev, VoronoiPath):
+            used = {(min(e), max(e)) for e in itertools.pairwise(ev.route)}
+            assert not used & deleted
+    assert deletions == len(failed)
+    log = tmp_path / "w.mcap"
+    record_plan(scene, params, log)
+    assert validate(read_log(log), rerun_planner=True).violations == []
+
+
+def _distinct_fig2(tmp_path: Path) -> list[Any]:
+    from .logtools import raw_messages
+
+    scene = load_scene(SCENES / "paper" / "fig2.json")
+    log = tmp_path / "v.mcap"
+    record_plan(scene, resolve_params(scene.planner, global_planner="voronoi"), log)
+    return raw_messages(log)
+
+
+def _violations(msgs: list[Any], tmp_path: Path) -> list[str]:
+    from .logtools import renumber, write_raw
+
+    bad = tmp_path / "bad.mcap"
+    write_raw(renumber(msgs), bad)
+    return [str(v) for v in validate(read_log(bad)).violations]
+
+
+def test_fig2_is_solved_by_distinct_candidates_with_carried_deletions(tmp_path: Path) -> None:
+    msgs = _distinct_fig2(tmp_path)
+    dels = [m["data"] for m in msgs if m["topic"] == "/voronoi/edges_deleted"]
+    assert any(d["carried"] for d in dels) and any(not d["carried"] for d in dels)
+    result = next(m["data"] for m in msgs if m["topic"] == "/result")
+    assert result["status"] == "success"
+    assert _violations(msgs, tmp_path) == []
+
+
+def test_validator_catches_a_dropped_edge_deletion(tmp_path: Path) -> None:
+    msgs = _distinct_fig2(tmp_path)
+    first = next(i for i, m in enumerate(msgs) if m["topic"] == "/voronoi/edges_deleted")
+    del msgs[first]
+    found = _violations(msgs, tmp_path)
+    assert any("is not a shortest one" in v for v in found), found
+
+
+def test_validator_catches_a_deletion_of_the_wrong_edges(tmp_path: Path) -> None:
+    msgs = _distinct_fig2(tmp_path)
+    diagram = next(m["data"] for m in msgs if m["topic"] == "/voronoi/diagram")
+    d = next(
+        m["data"]
+        for m in msgs
+        if m["topic"] == "/voronoi/edges_deleted" and not m["data"]["carried"]
+    )
+    other = next([u, v] for u, v, _g in diagram["edges"] if [u, v] not in d["edges"])
+    d["edges"] = [other]
+    found = _violations(msgs, tmp_path)
+    assert any("the path's edges under the stretch are" in v for v in found), found
+
+
+def test_validator_catches_a_carried_stretch_never_failed_on(tmp_path: Path) -> None:
+    msgs = _distinct_fig2(tmp_path)
+    d = next(
+        m["data"] for m in msgs if m["topic"] == "/voronoi/edges_deleted" and m["data"]["carried"]
+    )
+    d["stretch"] = [[0.5, 0.5], [0.6, 0.6]]
+    found = _violations(msgs, tmp_path)
+    assert any("was never named on an earlier level" in v for v in found), found
+
+
+def test_validator_catches_deletions_in_a_k_shortest_run(tmp_path: Path) -> None:
+    msgs = _distinct_fig2(tmp_path)
+    manifest = next(m["data"] for m in msgs if m["topic"] == "/run/manifest")
+    manifest["params"]["voronoi_candidates"] = "k-shortest"
+    found = _violations(msgs, tmp_path)
+    assert any("k shortest paths" in v for v in found), found

@@ -14,8 +14,9 @@ from ..state import GOAL, Reconstruction
 from .calls import GeometryCheck
 from .report import Checker, close, same
 
-#: counters added by a later revision (r4: ``pulls``), absent from earlier logs
-LATER_COUNTERS = frozenset({"pulls"})
+#: counters added by a later revision (r4: ``pulls``; r5: ``diagram_edges_deleted``), absent
+#: from earlier logs (and from the runs that cannot count them)
+LATER_COUNTERS = frozenset({"pulls", "diagram_edges_deleted"})
 
 
 def check_result(

@@ -12,8 +12,10 @@ from movplan.events import (
     CandidateSequence,
     EdgesAdded,
     GridBuilt,
+    Point,
     SubgoalSampled,
     VoronoiBuilt,
+    VoronoiEdgesDeleted,
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
@@ -99,14 +101,17 @@ def check_voronoi_path(
     params: PlanParams,
     last: tuple[int, float],
     ck: Checker,
+    deleted: frozenset[tuple[int, int]] = frozenset(),
 ) -> None:
     """A candidate path runs along the diagram's edges from s to t with the logged length;
-    rank 0 is a shortest path (our own Dijkstra) and ranks never get shorter; its subgoals
-    are the logged ones and no farther apart than a cell."""
+    rank 0 (with ``voronoi_candidates`` ``distinct``, every rank) is a shortest path (our
+    own Dijkstra) of the diagram less the edges ``deleted`` before it, and ranks never get
+    shorter; its subgoals are the logged ones and no farther apart than a cell."""
+    distinct = params.voronoi_candidates == "distinct"
     if diagram is None or diagram.level != ev.level:
         ck.add(seq, "path without its diagram")
         return
-    edges = {(min(u, v), max(u, v)): g for u, v, g in diagram.edges}
+    edges = {_edge((u, v)): g for u, v, g in diagram.edges}
     route = ev.route
     if not route or route[0] != 0 or route[-1] != GOAL:
         ck.add(seq, "path does not run from s to t")
@@ -122,14 +127,22 @@ def check_voronoi_path(
         length += g
     if not close(length, ev.length):
         ck.add(seq, f"path length {ev.length} is not the sum of its edges {length}")
-    if ev.rank == 0:
-        best = shortest_paths(dict.fromkeys(range(len(diagram.nodes)), 0.0), edges, 0)[0]
+    if ev.rank == 0 or distinct:
+        # each of a distinct run's paths (a k-shortest run's first) is a shortest path of
+        # the diagram less the edges deleted before it
+        live = {e: g for e, g in edges.items() if e not in deleted}
+        used = [e for e in map(_edge, itertools.pairwise(route)) if e in deleted]
+        if used:
+            ck.add(seq, f"path uses {used[0]}, an edge deleted before it")
+        best = shortest_paths(dict.fromkeys(range(len(diagram.nodes)), 0.0), live, 0)[0]
         if not close(best.get(GOAL, math.inf), ev.length):
+            which = "first path" if ev.rank == 0 else f"path of rank {ev.rank}"
             ck.add(
                 seq,
-                f"the first path ({ev.length}) is not a shortest one ({best.get(GOAL, math.inf)})",
+                f"the {which} ({ev.length}) is not a shortest one ({best.get(GOAL, math.inf)})"
+                + (" of the diagram less its deleted edges" if deleted else ""),
             )
-    elif last[0] == ev.level and ev.length + 1e-9 < last[1]:
+    if ev.rank > 0 and last[0] == ev.level and ev.length + 1e-9 < last[1]:
         ck.add(seq, f"path of rank {ev.rank} is shorter than the one before it")
     if len(ev.nodes) != len(ev.points) or ev.nodes[0] != 0 or ev.nodes[-1] != GOAL:
         ck.add(seq, "path subgoals do not run from s to t")
@@ -141,6 +154,93 @@ def check_voronoi_path(
         if math.dist(p, q) > params.cell_size + 1e-9:
             ck.add(seq, "path subgoals farther apart than a cell")
             break
+
+
+def _edge(e: tuple[int, int]) -> tuple[int, int]:
+    return (e[0], e[1]) if e[0] < e[1] else (e[1], e[0])
+
+
+class DeletionCheck:
+    """The Voronoi planner's edge deletions (``voronoi_candidates`` ``distinct``, r5): each
+    follows a call of L that failed on the level's last path, names that call's stretch,
+    and deletes exactly the path's edges whose length along it overlaps the stretch's; or,
+    carried, comes before the level's first path, names a stretch an earlier level's
+    deletion named, and deletes edges of the diagram. A k-shortest run deletes none. The
+    edges deleted so far in the level are what ``check_voronoi_path`` holds paths to."""
+
+    def __init__(self, params: PlanParams, ck: Checker) -> None:
+        self.distinct = params.voronoi_candidates == "distinct"
+        self.ck = ck
+        self.level = -1
+        self.deleted: set[tuple[int, int]] = set()
+        #: the stretches named so far, by level
+        self.named: list[tuple[int, tuple[Point, Point]]] = []
+        self.path: VoronoiPath | None = None
+        #: the level's last path failed on its stretch k (1-based): k and the stretch
+        self.failure: tuple[int, tuple[Point, Point]] | None = None
+
+    def built(self, ev: VoronoiBuilt) -> None:
+        self.level, self.deleted, self.path, self.failure = ev.level, set(), None, None
+
+    def path_tested(self, ev: VoronoiPath) -> None:
+        self.path, self.failure = ev, None
+
+    def call_failed(self, k: int) -> None:
+        """L failed on the current path's stretch ``k`` (its end is the path's subgoal k)."""
+        if self.path is not None and 0 < k < len(self.path.points):
+            self.failure = (k, (self.path.points[k - 1], self.path.points[k]))
+
+    def deleted_edges(
+        self, seq: int, ev: VoronoiEdgesDeleted, diagram: VoronoiBuilt | None
+    ) -> None:
+        ck = self.ck
+        if not self.distinct:
+            ck.add(seq, "edges deleted in a run whose candidates are the k shortest paths")
+            return
+        if diagram is None or ev.level != self.level:
+            ck.add(seq, f"edges deleted from diagram {ev.level}, which is not the current one")
+            return
+        have = {_edge((u, v)) for u, v, _g in diagram.edges}
+        edges = [_edge((u, v)) for u, v in ev.edges]
+        missing = [e for e in edges if e not in have]
+        if missing or not edges:
+            ck.add(seq, f"deleted edge {missing[0] if missing else None} is not the diagram's")
+            return
+        if ev.carried:
+            if self.path is not None:
+                ck.add(seq, "a carried deletion after the level's first path")
+            if not any(lv < ev.level and same_stretch(s, ev.stretch) for lv, s in self.named):
+                ck.add(seq, f"carried stretch {ev.stretch} was never named on an earlier level")
+        elif self.failure is None or not same_stretch(self.failure[1], ev.stretch):
+            ck.add(seq, f"stretch {ev.stretch} is not where L last failed on the path")
+        else:
+            assert self.path is not None
+            expect = _under(self.path, self.failure[0], diagram)
+            if set(edges) != expect:
+                ck.add(
+                    seq,
+                    f"deleted {sorted(edges)}, the path's edges under the stretch are "
+                    f"{sorted(expect)}",
+                )
+            self.named.append((ev.level, ev.stretch))
+            self.failure = None
+        self.deleted.update(edges)
+
+
+def same_stretch(a: tuple[Point, Point], b: tuple[Point, Point]) -> bool:
+    return same(a[0], b[0]) and same(a[1], b[1])
+
+
+def _under(path: VoronoiPath, k: int, diagram: VoronoiBuilt) -> set[tuple[int, int]]:
+    """The path's edges whose length along it overlaps its stretch k of equal stretches."""
+    lengths = {_edge((u, v)): g for u, v, g in diagram.edges}
+    steps = list(itertools.pairwise(path.route))
+    arc = [0.0]
+    for e in steps:
+        arc.append(arc[-1] + lengths.get(_edge(e), 0.0))
+    n = len(path.points) - 1
+    lo, hi = arc[-1] * (k - 1) / n, arc[-1] * k / n
+    return {_edge(e) for i, e in enumerate(steps) if arc[i] < hi and arc[i + 1] > lo}
 
 
 class GraphCheck:

@@ -27,6 +27,7 @@ from movplan.events import (
     SubgoalSampled,
     TaskRoute,
     VoronoiBuilt,
+    VoronoiEdgesDeleted,
     VoronoiObjectsDeleted,
     VoronoiPath,
 )
@@ -40,7 +41,14 @@ from .calls import DriverCheck, GeometryCheck, check_chain
 from .pushes import PushCheck
 from .report import Checker, Violation, close, same
 from .result import check_result
-from .search import GraphCheck, check_candidate, check_deleted, check_diagram, check_voronoi_path
+from .search import (
+    DeletionCheck,
+    GraphCheck,
+    check_candidate,
+    check_deleted,
+    check_diagram,
+    check_voronoi_path,
+)
 
 #: where each event type is checked (a test holds the keys to EVENT_TYPES): the rest of what
 #: every event says is folded into the shared state and checked where the state is used
@@ -61,6 +69,7 @@ RULES: dict[type[Event], str] = {
     SubgoalPromoted: "promoted only by a call that reached it",
     VoronoiBuilt: "search.check_diagram",
     VoronoiPath: "search.check_voronoi_path",
+    VoronoiEdgesDeleted: "search.DeletionCheck.deleted_edges",
     VoronoiObjectsDeleted: "search.check_deleted",
     TaskRoute: "pushes.PushCheck.route: from the robot to the goal, crossing movables",
     ClearTask: "pushes.PushCheck.clear; its outcomes counted against the result's counters",
@@ -97,6 +106,7 @@ def check_events(
     pushes = PushCheck(world, scene, geo.motions.tol, ck)
     foreign = PAPER_ONLY if executable else EXECUTABLE_ONLY
     graph = GraphCheck(scene, params, ck, world)
+    deletions = DeletionCheck(params, ck)
     deepest = 0
     weights = {o.id: o.weight for o in scene.objects}
     candidate: list[int] = []
@@ -124,10 +134,16 @@ def check_events(
             candidate, cursor = list(ev.nodes), 0
         elif isinstance(ev, VoronoiBuilt):
             check_diagram(ev, seq, scene, rec.deleted_weights, ck)
+            deletions.built(ev)
+        elif isinstance(ev, VoronoiEdgesDeleted):
+            deletions.deleted_edges(seq, ev, rec.diagram)
         elif isinstance(ev, VoronoiObjectsDeleted):
             check_deleted(ev, seq, scene, rec.deleted_weights, ck)
         elif isinstance(ev, VoronoiPath):
-            check_voronoi_path(ev, seq, rec.diagram, rec, params, last_length, ck)
+            check_voronoi_path(
+                ev, seq, rec.diagram, rec, params, last_length, ck, frozenset(deletions.deleted)
+            )
+            deletions.path_tested(ev)
             last_length = (ev.level, ev.length)
             candidate, cursor = list(ev.nodes), 0
         elif isinstance(ev, LocalMoveStarted):
@@ -186,6 +202,8 @@ def check_events(
             check_chain(ev, seq, pending, weights, scene.robot.push_capacity, ck)
         elif isinstance(ev, LocalMoveAttempt):
             drivers.finish(seq)
+            if ev.outcome != "reached":
+                deletions.call_failed(cursor)
             att = rec.attempt
             if att is not None:
                 robot_len = sum(mm.length for _, mm in att.motions if isinstance(mm, RobotMotion))
