@@ -132,7 +132,15 @@ def test_compare_writes_the_same_report(tmp_path: Path) -> None:
     page = _parse(out)
     text = " ".join(page.text)
     assert "grid / fig" in text and "voronoi / fig" in text
-    # success, then cost, time and calls per planner; Voronoi fails fig2 (seed 0), so its
-    # cost over the bound has no value to plot and says so
-    assert len([t for t, _ in page.tags if t == "svg"]) == 6
-    assert "Cost over the lower bound (voronoi): no values." in text
+    # success, then cost over the bound, time and calls per planner: both solve fig2
+    assert len([t for t, _ in page.tags if t == "svg"]) == 7
+    assert "no values" not in text
+    # neither solves fig5: its costs over the bound have no value to plot, and it says so
+    out5 = tmp_path / "compare5.html"
+    r = movplan("compare", FIG5, "--repeats", "1", "--report", str(out5))
+    assert r.returncode == 0, r.stderr
+    page = _parse(out5)
+    text = " ".join(page.text)
+    assert len([t for t, _ in page.tags if t == "svg"]) == 5
+    for planner in ("grid", "voronoi"):
+        assert f"Cost over the lower bound ({planner}): no values." in text
