@@ -60,15 +60,23 @@ class Diagram:
     objects: tuple[str, ...]  # the objects the diagram was built around
 
 
-def _outline_samples(polys: list[Array], spacing: float) -> Array:
-    pts = []
-    for p in polys:
-        q = np.vstack([p, p[:1]])
-        for a, b in itertools.pairwise(q):
-            n = max(1, math.ceil(float(np.hypot(*(b - a))) / spacing))
-            t = np.arange(n)[:, None] / n
-            pts.append(a + (b - a) * t)
-    return np.concatenate(pts) if pts else np.zeros((0, 2))
+def _outline_samples(polys: list[Array], spacing: float) -> tuple[Array, Array]:
+    """Points along every ring of ``polys``, every ``spacing`` at most: each edge from its
+    first corner in equal parts. Also how many points each ring has."""
+    if not polys:
+        return np.zeros((0, 2)), np.zeros(0, dtype=np.intp)
+    a = np.concatenate(polys)
+    sizes = np.array([len(p) for p in polys])
+    ends = np.cumsum(sizes)
+    nxt = np.arange(1, len(a) + 1)
+    nxt[ends - 1] = ends - sizes
+    d = a[nxt] - a
+    parts = np.maximum(1, np.ceil(np.hypot(d[:, 0], d[:, 1]) / spacing)).astype(np.intp)
+    edge = np.repeat(np.arange(len(a)), parts)
+    k = np.arange(len(edge)) - np.repeat(np.cumsum(parts) - parts, parts)
+    pts = a[edge] + d[edge] * (k / parts[edge])[:, None]
+    ring_of_edge = np.repeat(np.arange(len(polys)), sizes)
+    return pts, np.bincount(ring_of_edge, weights=parts, minlength=len(polys)).astype(np.intp)
 
 
 def solid_of(scene: Scene, keep: list[int]) -> shapely.Geometry | None:
@@ -98,14 +106,14 @@ def build_diagram(
         s = a + (b - a) * (np.arange(n)[:, None] / n)
         sites.append(s)
         labels += [-1 - side] * len(s)
-    for i in keep:
-        s = _outline_samples(
-            [np.asarray(g.exterior.coords)[:-1] for g in _union_polygons(scene, i)], spacing
-        )
-        sites.append(s)
-        labels += [i] * len(s)
+    rings = [_outlines(scene, i) for i in keep]
+    samples, per_ring = _outline_samples([r for rs in rings for r in rs], spacing)
+    sites.append(samples)
+    per_object = np.add.reduceat(per_ring, np.cumsum([0] + [len(rs) for rs in rings])[:-1])
     pts = np.concatenate(sites)
-    lab = np.array(labels)
+    lab = np.concatenate(
+        [np.array(labels, dtype=np.intp), np.repeat(np.array(keep, dtype=np.intp), per_object)]
+    )
     vor = Voronoi(pts)
     ridges = np.array(vor.ridge_points)
     verts = np.array(vor.ridge_vertices)
@@ -131,44 +139,98 @@ def build_diagram(
     return _contract(vx, verts, tuple(scene.objects[i].id for i in keep))
 
 
-def _union_polygons(scene: Scene, i: int) -> list[shapely.Polygon]:
-    union = shapely.union_all([shapely.Polygon(p) for p in scene.objects[i].parts])
-    return list(getattr(union, "geoms", [union]))
+def _outlines(scene: Scene, i: int) -> list[Array]:
+    """The outer rings of object i: its one convex part as it is, or its parts' union."""
+    parts = scene.objects[i].parts
+    if len(parts) == 1:
+        return [np.asarray(parts[0], dtype=np.float64)]
+    union = shapely.union_all([shapely.Polygon(p) for p in parts])
+    return [np.asarray(g.exterior.coords)[:-1] for g in getattr(union, "geoms", [union])]
 
 
 def _contract(vx: Array, edges: Array, objects: tuple[str, ...]) -> Diagram:
-    """Merge chains of degree-2 vertices into single edges carrying their polylines."""
-    nbrs: dict[int, set[int]] = {}
-    for a, b in edges:
-        if a == b:
-            continue
-        nbrs.setdefault(int(a), set()).add(int(b))
-        nbrs.setdefault(int(b), set()).add(int(a))
-    keep = {v for v, ns in nbrs.items() if len(ns) != 2}
-    if not keep and nbrs:
-        keep = {next(iter(nbrs))}
-    index = {v: k for k, v in enumerate(sorted(keep))}
-    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]] = [{} for _ in index]
-    seen: set[tuple[int, int]] = set()
-    for v in sorted(keep):
-        for w in sorted(nbrs[v]):
-            if (v, w) in seen:
-                continue
-            chain = [v, w]
-            prev, cur = v, w
-            while cur not in keep:
-                nxt = next(x for x in nbrs[cur] if x != prev)
-                prev, cur = cur, nxt
-                chain.append(cur)
-            seen.add((chain[-1], chain[-2]))
-            seen.add((v, w))
-            line = [(float(vx[c][0]), float(vx[c][1])) for c in chain]
-            length = float(np.hypot(*np.diff(np.array(line), axis=0).T).sum())
-            a, b = index[v], index[chain[-1]]
-            if a != b and (b not in adj[a] or adj[a][b][0] > length):
-                adj[a][b] = (length, line)
-                adj[b][a] = (length, line[::-1])
-    nodes = np.array([vx[v] for v in sorted(keep)]).reshape(-1, 2)
+    """Merge chains of degree-2 vertices into single edges carrying their polylines.
+
+    Every chain from a junction or end (a vertex of degree other than 2) is walked at once,
+    a numpy step per vertex along them; each is kept from whichever of its two ends comes
+    first in the order (end, next vertex), and of several chains between the same two
+    nodes the shortest (the first of equals)."""
+    e = np.asarray(edges, dtype=np.intp).reshape(-1, 2)
+    e = e[e[:, 0] != e[:, 1]]
+    if not len(e):
+        return Diagram(np.zeros((0, 2)), [], objects)
+    # both directions of each distinct edge, sorted: each vertex's neighbours in order
+    n = len(vx)
+    both = np.unique(np.concatenate([e[:, 0] * n + e[:, 1], e[:, 1] * n + e[:, 0]]))
+    frm, to = both // n, both % n
+    degree = np.bincount(frm, minlength=n)
+    keep = (degree > 0) & (degree != 2)
+    if not keep.any():
+        # a lone cycle: the first vertex the edges name stands for it
+        keep[int(e[0, 0])] = True
+    kept = np.nonzero(keep)[0]
+    index = np.full(n, -1, dtype=np.intp)
+    index[kept] = np.arange(len(kept))
+    first_row = np.searchsorted(frm, np.arange(n))
+    # the two neighbours of each degree-2 vertex (only those are walked through)
+    one = to[np.minimum(first_row, len(to) - 1)]
+    two = to[np.minimum(first_row + 1, len(to) - 1)]
+    rows = np.nonzero(keep[frm])[0]
+    start, head = frm[rows], to[rows]
+    end, before_end = head.copy(), start.copy()
+    walked_ids, walked_nodes = [], []
+    ids = np.nonzero(~keep[head])[0]
+    prev, cur = start[ids], head[ids]
+    while len(ids):
+        nxt = np.where(one[cur] != prev, one[cur], two[cur])
+        prev, cur = cur, nxt
+        walked_ids.append(ids)
+        walked_nodes.append(cur)
+        done = keep[cur]
+        end[ids[done]] = cur[done]
+        before_end[ids[done]] = prev[done]
+        ids, prev, cur = ids[~done], prev[~done], cur[~done]
+    # the chain walked from its other end: its start pair (end, vertex before it)
+    key = start * n + head
+    walk = np.nonzero(np.searchsorted(key, end * n + before_end) >= np.arange(len(rows)))[0]
+    # every chain kept as one run of vertices: its start, its head, the vertices walked
+    inner_count = np.zeros(len(rows), dtype=np.intp)
+    if walked_ids:
+        chain_of = np.concatenate(walked_ids)
+        order = np.argsort(chain_of, kind="stable")
+        inner, chain_of = np.concatenate(walked_nodes)[order], chain_of[order]
+        inner_count = np.bincount(chain_of, minlength=len(rows))
+    sizes = 2 + inner_count[walk]
+    at = np.concatenate([[0], np.cumsum(sizes)])
+    flat = np.empty(int(at[-1]), dtype=np.intp)
+    flat[at[:-1]] = start[walk]
+    flat[at[:-1] + 1] = head[walk]
+    if walked_ids:
+        slot = np.full(len(rows), -1, dtype=np.intp)
+        slot[walk] = at[:-1]
+        mine = slot[chain_of] >= 0
+        first_inner = np.concatenate([[0], np.cumsum(inner_count)])[chain_of]
+        rank = np.arange(len(chain_of)) - first_inner
+        flat[(slot[chain_of] + 2 + rank)[mine]] = inner[mine]
+    coords = vx[flat]
+    pieces = np.hypot(*np.diff(coords, axis=0).T).tolist()
+    points = [(float(x), float(y)) for x, y in coords.tolist()]
+    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]] = [{} for _ in kept]
+    for lo, hi in itertools.pairwise(at.tolist()):
+        line = points[lo:hi]
+        # summed as numpy sums a short array, in order (not ``sum``: Python 3.12's
+        # compensates), else by numpy itself: the lengths of every diagram before
+        if hi - lo <= 8:
+            length = 0.0
+            for x in pieces[lo : hi - 1]:
+                length += x
+        else:
+            length = float(np.hypot(*np.diff(coords[lo:hi], axis=0).T).sum())
+        a, b = int(index[flat[lo]]), int(index[flat[hi - 1]])
+        if a != b and (b not in adj[a] or adj[a][b][0] > length):
+            adj[a][b] = (length, line)
+            adj[b][a] = (length, line[::-1])
+    nodes = np.array([vx[v] for v in kept.tolist()]).reshape(-1, 2)
     return Diagram(nodes, adj, objects)
 
 

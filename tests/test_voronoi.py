@@ -26,7 +26,7 @@ from movplan.params import PlanParams
 from movplan.run import PlanResult
 from movplan.scene import Scene, parse_scene
 from movplan.testing import assert_runs_equal
-from movplan.voronoi_planner import k_shortest_paths
+from movplan.voronoi_planner import _contract, _outline_samples, k_shortest_paths
 from movplan.warehouse import make_warehouse
 from recorder.record import record_plan
 from replay.reader import read_log
@@ -288,3 +288,84 @@ def test_validator_catches_deletions_in_a_k_shortest_run(tmp_path: Path) -> None
     manifest["params"]["voronoi_candidates"] = "k-shortest"
     found = _violations(msgs, tmp_path)
     assert any("k shortest paths" in v for v in found), found
+
+
+def _contract_by_walking(vx: np.ndarray, edges: np.ndarray) -> tuple[list, list]:
+    """The contraction one chain at a time, as the planner did before it walked them all
+    at once: the reference the vectorised one must equal."""
+    nbrs: dict[int, set[int]] = {}
+    for a, b in edges:
+        if a != b:
+            nbrs.setdefault(int(a), set()).add(int(b))
+            nbrs.setdefault(int(b), set()).add(int(a))
+    keep = {v for v, ns in nbrs.items() if len(ns) != 2}
+    if not keep and nbrs:
+        keep = {next(iter(nbrs))}
+    index = {v: k for k, v in enumerate(sorted(keep))}
+    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]] = [{} for _ in index]
+    seen: set[tuple[int, int]] = set()
+    for v in sorted(keep):
+        for w in sorted(nbrs[v]):
+            if (v, w) in seen:
+                continue
+            chain, prev, cur = [v, w], v, w
+            while cur not in keep:
+                prev, cur = cur, next(x for x in nbrs[cur] if x != prev)
+                chain.append(cur)
+            seen.add((chain[-1], chain[-2]))
+            line = [(float(vx[c][0]), float(vx[c][1])) for c in chain]
+            length = float(np.hypot(*np.diff(np.array(line), axis=0).T).sum())
+            a, b = index[v], index[chain[-1]]
+            if a != b and (b not in adj[a] or adj[a][b][0] > length):
+                adj[a][b] = (length, line)
+                adj[b][a] = (length, line[::-1])
+    nodes = [tuple(vx[v].tolist()) for v in sorted(keep)]
+    return nodes, [sorted(a.items()) for a in adj]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 40), st.integers(0, 2**31), st.floats(0.5, 3.0))
+def test_contraction_equals_walking_each_chain(n: int, seed: int, density: float) -> None:
+    """Random graphs with paths, cycles, loops, repeated edges and parallel chains: the
+    contracted diagram (its nodes, each edge's length to the bit and polyline) is the one
+    walking chain by chain gives."""
+    rng = np.random.default_rng(seed)
+    vx = rng.uniform(0, 10, (n, 2))
+    m = int(density * n) + 1
+    edges = rng.integers(0, n, (m, 2))
+    # long runs of degree-2 vertices, as a diagram's chains are
+    path = rng.permutation(n)
+    edges = np.vstack([edges, np.stack([path[:-1], path[1:]], axis=1)]) if n > 1 else edges
+    got = _contract(vx, edges, ())
+    nodes, adj = _contract_by_walking(vx, edges)
+    assert [tuple(p) for p in got.nodes.tolist()] == nodes
+    assert [sorted(a.items()) for a in got.adj] == adj
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.integers(3, 7), min_size=1, max_size=6), st.integers(0, 2**31))
+def test_outline_samples_are_each_edge_cut_from_its_first_corner(
+    sizes: list[int], seed: int
+) -> None:
+    rng = np.random.default_rng(seed)
+    polys = [rng.uniform(-5, 5, (k, 2)) for k in sizes]
+    spacing = 0.37
+    pts, per_ring = _outline_samples(polys, spacing)
+    want = []
+    for p in polys:
+        ring = []
+        for a, b in itertools.pairwise(np.vstack([p, p[:1]])):
+            k = max(1, math.ceil(float(np.hypot(*(b - a))) / spacing))
+            ring.append(a + (b - a) * (np.arange(k)[:, None] / k))
+        want.append(np.concatenate(ring))
+    assert per_ring.tolist() == [len(w) for w in want]
+    assert np.array_equal(pts, np.concatenate(want))
+
+
+def test_contraction_of_a_lone_cycle_and_of_loops_only() -> None:
+    vx = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [2.0, 2.0]])
+    for edges in (np.array([[1, 2], [2, 0], [0, 1]]), np.array([[3, 3]]), np.zeros((0, 2))):
+        got = _contract(vx, edges.astype(np.intp), ())
+        nodes, adj = _contract_by_walking(vx, edges.astype(np.intp))
+        assert [tuple(p) for p in got.nodes.tolist()] == nodes
+        assert [sorted(a.items()) for a in got.adj] == adj
