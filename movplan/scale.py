@@ -95,48 +95,71 @@ def fit(xs: list[float], ys: list[float]) -> float:
     return float(np.polyfit(np.log(xs), np.log(ys), 1)[0])
 
 
+#: the planners ``--planner`` names: one, or both side by side
+PLANNERS = {"grid": ("grid",), "voronoi": ("voronoi",), "both": ("grid", "voronoi")}
+
+
 def run_scale(
     repeats: int, quick: bool, planner: str = "grid", echo: Callable[[str], None] = print
 ) -> list[dict[str, Any]]:
     """The series and the targets, each point in a fresh process; prints a table, the
-    fitted exponents and each target's verdict, and returns the points."""
+    fitted exponents and each target's verdict, and returns the points (each with its
+    ``planner``). ``planner`` ``both``: the grid and the Voronoi planner on each point in
+    turn (which goes first alternates, so the machine's drift falls on both alike), with
+    the Voronoi planner's time over the grid's."""
+    planners = PLANNERS[planner]
     base = _fresh("s._baseline()")["peak_rss"]
     echo(
-        f"scale series ({planner} planner, seed 0, median of {repeats}; memory above the "
-        f"interpreter's own {base / 2**20:.0f} MB)"
+        f"scale series ({' and '.join(planners)} planner{'s' if len(planners) > 1 else ''}, "
+        f"seed 0, median of {repeats}; memory above the interpreter's own "
+        f"{base / 2**20:.0f} MB)"
     )
-    echo(
-        f"  {'side m':>6} {'crates':>6} {'objects':>7} {'cells':>7} {'load s':>7} "
-        f"{'plan s':>7} {'peak MB':>8}  status"
-    )
-    points = []
+    cols = "".join(f" {pl[:7] + ' s':>9} {'MB':>6}  {'status':<16}" for pl in planners)
+    ratio = f" {planners[-1] + '/' + planners[0]:>12}" if len(planners) > 1 else ""
+    echo(f"  {'side m':>6} {'crates':>6} {'objects':>7} {'cells':>7} {'load s':>7}{cols}{ratio}")
+    points: list[dict[str, Any]] = []
     series = QUICK_SERIES if quick else SERIES
     wanted = series + ([] if quick else [(s, n) for s, n, _, _ in TARGETS if (s, n) not in series])
-    for size, crates in wanted:
-        p = _fresh(f"s.point({size}, {crates}, 0, {repeats}, {planner!r})")
-        points.append(p)
+    for i, (size, crates) in enumerate(wanted):
+        got: dict[str, dict[str, Any]] = {}
+        for pl in planners if i % 2 == 0 else planners[::-1]:
+            got[pl] = {
+                **_fresh(f"s.point({size}, {crates}, 0, {repeats}, {pl!r})"),
+                "planner": pl,
+            }
+        row = [got[pl] for pl in planners]
+        points.extend(row)
+        first = row[0]
+        cells = "".join(
+            f" {p['time_s']:9.2f} {(p['peak_rss'] - base) / 2**20:6.0f}  {p['status']:<16}"
+            for p in row
+        )
+        times = f" {row[-1]['time_s'] / row[0]['time_s']:12.2f}" if len(row) > 1 else ""
         echo(
-            f"  {size:6.0f} {crates:6d} {p['objects']:7d} {p['cells']:7d} {p['load_s']:7.2f} "
-            f"{p['time_s']:7.2f} {(p['peak_rss'] - base) / 2**20:8.0f}  {p['status']}"
+            f"  {size:6.0f} {crates:6d} {first['objects']:7d} {first['cells']:7d} "
+            f"{first['load_s']:7.2f}{cells}{times}".rstrip()
         )
-    fixed = [p for p in points if (p["size"], p["crates"]) in series]
-    if len(fixed) >= 3:
-        t = fit([p["cells"] for p in fixed], [p["time_s"] for p in fixed])
-        m = fit(
-            [p["cells"] + p["objects"] for p in fixed],
-            [max(p["peak_rss"] - base, 2**20) for p in fixed],
-        )
-        echo(f"  fitted: time ~ cells^{t:.2f}, memory ~ (cells + objects)^{m:.2f}")
-    for size, crates, secs, gb in TARGETS:
-        hit = next((p for p in points if (p["size"], p["crates"]) == (size, crates)), None)
-        if hit is None:
-            continue
-        mem = hit["peak_rss"] / 2**30
-        ok = hit["time_s"] <= secs and mem <= gb
-        echo(
-            f"  target {size:.0f} m / {crates} crates: {hit['time_s']:.2f} s (<= {secs:g}), "
-            f"{mem:.2f} GB peak (<= {gb:g}): {'met' if ok else 'NOT met'}"
-        )
+    for pl in planners:
+        mine = [p for p in points if p["planner"] == pl]
+        name = f"{pl}: " if len(planners) > 1 else ""
+        fixed = [p for p in mine if (p["size"], p["crates"]) in series]
+        if len(fixed) >= 3:
+            t = fit([p["cells"] for p in fixed], [p["time_s"] for p in fixed])
+            m = fit(
+                [p["cells"] + p["objects"] for p in fixed],
+                [max(p["peak_rss"] - base, 2**20) for p in fixed],
+            )
+            echo(f"  {name}fitted: time ~ cells^{t:.2f}, memory ~ (cells + objects)^{m:.2f}")
+        for size, crates, secs, gb in TARGETS:
+            hit = next((p for p in mine if (p["size"], p["crates"]) == (size, crates)), None)
+            if hit is None:
+                continue
+            mem = hit["peak_rss"] / 2**30
+            ok = hit["time_s"] <= secs and mem <= gb
+            echo(
+                f"  {name}target {size:.0f} m / {crates} crates: {hit['time_s']:.2f} s "
+                f"(<= {secs:g}), {mem:.2f} GB peak (<= {gb:g}): {'met' if ok else 'NOT met'}"
+            )
     return points
 
 

@@ -261,7 +261,11 @@ def bench_cmd(
         ),
     ] = False,
     planner: Annotated[
-        str, typer.Option(help="The global planner for --scale: grid or voronoi.")
+        str,
+        typer.Option(
+            help="The global planner for --scale: grid, voronoi, or both (side by side on "
+            "each point, with the Voronoi planner's time over the grid's)."
+        ),
     ] = "grid",
     modes: Annotated[
         bool,
@@ -299,12 +303,13 @@ def bench_cmd(
         bench_modes(repeats, quick, typer.echo, mirror=mirror)
         raise typer.Exit(0)
     if scale:
-        from ..scale import run_scale, run_worlds
+        from ..scale import PLANNERS, run_scale, run_worlds
 
-        if planner not in ("grid", "voronoi"):
-            fail(f"--planner must be grid or voronoi, got {planner!r}")
+        if planner not in PLANNERS:
+            fail(f"--planner must be grid, voronoi or both, got {planner!r}")
         run_scale(repeats, quick, planner, echo=typer.echo)
-        run_worlds(range(2 if quick else 5), planner, echo=typer.echo)
+        for one in PLANNERS[planner]:
+            run_worlds(range(2 if quick else 5), one, echo=typer.echo)
         raise typer.Exit(0)
     if validation_sweep is not None:
         from ..bundled import scenes_root
