@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
+from numpy.typing import NDArray
 from scipy.spatial import Voronoi
 
 from .dijkstra import shortest_path
@@ -60,9 +61,9 @@ class Diagram:
     objects: tuple[str, ...]  # the objects the diagram was built around
 
 
-def _outline_samples(polys: list[Array], spacing: float) -> tuple[Array, Array]:
+def _outline_samples(polys: list[Array], spacing: float) -> tuple[Array, NDArray[np.intp]]:
     """Points along every ring of ``polys``, every ``spacing`` at most: each edge from its
-    first corner in equal parts. Also how many points each ring has."""
+    first corner in equal parts. Also how many points each edge has, edges in order."""
     if not polys:
         return np.zeros((0, 2)), np.zeros(0, dtype=np.intp)
     a = np.concatenate(polys)
@@ -75,8 +76,7 @@ def _outline_samples(polys: list[Array], spacing: float) -> tuple[Array, Array]:
     edge = np.repeat(np.arange(len(a)), parts)
     k = np.arange(len(edge)) - np.repeat(np.cumsum(parts) - parts, parts)
     pts = a[edge] + d[edge] * (k / parts[edge])[:, None]
-    ring_of_edge = np.repeat(np.arange(len(polys)), sizes)
-    return pts, np.bincount(ring_of_edge, weights=parts, minlength=len(polys)).astype(np.intp)
+    return pts, parts
 
 
 def solid_of(scene: Scene, keep: list[int]) -> shapely.Geometry | None:
@@ -96,24 +96,16 @@ def build_diagram(
     spacing = params.voronoi_spacing
     lo = np.array(scene.workspace.min, dtype=np.float64)
     hi = np.array(scene.workspace.max, dtype=np.float64)
-    sites: list[Array] = []
-    labels: list[int] = []
-    # the border's four sides are four sites: the room's walls are different walls
+    # the border's ring first, its four sides four sites (the room's walls are different
+    # walls), then each object's outline, one site
     corners = np.array([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]])
-    for side in range(4):
-        a, b = corners[side], corners[(side + 1) % 4]
-        n = max(1, math.ceil(float(np.hypot(*(b - a))) / spacing))
-        s = a + (b - a) * (np.arange(n)[:, None] / n)
-        sites.append(s)
-        labels += [-1 - side] * len(s)
-    rings = [_outlines(scene, i) for i in keep]
-    samples, per_ring = _outline_samples([r for rs in rings for r in rs], spacing)
-    sites.append(samples)
-    per_object = np.add.reduceat(per_ring, np.cumsum([0] + [len(rs) for rs in rings])[:-1])
-    pts = np.concatenate(sites)
-    lab = np.concatenate(
-        [np.array(labels, dtype=np.intp), np.repeat(np.array(keep, dtype=np.intp), per_object)]
+    outlines = [_outlines(scene, i) for i in keep]
+    pts, parts = _outline_samples([corners, *(r for rs in outlines for r in rs)], spacing)
+    corners_of = [sum(len(r) for r in rs) for rs in outlines]
+    edge_site = np.concatenate(
+        [np.arange(-1, -5, -1), np.repeat(np.array(keep, dtype=np.intp), corners_of)]
     )
+    lab = np.repeat(edge_site, parts)
     vor = Voronoi(pts)
     ridges = np.array(vor.ridge_points)
     verts = np.array(vor.ridge_vertices)

@@ -350,15 +350,13 @@ def test_outline_samples_are_each_edge_cut_from_its_first_corner(
     rng = np.random.default_rng(seed)
     polys = [rng.uniform(-5, 5, (k, 2)) for k in sizes]
     spacing = 0.37
-    pts, per_ring = _outline_samples(polys, spacing)
+    pts, per_edge = _outline_samples(polys, spacing)
     want = []
     for p in polys:
-        ring = []
         for a, b in itertools.pairwise(np.vstack([p, p[:1]])):
             k = max(1, math.ceil(float(np.hypot(*(b - a))) / spacing))
-            ring.append(a + (b - a) * (np.arange(k)[:, None] / k))
-        want.append(np.concatenate(ring))
-    assert per_ring.tolist() == [len(w) for w in want]
+            want.append(a + (b - a) * (np.arange(k)[:, None] / k))
+    assert per_edge.tolist() == [len(w) for w in want]
     assert np.array_equal(pts, np.concatenate(want))
 
 
