@@ -255,15 +255,17 @@ def _with_ends(
     return Diagram(nodes, adj, d.objects)
 
 
-def k_shortest_paths(
+#: a shortest-path search towards a fixed t: (source, banned nodes, banned edges) -> path
+Search = Callable[[int, set[int], set[tuple[int, int]]], tuple[float, list[int]] | None]
+
+
+def searcher(
     adj: list[dict[int, tuple[float, list[tuple[float, float]]]]],
-    s: int,
     t: int,
-    k: int,
     positions: Array | None = None,
-) -> list[tuple[float, list[int]]]:
-    """Yen's algorithm: the ``k`` shortest simple paths from s to t, shortest first. With the
-    nodes' ``positions`` each search is A* towards t (an edge is a polyline between its
+) -> Search:
+    """Shortest paths to t on the diagram's graph, avoiding the nodes and edges given. With
+    the nodes' ``positions`` each search is A* towards t (an edge is a polyline between its
     nodes, never shorter than the straight line): on a diagram of thousands of nodes it
     settles the nodes towards t, not the whole diagram."""
     # neighbour lists built once: the searches ask for them millions of times
@@ -285,6 +287,19 @@ def k_shortest_paths(
             heuristic=heuristic,
         )
 
+    return search
+
+
+def k_shortest_paths(
+    adj: list[dict[int, tuple[float, list[tuple[float, float]]]]],
+    s: int,
+    t: int,
+    k: int,
+    positions: Array | None = None,
+) -> list[tuple[float, list[int]]]:
+    """Yen's algorithm: the ``k`` shortest simple paths from s to t, shortest first, each
+    search a ``searcher``'s (A* towards t with the nodes' ``positions``)."""
+    search = searcher(adj, t, positions)
     first = search(s, set(), set())
     if first is None:
         return []
@@ -341,8 +356,7 @@ class Candidates:
         if not self.distinct:
             self._yen = k_shortest_paths(d.adj, START, GOAL, k, d.nodes)[::-1]
             return
-        self._nbrs = [[(y, g) for y, (g, _line) in a.items()] for a in d.adj]
-        self._to_t = np.hypot(*(d.nodes - d.nodes[GOAL]).T).tolist()
+        self._search = searcher(d.adj, GOAL, d.nodes)
         if failed:
             pairs = [(a, b) for a, nb in enumerate(d.adj) for b in sorted(nb) if a < b]
             polylines = [d.adj[a][b][1] for a, b in pairs]
@@ -363,13 +377,7 @@ class Candidates:
         """The next path to test, None when there is none."""
         if not self.distinct:
             return self._yen.pop() if self._yen else None
-        return shortest_path(
-            self._nbrs.__getitem__,
-            START,
-            GOAL,
-            banned_edges=self.deleted,
-            heuristic=self._to_t.__getitem__,
-        )
+        return self._search(START, set(), self.deleted)
 
     def failed(self, path: list[int], stretches: int, k: int) -> tuple[tuple[int, int], ...]:
         """L failed on stretch ``k`` (of ``stretches`` of equal length) of ``path``: the edges
