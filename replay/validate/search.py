@@ -171,7 +171,6 @@ class DeletionCheck:
     def __init__(self, params: PlanParams, ck: Checker) -> None:
         self.distinct = params.voronoi_candidates == "distinct"
         self.ck = ck
-        self.level = -1
         self.deleted: set[tuple[int, int]] = set()
         #: the stretches named so far, by level
         self.named: list[tuple[int, tuple[Point, Point]]] = []
@@ -179,8 +178,9 @@ class DeletionCheck:
         #: the level's last path failed on its stretch k (1-based): k and the stretch
         self.failure: tuple[int, tuple[Point, Point]] | None = None
 
-    def built(self, ev: VoronoiBuilt) -> None:
-        self.level, self.deleted, self.path, self.failure = ev.level, set(), None, None
+    def built(self) -> None:
+        """A new diagram: nothing of it deleted, no path of it tested yet."""
+        self.deleted, self.path, self.failure = set(), None, None
 
     def path_tested(self, ev: VoronoiPath) -> None:
         self.path, self.failure = ev, None
@@ -197,7 +197,7 @@ class DeletionCheck:
         if not self.distinct:
             ck.add(seq, "edges deleted in a run whose candidates are the k shortest paths")
             return
-        if diagram is None or ev.level != self.level:
+        if diagram is None or ev.level != diagram.level:
             ck.add(seq, f"edges deleted from diagram {ev.level}, which is not the current one")
             return
         have = {_edge((u, v)) for u, v, _g in diagram.edges}

@@ -134,7 +134,7 @@ def check_events(
             candidate, cursor = list(ev.nodes), 0
         elif isinstance(ev, VoronoiBuilt):
             check_diagram(ev, seq, scene, rec.deleted_weights, ck)
-            deletions.built(ev)
+            deletions.built()
         elif isinstance(ev, VoronoiEdgesDeleted):
             deletions.deleted_edges(seq, ev, rec.diagram)
         elif isinstance(ev, VoronoiObjectsDeleted):
