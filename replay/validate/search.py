@@ -120,7 +120,7 @@ def check_voronoi_path(
         ck.add(seq, "path is not simple")
     length = 0.0
     for a, b in itertools.pairwise(route):
-        g = edges.get((min(a, b), max(a, b)))
+        g = edges.get(_edge((a, b)))
         if g is None:
             ck.add(seq, f"path uses ({a}, {b}), not an edge of the diagram")
             return
