@@ -79,8 +79,10 @@ def test_ctrl_c_cancels_and_leaves_an_incomplete_summary(cluster: object, tmp_pa
             "movplan",
             "suite",
             str(SCENES / "bench"),
+            # far more runs than can finish between the first log and the signal: on a
+            # fast machine 40 runs once did, and the suite completed before Ctrl-C
             "--seeds",
-            "0..7",
+            "0..99",
             "--out",
             str(out),
             "--scheduler",
@@ -102,7 +104,7 @@ def test_ctrl_c_cancels_and_leaves_an_incomplete_summary(cluster: object, tmp_pa
     summary = json.loads((out / "summary.json").read_text())
     assert summary["complete"] is False
     logs = {p.name for p in out.glob("*.mcap")}
-    assert 0 < len(summary["runs"]) < 40
+    assert 0 < len(summary["runs"]) < 500
     assert {r["log"] for r in summary["runs"] if r["status"] != "failed"} <= logs
     for name in logs:
         read_log(out / name)  # every log left behind is finished and readable
