@@ -4,7 +4,7 @@ The paper leaves what its heuristic cannot do to "a higher level task planner" (
 3.1 and 5). This is one, in the spirit of Stilman & Kuffner's and Moghaddam & Masehian's
 recursive planners, and every object motion in it is driven by the robot (``movplan.push``).
 It searches task states (where the robot is, every object's offset, the objects kept out of
-routes), weighted best-first by cost so far plus ``GREED`` x the route's estimate:
+routes), greedy best-first on the route's estimate (``GREED``):
 
 1. **Route.** A roadmap of the free space (``Roadmap``: lattice points and points along the
    free space's edge, so that a narrow passage is kept) on which Dijkstra finds the
@@ -121,10 +121,14 @@ MAKING_WAY = 2
 #: and how many contacts out of the robot's reach get a subtask clearing the way to them
 ACCESS = 2
 DISTINCT_DEG = 30.0
-#: weight of the route's estimate against the cost so far (weighted A*: above 1 trades the
-#: plan's cost for fewer states); 10 since session 10 (5 before): from 6.5 to 12 the search
-#: reaches the puzzles mirrored mog15 worlds need within the budget, the others unchanged
-GREED = 10.0
+#: weight of the route's estimate against the cost so far. Infinite (since session 12):
+#: greedy best-first, states ordered by their route's estimate alone, the cost so far only
+#: breaking ties, and a state whose route meets no movable before every other. A finite
+#: weight is weighted A* (10 in session 10, 5 before): the cost so far pulls the search back
+#: to shallow states, and the puzzles that need a long run of small pushes of two objects in
+#: turn (Fig. 5, mog15, mirrored mog05) run out of the budget; from 6.5 to 24 the 45
+#: Moghaddam worlds as they are and mirrored gave 36-37 solved, infinite 40 and Fig. 5
+GREED = math.inf
 #: once a plan is found after ``IMPROVE_FROM`` expansions or more, the search goes on for
 #: this many expansions again per expansion it took (at most ``IMPROVE_MAX``) and returns
 #: the cheapest plan found by then: the first is the greedy search's, often not its best
@@ -135,6 +139,13 @@ GREED = 10.0
 IMPROVE = 1.0
 IMPROVE_MAX = 10
 IMPROVE_FROM = 2
+#: the weight the search takes once it has a plan, for the expansions it goes on for: 1,
+#: A*'s order, so they go to the states cheapest by cost so far plus route (greedy to a
+#: first plan, then by cost, as anytime searches do); negative keeps ``GREED``. On the 45
+#: worlds the 37 plans both searches find cost 836.1 summed, against 863.9 kept greedy
+#: (mog25 23.79 against 31.65, mirrored mog03 15.16 against 21.33; mog13 17.59 against
+#: 11.12 the other way) and 820.2 in session 11's weighted search
+IMPROVE_GREED = 1.0
 #: bytes a roadmap point costs while planning (its coordinates, about 4 edges with their
 #: lengths and exact checks, the sparse graph, the Dijkstras' arrays): the 50 m warehouse's
 #: 57,477 points took 80 MB above the interpreter, rounded up
@@ -720,17 +731,18 @@ class TaskPlanner:
         )
 
     def run(self, cancel: Callable[[], bool] | None) -> tuple[Status, list[Node]]:
-        """Weighted best-first over task states: cost so far plus ``GREED`` x the route's
-        estimate. A state is evaluated (its route found) when it is made, so that it waits
+        """Best-first over task states in ``_rank``'s order (greedy on the route's
+        estimate). A state is evaluated (its route found) when it is made, so that it waits
         in the queue with its own estimate: a push that lets the robot walk on, or opens a
         shorter way, ranks by the route it opens, not by its parent's. After the first plan
         the search goes on a while (``IMPROVE``) and returns the cheapest plan found."""
         ctx, sp = self.ctx, self.space
         root = Node(0, -1, self.robot, sp.offsets.copy(), frozenset(), 0.0)
         nodes = [root]
-        heap: list[tuple[float, int, int]] = []
+        heap: list[tuple[tuple[int, float, float], int]] = []
         seen = {self._key(root)}
         regions: set[tuple[object, ...]] = set()
+        greed = GREED
 
         def admit(node: Node) -> None:
             self.load(node)
@@ -742,10 +754,7 @@ class TaskPlanner:
             regions.add(same)
             self.evaluate(node)
             if node.route:
-                # a route that meets no movable is the plan's last leg, its cost exact: the
-                # state stands for the goal reached, at the plan's whole cost
-                weight = 1.0 if node.blocker is None else GREED
-                heapq.heappush(heap, (node.cost + weight * node.estimate, node.id, node.id))
+                heapq.heappush(heap, (_rank(node, greed), node.id))
 
         admit(root)
         expansions = 0
@@ -753,13 +762,17 @@ class TaskPlanner:
         stop_at = 0
         exhausted = False
         while heap:
-            _, _, nid = heapq.heappop(heap)
+            _, nid = heapq.heappop(heap)
             node = nodes[nid]
             if node.blocker is None:
                 # a plan, at its exact cost: kept if the cheapest yet
                 if best is None:
                     more = min(int(IMPROVE * expansions), IMPROVE_MAX)
                     stop_at = expansions + (more if expansions >= IMPROVE_FROM else 0)
+                    if IMPROVE_GREED >= 0:
+                        greed = IMPROVE_GREED
+                        heap = [(_rank(nodes[i], greed), i) for _, i in heap]
+                        heapq.heapify(heap)
                 if best is None or node.cost + node.estimate < best.cost + best.estimate:
                     best = node
                 continue
@@ -1002,6 +1015,19 @@ class Node:
     route: list[Point] = field(default_factory=list)
     estimate: float = math.inf
     blocker: tuple[int, int] | None = None
+
+
+def _rank(node: Node, greed: float) -> tuple[int, float, float]:
+    """An evaluated state's place in the search's queue, least first. A route that meets no
+    movable is the plan's last leg, its cost exact: the state stands for the goal reached,
+    at the plan's whole cost, and with ``greed`` infinite comes before every state still
+    blocked; those are ordered by their route's estimate, then by their cost so far. A
+    finite ``greed`` ranks every state by cost so far plus ``greed`` x its estimate (x 1 for
+    a free route)."""
+    whole = node.cost + node.estimate
+    if math.isinf(greed):
+        return (0, whole, 0.0) if node.blocker is None else (1, node.estimate, node.cost)
+    return (0, whole if node.blocker is None else node.cost + greed * node.estimate, 0.0)
 
 
 def _distinct(options: list[Option], k: int, taken: Sequence[Option] = ()) -> list[Option]:

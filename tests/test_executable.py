@@ -772,3 +772,53 @@ def test_after_the_first_plan_the_search_looks_on_for_a_cheaper_one(
     assert better.cost.total < first.cost.total - 1.0
     found = first.counters["clear_tasks"]
     assert found < better.counters["clear_tasks"] <= found + min(found, task_planner.IMPROVE_MAX)
+
+
+def test_fig5_the_papers_failure_is_solved_by_pushes_the_robot_drives(tmp_path: Path) -> None:
+    """Fig. 5, where the paper's planner fails by design, needs the U and the T raised in
+    turns by small pushes: the greedy search reaches it within the default budget, and the
+    plan validates, physically too."""
+    res, events = run("paper/fig5")
+    assert res.status == "success"
+    assert res.counters["clear_tasks"] <= resolve_params({}, mode="executable").max_subtasks
+    moved = {m.id for m in res.motions if m.kind == "object"}
+    assert {"t-shape", "u-shape"} <= moved
+    log = read_log(record(events, tmp_path / "run.mcap"))
+    report = validate(log, physical=True)
+    assert report.ok, [str(v) for v in report.violations]
+    assert remote_pushes(log) == []
+
+
+def test_greedy_order_reaches_the_puzzle_the_weighted_order_runs_out_on(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """mog15: the wide box must be dragged over where the first push leaves the tall one.
+    Ordered by route estimate alone the search solves it; weighted A* (``GREED`` 10, the
+    order before session 12) keeps going back to cheap shallow states and spends its 100
+    expansions without a plan."""
+    import movplan.task_planner as task_planner
+
+    greedy, _ = run("bench/moghaddam-2016/mog15")
+    monkeypatch.setattr(task_planner, "GREED", 10.0)
+    weighted, _ = run("bench/moghaddam-2016/mog15")
+    assert greedy.status == "success"
+    assert weighted.status == "budget_exhausted"
+    assert weighted.counters["clear_tasks"] == 100
+
+
+def test_once_a_plan_is_found_the_search_goes_on_in_cost_order(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """mog25: after the greedy first plan, the expansions left go to the states cheapest by
+    cost so far plus route (``IMPROVE_GREED`` 1) and find a cheaper plan than the same
+    number of expansions kept in the greedy order."""
+    import movplan.task_planner as task_planner
+
+    by_cost, _ = run("bench/moghaddam-2016/mog25")
+    monkeypatch.setattr(task_planner, "IMPROVE_GREED", -1.0)
+    kept_greedy, _ = run("bench/moghaddam-2016/mog25")
+    monkeypatch.setattr(task_planner, "IMPROVE", 0.0)
+    first, _ = run("bench/moghaddam-2016/mog25")
+    assert by_cost.status == kept_greedy.status == first.status == "success"
+    assert by_cost.cost.total < kept_greedy.cost.total - 1.0
+    assert kept_greedy.cost.total <= first.cost.total
