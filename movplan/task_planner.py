@@ -92,6 +92,8 @@ ATTACH_REACH = (2, 4, 8)
 #: roadmap points a point joins by, cheapest first, whose segments are checked at once
 #: before the rest are (the first mostly serves; an unreachable point asks them all)
 ATTACH_FIRST = 4
+#: the rings a contact point looks in for the walk map's roadmap point it joins
+WALK_REACH = (2, 4)
 #: headings tried for each push, evenly spaced, besides the object's edge normals
 HEADINGS = 16
 #: route cost per unit length inside a movable's reach, on top of 1: ``1 + weight``
@@ -426,12 +428,31 @@ class TaskPlanner:
         if self.space.segment_clear(self.robot, c):
             return [self.robot, c], math.dist(self.robot, c)
         free = np.isfinite(dist)
-        at = self._attach(c, dist, free, reaches=(2, 4))
+        at = self._attach(c, dist, free, reaches=WALK_REACH)
         if at is None:
             return None
         back = [c, *self.map.back(at[0], pred), self.robot]
         path = self._pull(_dedupe(back[::-1]))
         return path, sum(map(math.dist, path[:-1], path[1:]))
+
+    def settle_walks(self, maps: WalkMap, cs: Sequence[Point]) -> None:
+        """``walk_to``'s answer for the contacts of ``cs`` it settles without a search, all
+        at once: a contact in plain sight of the robot, and one with no point of the walk
+        map within ``WALK_REACH`` to join (unreachable, most contacts of a subtask). The
+        rest are left to ``walk_to``, whose answers these are, one segment query and one
+        tree query for all instead of two of each per contact."""
+        todo = [c for c in dict.fromkeys(cs) if c not in self._walks]
+        if not todo:
+            return
+        pts = np.asarray(todo, dtype=np.float64)
+        sight = self.space.segments_clear(np.repeat([self.robot], len(todo), 0), pts)
+        free = np.isfinite(maps[0])
+        rings = self.map.tree.query_ball_point(pts, max(WALK_REACH) * self.h)
+        for c, seen, ks in zip(todo, sight.tolist(), rings, strict=True):
+            if seen:
+                self._walks[c] = ([self.robot, c], math.dist(self.robot, c))
+            elif not free[np.asarray(ks, dtype=np.intp)].any():
+                self._walks[c] = None
 
     def _pull(self, path: list[Point]) -> list[Point]:
         """String-pulling: from each kept point, the farthest later point in plain sight."""
@@ -635,6 +656,15 @@ class TaskPlanner:
         pending = list(range(len(asked)))
         for lo, hi in ((0, FIRST_CONTACTS), (FIRST_CONTACTS, MAX_CONTACTS)):
             oks = self._movable_from([asked[h] for h in pending], lo, hi)
+            self.settle_walks(
+                maps,
+                [
+                    c
+                    for h, ok in zip(pending, oks, strict=True)
+                    for c, can in zip(asked[h][2][lo:hi], ok, strict=True)
+                    if can
+                ],
+            )
             still = []
             for h, ok in zip(pending, oks, strict=True):
                 pushable, walk, at = found[h]

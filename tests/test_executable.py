@@ -822,3 +822,32 @@ def test_once_a_plan_is_found_the_search_goes_on_in_cost_order(
     assert by_cost.status == kept_greedy.status == first.status == "success"
     assert by_cost.cost.total < kept_greedy.cost.total - 1.0
     assert kept_greedy.cost.total <= first.cost.total
+
+
+@pytest.mark.parametrize("name", ["paper/fig5", "bench/moghaddam-2016/mog23"])
+def test_walks_settled_at_once_are_the_walks_walk_to_finds(name: str) -> None:
+    """``settle_walks`` answers, all at once, the contacts in the robot's sight and those
+    with no walk-map point to join: each answer is the one ``walk_to`` finds alone, and the
+    contacts it leaves are those that need the search."""
+    scene = load_scene(SCENES / f"{name}.json")
+    prm = resolve_params(scene.planner, mode="executable")
+    tp = TaskPlanner(scene, prm, Context(prm, MemorySink(), scene.robot.push_capacity))
+    sp = tp.space
+    maps = tp.walk_map()
+    assert maps is not None
+    contacts = [
+        c
+        for i, movable in enumerate(sp.movable)
+        if movable
+        for u in tp.headings
+        for c in sp.contacts(i, u, 0.5 * tp.h, 12)
+    ]
+    tp.settle_walks(maps, contacts)
+    settled = dict(tp._walks)
+    left = [c for c in dict.fromkeys(contacts) if c not in settled]
+    assert any(w is None for w in settled.values()) and left
+    for c, walk in settled.items():
+        assert walk == tp._walk_to(maps, c), c
+    # what is left is what walk_to must search for: a joined roadmap point, or none
+    # after trying to join one within reach
+    assert all(not sp.segment_clear(tp.robot, c) for c in left)
