@@ -436,11 +436,11 @@ class TaskPlanner:
         return path, sum(map(math.dist, path[:-1], path[1:]))
 
     def settle_walks(self, maps: WalkMap, cs: Sequence[Point]) -> None:
-        """``walk_to``'s answer for the contacts of ``cs`` it settles without a search, all
-        at once: a contact in plain sight of the robot, and one with no point of the walk
-        map within ``WALK_REACH`` to join (unreachable, most contacts of a subtask). The
-        rest are left to ``walk_to``, whose answers these are, one segment query and one
-        tree query for all instead of two of each per contact."""
+        """Fill ``walk_to``'s answers, all at once, for the contacts of ``cs`` it answers
+        without a search: one in plain sight of the robot (the straight walk), and one with
+        no point of the walk map within ``WALK_REACH`` to join (unreachable: most contacts
+        of a subtask). One segment query and one tree query for all, where ``walk_to``
+        asks a segment and two ball queries per contact; the rest are left to it."""
         todo = [c for c in dict.fromkeys(cs) if c not in self._walks]
         if not todo:
             return
