@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +22,33 @@ if os.environ.get("CI"):
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "scenes"
 PAPER = sorted((SCENES / "paper").glob("fig*.json"))
+
+
+def movplan(
+    *args: str, cwd: Path | None = None, env: dict[str, str] | None = None, timeout: float = 600
+) -> subprocess.CompletedProcess[str]:
+    """The ``movplan`` command line run in a fresh interpreter, as a user runs it: its exit
+    code and output."""
+    return subprocess.run(
+        [sys.executable, "-m", "movplan", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=env,
+        timeout=timeout,
+        check=False,
+    )
+
+
+def movplan_process(*args: str) -> subprocess.Popen[str]:
+    """The ``movplan`` command line started in a fresh interpreter, for a test that signals
+    it while it runs."""
+    return subprocess.Popen(
+        [sys.executable, "-m", "movplan", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def coord(size: float) -> st.SearchStrategy[float]:

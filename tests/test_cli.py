@@ -4,17 +4,9 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
 from pathlib import Path
 
-from .conftest import SCENES
-
-
-def movplan(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "movplan", *args], capture_output=True, text=True, timeout=300
-    )
+from .conftest import SCENES, movplan
 
 
 def test_scene_check_good_files() -> None:

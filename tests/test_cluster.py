@@ -11,7 +11,7 @@ from recorder.suite import run_suite
 from replay.diff import diff_runs
 from replay.reader import read_log
 
-from .conftest import SCENES
+from .conftest import SCENES, movplan_process
 
 distributed = pytest.importorskip("distributed", reason="the cluster extra is not installed")
 
@@ -67,30 +67,20 @@ def test_a_failing_task_is_reported_not_dropped(cluster: object, tmp_path: Path)
 
 def test_ctrl_c_cancels_and_leaves_an_incomplete_summary(cluster: object, tmp_path: Path) -> None:
     import signal
-    import subprocess
-    import sys
     import time
 
     out = tmp_path / "runs"
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "movplan",
-            "suite",
-            str(SCENES / "bench"),
-            # far more runs than can finish between the first log and the signal: on a
-            # fast machine 40 runs once did, and the suite completed before Ctrl-C
-            "--seeds",
-            "0..99",
-            "--out",
-            str(out),
-            "--scheduler",
-            cluster.scheduler_address,
-        ],  # type: ignore[attr-defined]
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
+    proc = movplan_process(
+        "suite",
+        str(SCENES / "bench"),
+        # far more runs than can finish between the first log and the signal: on a fast
+        # machine 40 runs once did, and the suite completed before Ctrl-C
+        "--seeds",
+        "0..99",
+        "--out",
+        str(out),
+        "--scheduler",
+        cluster.scheduler_address,  # type: ignore[attr-defined]
     )
     deadline = time.monotonic() + 120
     while not (out.exists() and any(p.suffix == ".mcap" for p in out.iterdir())):

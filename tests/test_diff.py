@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -17,7 +15,7 @@ from replay.diff import diff_runs, diff_suites
 from replay.errors import ReplayError
 from replay.reader import read_log
 
-from .conftest import ROOT, SCENES
+from .conftest import ROOT, SCENES, movplan
 from .golden.regenerate import GOLDEN, expected_summary
 
 
@@ -130,12 +128,6 @@ def test_suite_diff_flags_a_regression(tmp_path: Path) -> None:
     (tmp_path / "B" / "summary.json").write_text("{}")
     with pytest.raises(ReplayError, match="not a movplan suite summary"):
         diff_suites(tmp_path / "A", tmp_path / "B")
-
-
-def movplan(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "movplan", *args], capture_output=True, text=True, timeout=600
-    )
 
 
 def test_cli_diff_exit_codes(tmp_path: Path) -> None:

@@ -19,7 +19,7 @@ from movplan.log_format import CLOCK_NS_PER_STEP as STEP_NS
 from replay.foxglove import export_foxglove
 from replay.reader import read_log
 
-from .conftest import ROOT
+from .conftest import ROOT, movplan
 
 CLASSES = {"foxglove.SceneUpdate": SceneUpdate, "foxglove.Log": FoxLog}
 
@@ -106,12 +106,7 @@ def test_the_cli_refuses_in_one_line(tmp_path: Path) -> None:
     good = ROOT / "tests" / "golden" / "fig2.mcap"
     out = tmp_path / "v.mcap"
     out.write_text("keep")
-    r = subprocess.run(
-        [sys.executable, "-m", "movplan", "export", "foxglove", str(good), "-o", str(out)],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    r = movplan("export", "foxglove", str(good), "-o", str(out))
     assert r.returncode == 2 and "--force" in r.stderr and out.read_text() == "keep"
 
 

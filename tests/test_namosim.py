@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +21,7 @@ from recorder.record import record_plan
 from replay.reader import read_log
 from replay.validate import validate
 
-from .conftest import ROOT
+from .conftest import ROOT, movplan
 
 SOURCES = ROOT / "scenes" / "sources" / "namosim"
 BUNDLED = ROOT / "scenes" / "bench" / "namosim"
@@ -122,21 +120,11 @@ def test_the_cli_refuses_in_one_line_and_writes_nothing(tmp_path: Path) -> None:
     bad = tmp_path / "bad.svg"
     bad.write_bytes(_svg('<path id="lamp" d="M 1,1 h 5 v 5 z"/>'))
     out = tmp_path / "out.json"
-    r = subprocess.run(
-        [sys.executable, "-m", "movplan", "scene", "import", "namosim", str(bad), "-o", str(out)],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    r = movplan("scene", "import", "namosim", str(bad), "-o", str(out))
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.strip().count("\n") == 0 and "element 'lamp'" in r.stderr
     assert not out.exists() and not list(tmp_path.glob(".*partial*"))
-    plan = subprocess.run(
-        [sys.executable, "-m", "movplan", "plan", str(bad)],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    plan = movplan("plan", str(bad))
     assert plan.returncode == 2 and "element 'lamp'" in plan.stderr
 
 

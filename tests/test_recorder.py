@@ -21,7 +21,7 @@ from recorder.errors import WriterError
 from recorder.mcap_sink import McapSink
 from recorder.record import record_plan
 
-from .conftest import SCENES
+from .conftest import SCENES, movplan_process
 
 FIG4 = SCENES / "paper" / "fig4.json"
 
@@ -145,12 +145,7 @@ def test_ctrl_c_on_the_command_line(tmp_path: Path) -> None:
     scene = tmp_path / "big.json"
     scene.write_text(json.dumps(doc))
     out = tmp_path / "run.mcap"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "movplan", "plan", str(scene), "--out", str(out)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = movplan_process("plan", str(scene), "--out", str(out))
     deadline = time.monotonic() + 60
     while not any(p.name.startswith(".run.mcap.partial") for p in tmp_path.iterdir()):
         assert time.monotonic() < deadline and proc.poll() is None

@@ -4,8 +4,6 @@ and the last, built from the log alone."""
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -17,6 +15,7 @@ from movplan.events import RunResult
 from replay.reader import read_log
 from replay.render import frames_of, render_svg
 
+from .conftest import movplan
 from .logtools import good_log
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -58,21 +57,11 @@ def test_a_failed_run_ends_with_the_robot_where_it_started(tmp_path: Path) -> No
 def test_cli_render(tmp_path: Path) -> None:
     log = good_log(tmp_path, "fig4")
     out = tmp_path / "fig4.svg"
-    r = subprocess.run(
-        [sys.executable, "-m", "movplan", "render", str(log), "-o", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    r = movplan("render", str(log), "-o", str(out))
     assert r.returncode == 0, r.stderr
     assert "(4 frames)" in r.stdout
     ET.parse(out)
-    r = subprocess.run(
-        [sys.executable, "-m", "movplan", "render", str(log), "-o", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    r = movplan("render", str(log), "-o", str(out))
     assert r.returncode == 2 and "exists" in r.stderr
 
 
@@ -81,12 +70,7 @@ def test_render_refuses_an_svg_under_a_png_name(tmp_path: Path) -> None:
     "cannot write: None", leaving an SVG named .png."""
     log = good_log(tmp_path, "fig4")
     out = tmp_path / "fig4.png"
-    r = subprocess.run(
-        [sys.executable, "-m", "movplan", "render", str(log), "-o", str(out), "--png"],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    r = movplan("render", str(log), "-o", str(out), "--png")
     assert r.returncode == 2 and "name the SVG file" in r.stderr
     assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert not out.exists()

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import copy
 import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +18,7 @@ from replay.reader import parse_log, read_log
 from replay.state import Replay
 from replay.validate import validate
 
-from .conftest import SCENES
+from .conftest import SCENES, movplan
 from .logtools import good_log, raw_messages, renumber, write_raw
 
 
@@ -184,12 +183,6 @@ def test_foreign_and_newer_logs(logs: dict[str, Path], tmp_path: Path) -> None:
         parse_log(b"", "x")
     with pytest.raises(ReaderError, match="not an MCAP file"):
         parse_log(b"PK\x03\x04 a zip file", "x")
-
-
-def movplan(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "movplan", *args], capture_output=True, text=True, timeout=300
-    )
 
 
 def test_cli_validate_exit_codes(logs: dict[str, Path], tmp_path: Path) -> None:

@@ -5,22 +5,15 @@ from __future__ import annotations
 
 import shutil
 import subprocess
-import sys
 from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
 
-from .conftest import SCENES
+from .conftest import SCENES, movplan
 
 FIG2 = str(SCENES / "paper" / "fig2.json")
 FIG5 = str(SCENES / "paper" / "fig5.json")
-
-
-def movplan(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "movplan", *args], capture_output=True, text=True, check=False
-    )
 
 
 class _Tags(HTMLParser):

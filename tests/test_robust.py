@@ -24,21 +24,11 @@ from recorder.suite import _failed, log_name
 from recorder.summary import write_summary
 from replay.reader import read_log
 
-from .conftest import ROOT, SCENES
+from .conftest import ROOT, SCENES, movplan, movplan_process
 
 FIG2 = str(SCENES / "paper" / "fig2.json")
 FIG5 = str(SCENES / "paper" / "fig5.json")
 GOLDEN_FIG2 = ROOT / "tests" / "golden" / "fig2.mcap"
-
-
-def movplan(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "movplan", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        check=False,
-    )
 
 
 def one_line(r: subprocess.CompletedProcess[str], code: int = 2) -> str:
@@ -195,12 +185,7 @@ def test_sigterm_finishes_the_run_as_interrupted(tmp_path: Path) -> None:
     """What a CI timeout sends: the run ends after the current local move, with status
     interrupted and a finished, valid log."""
     out = tmp_path / "run.mcap"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "movplan", "plan", FIG5, "--out", str(out), "-p", "step=0.01"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = movplan_process("plan", FIG5, "--out", str(out), "-p", "step=0.01")
     deadline = time.monotonic() + 60
     while not list(tmp_path.glob(".run.mcap.partial-*")) and time.monotonic() < deadline:
         time.sleep(0.02)
@@ -229,13 +214,7 @@ def test_a_decompression_bomb_is_refused_unopened(tmp_path: Path) -> None:
 def test_render_png_needs_no_system_tool(tmp_path: Path) -> None:
     env = {**os.environ, "PATH": str(tmp_path)}  # no rsvg-convert, no chromium
     out = tmp_path / "run.svg"
-    r = subprocess.run(
-        [sys.executable, "-m", "movplan", "render", str(GOLDEN_FIG2), "-o", str(out), "--png"],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=False,
-    )
+    r = movplan("render", str(GOLDEN_FIG2), "-o", str(out), "--png", env=env)
     assert r.returncode == 0, r.stderr
     png = out.with_suffix(".png").read_bytes()
     assert png.startswith(b"\x89PNG\r\n\x1a\n") and len(png) > 10_000
@@ -418,12 +397,13 @@ def test_a_stream_nobody_receives_is_refused_before_the_run(
         port = s.getsockname()[1]
     env_free = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     args = [a.format(port=port) for a in flag]
-    r = subprocess.run(
-        [sys.executable, "-m", "movplan", "plan", FIG2, "--out", str(tmp_path / "x.mcap"), *args],
-        capture_output=True,
-        text=True,
+    r = movplan(
+        "plan",
+        FIG2,
+        "--out",
+        str(tmp_path / "x.mcap"),
+        *args,
         env=env_free,
-        check=False,
     )
     assert needle in one_line(r)
     assert not list(tmp_path.iterdir())

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from typing import Any
 
 from hypothesis import given
@@ -11,6 +9,8 @@ from hypothesis import strategies as st
 from pytest import MonkeyPatch
 
 from movplan.scale import fit
+
+from .conftest import movplan
 
 
 @given(st.floats(-2.0, 3.0), st.floats(0.1, 100.0))
@@ -20,12 +20,7 @@ def test_the_fit_recovers_a_power_law(exponent: float, c: float) -> None:
 
 
 def test_bench_scale_refuses_an_unknown_planner() -> None:
-    r = subprocess.run(
-        [sys.executable, "-m", "movplan", "bench", "--scale", "--planner", "astar"],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    r = movplan("bench", "--scale", "--planner", "astar")
     assert r.returncode == 2 and "--planner" in r.stderr and "Traceback" not in r.stderr
 
 
