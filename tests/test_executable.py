@@ -851,3 +851,41 @@ def test_walks_settled_at_once_are_the_walks_walk_to_finds(name: str) -> None:
     # what is left is what walk_to must search for: a joined roadmap point, or none
     # after trying to join one within reach
     assert all(not sp.segment_clear(tp.robot, c) for c in left)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.tuples(
+            st.floats(0, 100, allow_nan=False),
+            st.floats(0, 100, allow_nan=False),
+            st.booleans(),
+        ),
+        min_size=2,
+        max_size=12,
+    )
+)
+def test_the_greedy_queue_puts_plans_first_then_orders_by_route_alone(
+    states: list[tuple[float, float, bool]],
+) -> None:
+    """Ranked greedy (``greed`` infinite), every state whose route meets no movable comes
+    before every blocked one, plans by their whole cost; blocked states by their route's
+    estimate, their cost so far only breaking ties. A finite ``greed`` is weighted A*'s
+    single key: cost so far plus ``greed`` x estimate (x 1 for a plan)."""
+    from movplan.task_planner import _rank
+
+    nodes = [
+        Node(i, -1, (0.0, 0.0), np.zeros((0, 2)), frozenset(), g, estimate=h, blocker=b)
+        for i, (g, h, free) in enumerate(states)
+        for b in [None if free else (0, 0)]
+    ]
+    order = sorted(nodes, key=lambda n: (_rank(n, math.inf), n.id))
+    plans = [n for n in order if n.blocker is None]
+    assert order[: len(plans)] == plans
+    wholes = [n.cost + n.estimate for n in plans]
+    assert wholes == sorted(wholes)
+    blocked = [(n.estimate, n.cost) for n in order[len(plans) :]]
+    assert blocked == sorted(blocked)
+    for n in nodes:
+        weight = 1.0 if n.blocker is None else 10.0
+        assert _rank(n, 10.0)[1] == n.cost + weight * n.estimate
