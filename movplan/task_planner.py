@@ -446,12 +446,12 @@ class TaskPlanner:
             return
         pts = np.asarray(todo, dtype=np.float64)
         sight = self.space.segments_clear(np.repeat([self.robot], len(todo), 0), pts)
-        free = np.isfinite(maps[0])
+        dist = maps[0]
         rings = self.map.tree.query_ball_point(pts, max(WALK_REACH) * self.h)
         for c, seen, ks in zip(todo, sight.tolist(), rings, strict=True):
             if seen:
                 self._walks[c] = ([self.robot, c], math.dist(self.robot, c))
-            elif not free[np.asarray(ks, dtype=np.intp)].any():
+            elif not np.isfinite(dist[np.asarray(ks, dtype=np.intp)]).any():
                 self._walks[c] = None
 
     def _pull(self, path: list[Point]) -> list[Point]:
@@ -656,21 +656,16 @@ class TaskPlanner:
         pending = list(range(len(asked)))
         for lo, hi in ((0, FIRST_CONTACTS), (FIRST_CONTACTS, MAX_CONTACTS)):
             oks = self._movable_from([asked[h] for h in pending], lo, hi)
-            self.settle_walks(
-                maps,
-                [
-                    c
-                    for h, ok in zip(pending, oks, strict=True)
-                    for c, can in zip(asked[h][2][lo:hi], ok, strict=True)
-                    if can
-                ],
-            )
+            # each heading's contacts a push from would move the chain, in order
+            cans = [
+                [c for c, can in zip(asked[h][2][lo:hi], ok, strict=True) if can]
+                for h, ok in zip(pending, oks, strict=True)
+            ]
+            self.settle_walks(maps, [c for cs in cans for c in cs])
             still = []
-            for h, ok in zip(pending, oks, strict=True):
+            for h, cs in zip(pending, cans, strict=True):
                 pushable, walk, at = found[h]
-                for c, can in zip(asked[h][2][lo:hi], ok, strict=True):
-                    if not can:
-                        continue
+                for c in cs:
                     pushable = pushable or c
                     walk = self.walk_to(maps, c)
                     if walk is not None:
