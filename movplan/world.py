@@ -49,6 +49,7 @@ class World:
         # shared by every copy: the shapes never change, only the offsets
         self._pair_pieces: dict[tuple[int, int], Padded] = {}
         self._pair_lists: dict[tuple[int, int], PieceLists] = {}
+        self._lists: dict[int, PieceLists] = {}
         self._robot_sets: dict[int, Padded] = {}
         self._groups: dict[
             tuple[int, tuple[int, ...]], tuple[Padded, NDArray[np.intp], NDArray[np.intp]]
@@ -89,6 +90,15 @@ class World:
         if got is None:
             got = self._pair_lists[(b, o)] = PieceLists(self._pieces(b, o))
         sx, sy = self.offsets[o].tolist()
+        return got, sx, sy
+
+    def lists(self, i: int) -> tuple[PieceLists, float, float]:
+        """Object ``i``'s parts for one-segment questions: as plain floats at its scene
+        position, and its offset to subtract from what is asked."""
+        got = self._lists.get(i)
+        if got is None:
+            got = self._lists[i] = PieceLists(self.pads[i])
+        sx, sy = self.offsets[i].tolist()
         return got, sx, sy
 
     def _pieces(self, b: int, o: int) -> Padded:

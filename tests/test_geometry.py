@@ -237,6 +237,41 @@ def test_piece_lists_answer_as_the_batched_queries(
         assert np.allclose(got[1:], u[0], atol=1e-9)
 
 
+@settings(max_examples=400, deadline=None)
+@given(
+    convex_polygons(center=1.0, size=2.0),
+    st.tuples(coord(3.0), coord(3.0), coord(3.0), coord(3.0)),
+    st.floats(0.0, 0.6),
+    st.floats(-0.3, 0.3),
+    st.floats(-1, 1),
+)
+def test_piece_lists_segment_question_is_the_batched_sweeps(
+    poly: np.ndarray,
+    seg: tuple[float, float, float, float],
+    radius: float,
+    lim: float,
+    shift: float,
+) -> None:
+    """A disk swept along one segment against one convex piece, on plain floats (slide asks
+    it of every object whose Lipschitz bound leaves the step open), answers as
+    ``segments_penetrate`` does, shifted frame and all; and both as the exact distance."""
+    from movplan.geometry import PieceLists, pad, translate
+    from movplan.geometry.sweep import segment_signed_distances, segments_penetrate
+
+    base = pad([poly])
+    moved = translate(base, np.array([shift, -shift]))
+    p, q = np.array(seg[:2]), np.array(seg[2:])
+    c = radius - lim
+    exact = float(segment_signed_distances(p[None], q[None], moved)[0, 0])
+    # a tie is rounding's to decide
+    assume(abs(exact - c) > 1e-9)
+    batched = bool(segments_penetrate(p[None], q[None], moved, radius, np.array([lim]))[0, 0])
+    plain = PieceLists(base).segment_within(
+        0, p[0] - shift, p[1] + shift, q[0] - shift, q[1] + shift, c
+    )
+    assert plain == batched == (exact < c)
+
+
 @settings(max_examples=200, deadline=None)
 @given(unions, convex_polygons(center=1.0, size=3.0))
 def test_piece_lists_minkowski_is_the_padded_merge(a: list, w: np.ndarray) -> None:

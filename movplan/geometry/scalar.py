@@ -68,8 +68,10 @@ class PieceLists:
     those of ``point_signed_distances`` and ``union_point_separations`` (radius 0), to
     rounding; a point queried is taken relative to the pieces' frame (minus ``shift``)."""
 
-    __slots__ = ("edges",)
+    __slots__ = ("edges", "verts")
     edges: list[list[_Edge]]
+    #: each piece's vertices, counter-clockwise, for the segment questions
+    verts: list[list[tuple[float, float]]]
 
     def __init__(self, pd: Padded) -> None:
         cols = zip(
@@ -84,19 +86,25 @@ class PieceLists:
             strict=True,
         )
         self.edges = [list(zip(*c[:7], strict=True))[: c[7]] for c in cols]
+        self.verts = [
+            [(x, y) for x, y in ring[:n]]
+            for ring, n in zip(pd.start.tolist(), pd.count.tolist(), strict=True)
+        ]
 
     @classmethod
     def minkowski(cls, pa: Padded, pb: Padded) -> PieceLists:
         """``PieceLists(minkowski_pieces(pa, pb))`` computed on plain floats, for the few
         small pieces one sweep rectangle W makes with one object."""
         out = cls.__new__(cls)
-        out.edges = []
+        out.edges, out.verts = [], []
         va_all, vb_all = pa.start.tolist(), pb.start.tolist()
         for ia, ca in enumerate(pa.count.tolist()):
             va = [(-x, -y) for x, y in va_all[ia][:ca]]
             for ib, cb in enumerate(pb.count.tolist()):
                 vb = [(x, y) for x, y in vb_all[ib][:cb]]
-                out.edges.append(_ring_edges(_merge_rings(vb, va)))
+                ring = _merge_rings(vb, va)
+                out.edges.append(_ring_edges(ring))
+                out.verts.append(ring)
         return out
 
     def signed_distances(self, qx: float, qy: float) -> list[float]:
@@ -136,6 +144,32 @@ class PieceLists:
                 gap, j_out, s_out, e_out = g, j, sv, ev
         return gap, j_out, s_out, e_out
 
+    def segment_within(self, k: int, px: float, py: float, qx: float, qy: float, c: float) -> bool:
+        """``segments_penetrate`` of one segment ``p -> q`` and piece ``k`` (with
+        ``c = radius - lim``): whether the segment's least signed distance to the piece is
+        below ``c``, decided as it decides, to rounding. The edge lines bound the segment's
+        parameter first; where ``c > 0`` their hits are settled by the exact distance, zero
+        when the segment meets the piece."""
+        edges = self.edges[k]
+        dx, dy = qx - px, qy - py
+        if not _crosses(edges, px, py, dx, dy, c):
+            return False
+        if c <= 0.0 or _crosses(edges, px, py, dx, dy, 0.0):
+            return True
+        # clear of the piece: its distance is a segment end's to the piece or a vertex's
+        # to the segment
+        gap = min(self._piece(edges, px, py)[0], self._piece(edges, qx, qy)[0])
+        dd = dx * dx + dy * dy
+        inv = 1.0 / dd if dd > 0.0 else 1.0
+        for vx, vy in self.verts[k]:
+            wx, wy = vx - px, vy - py
+            t = (wx * dx + wy * dy) * inv
+            t = 0.0 if t < 0.0 else 1.0 if t > 1.0 else t
+            g = math.hypot(wx - t * dx, wy - t * dy)
+            if g < gap:
+                gap = g
+        return gap < c
+
     def separation(self, qx: float, qy: float, scale: float) -> tuple[float, float, float] | None:
         """d of the point to the union and the direction that increases it fastest, or
         None where only the union's enumeration can tell (the deepest piece's way out lands
@@ -168,3 +202,24 @@ class PieceLists:
         if d <= 1e-12 * scale:
             return d, nx, ny
         return d, (sv * nx + ev * ux) / d, (sv * ny + ev * uy) / d
+
+
+def _crosses(edges: list[_Edge], px: float, py: float, dx: float, dy: float, c: float) -> bool:
+    """Whether some point of the segment ``p + u (dx, dy)``, u in [0, 1], is within ``c``
+    across every edge line (the interval ``segments_penetrate`` bounds), strictly inside
+    the segment's parameter range."""
+    lo, hi = -math.inf, math.inf
+    for nx, ny, off, _, _, _, _ in edges:
+        a = nx * px + ny * py - off
+        b = nx * dx + ny * dy
+        if b > 0.0:
+            cut = (c - a) / b
+            if cut < hi:
+                hi = cut
+        elif b < 0.0:
+            cut = (c - a) / b
+            if cut > lo:
+                lo = cut
+        elif a >= c:
+            return False
+    return max(lo, 0.0) < min(hi, 1.0)

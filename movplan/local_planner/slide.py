@@ -151,12 +151,21 @@ def _sweeps_in(
     The distances at both ends are exact, and d is 1-Lipschitz: no point of a step of
     length l is deeper than (-d_cur - d_new + l) / 2, so only steps that bound leaves open
     are swept exactly (``geometry.sweep``)."""
-    length = math.hypot(float(new[0] - cur[0]), float(new[1] - cur[1]))
+    cx, cy = cur.tolist()
+    nx, ny = new.tolist()
+    length = math.hypot(nx - cx, ny - cy)
     for j, (a, b, f) in enumerate(zip(d_cur, d_new, floor, strict=True)):
         allowed = max(-f, -a)
         if (-a - b + length) / 2 <= allowed:
             continue
-        pieces = world.padded(int(near[j]))
-        if swept_depths(cur[None], new[None], pieces, world.radius, allowed)[0][0]:
+        o = int(near[j])
+        if not world.multi_part[o]:
+            # one convex part: the exact sweep on plain floats (numpy's cost per call
+            # would be nearly all of it)
+            lists, sx, sy = world.lists(o)
+            if lists.segment_within(0, cx - sx, cy - sy, nx - sx, ny - sy, world.radius - allowed):
+                return True
+            continue
+        if swept_depths(cur[None], new[None], world.padded(o), world.radius, allowed)[0][0]:
             return True
     return False
