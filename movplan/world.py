@@ -7,6 +7,7 @@ is one (n, 2) array of offsets; geometry is shifted on demand.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 from collections.abc import Callable
 
 import numpy as np
@@ -40,8 +41,8 @@ class World:
         )
         self.base_bounds = np.array([o.bounds() for o in scene.objects]).reshape(-1, 4)
         self._padded = pad([p for o in scene.objects for p in o.parts]) if self.n else None
-        k = self._padded.start.shape[1] if self._padded is not None else 4
-        self.pads = [pad(list(o.parts), k) for o in scene.objects]
+        # each object's parts are its rows of the stack: padded once, not once an object
+        self.pads = [] if self._padded is None else _rows(self._padded, self.part_owner, self.n)
         self.offsets = np.zeros((self.n, 2)) if offsets is None else np.array(offsets, float)
         self.ws_min = np.array(scene.workspace.min, dtype=np.float64)
         self.ws_max = np.array(scene.workspace.max, dtype=np.float64)
@@ -267,3 +268,20 @@ class World:
         pen = np.maximum(self.ws_min - lo, hi - self.ws_max)
         out: Array = np.maximum(pen.max(axis=1), 0.0)
         return out
+
+
+def _rows(pd: Padded, owner: NDArray[np.int64], n: int) -> list[Padded]:
+    """The rows of ``pd`` each of ``n`` owners has (``owner`` sorted), as views."""
+    ends = np.searchsorted(owner, np.arange(n + 1)).tolist()
+    return [
+        Padded(
+            pd.start[lo:hi],
+            pd.unit[lo:hi],
+            pd.length[lo:hi],
+            pd.normal[lo:hi],
+            pd.offset[lo:hi],
+            pd.along[lo:hi],
+            pd.count[lo:hi],
+        )
+        for lo, hi in itertools.pairwise(ends)
+    ]
