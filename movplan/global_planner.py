@@ -181,8 +181,8 @@ def build_graph(layout: SubgoalLayout) -> tuple[SubgoalGraph, list[tuple[int, in
     for n, c in enumerate(layout.cells):
         by_cell.setdefault(c, []).append(n)
     graph = SubgoalGraph([float(x) for x in layout.node_cost])
-    edges: list[tuple[int, int, float]] = []
-    pos = layout.positions
+    us: list[int] = []
+    vs: list[int] = []
     for (ci, cj), nodes in sorted(by_cell.items()):
         for di in (-1, 0, 1):
             for dj in (-1, 0, 1):
@@ -192,9 +192,15 @@ def build_graph(layout: SubgoalLayout) -> tuple[SubgoalGraph, list[tuple[int, in
                 for u in nodes:
                     for v in other:
                         if u < v:
-                            g = float(np.hypot(*(pos[u] - pos[v])))
-                            graph.add_edge(u, v, g)
-                            edges.append((u, v, g))
+                            us.append(u)
+                            vs.append(v)
+    # the lengths in one ufunc call, each as its own call would give it
+    pos = layout.positions
+    gap = pos[us] - pos[vs]
+    gs = np.hypot(gap[:, 0], gap[:, 1]).tolist()
+    edges = list(zip(us, vs, gs, strict=True))
+    for u, v, g in edges:
+        graph.add_edge(u, v, g)
     edges.sort()
     return graph, edges
 
