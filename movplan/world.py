@@ -52,6 +52,7 @@ class World:
         self._pair_lists: dict[tuple[int, int], PieceLists] = {}
         self._lists: dict[int, PieceLists] = {}
         self._robot_sets: dict[int, Padded] = {}
+        self._robot_lists: dict[int, PieceLists] = {}
         self._groups: dict[
             tuple[int, tuple[int, ...]], tuple[Padded, NDArray[np.intp], NDArray[np.intp]]
         ] = {}
@@ -82,6 +83,13 @@ class World:
         if got is None:
             pb = self.pads[b]
             got = self._robot_sets[b] = pad_vertices(-pb.start, pb.count)
+        return got
+
+    def robot_lists(self, b: int) -> PieceLists:
+        """``robot_set`` for one-segment questions, as plain floats."""
+        got = self._robot_lists.get(b)
+        if got is None:
+            got = self._robot_lists[b] = PieceLists(self.robot_set(b))
         return got
 
     def contact_lists(self, b: int, o: int) -> tuple[PieceLists, float, float]:

@@ -266,10 +266,84 @@ def test_piece_lists_segment_question_is_the_batched_sweeps(
     # a tie is rounding's to decide
     assume(abs(exact - c) > 1e-9)
     batched = bool(segments_penetrate(p[None], q[None], moved, radius, np.array([lim]))[0, 0])
-    plain = PieceLists(base).segment_within(
-        0, p[0] - shift, p[1] + shift, q[0] - shift, q[1] + shift, c
-    )
+    (px, py), (qx, qy) = p.tolist(), q.tolist()
+    plain = PieceLists(base).segment_within(0, px - shift, py + shift, qx - shift, qy + shift, c)
     assert plain == batched == (exact < c)
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    unions,
+    st.tuples(st.floats(-0.5, 3.5), st.floats(-0.5, 3.5)),
+    st.tuples(st.floats(-0.4, 0.4), st.floats(-0.4, 0.4)),
+    st.sampled_from([0.0, 0.0, 0.3]),
+    st.floats(0.0, 0.1),
+    st.booleans(),
+    st.floats(-1, 1),
+)
+def test_piece_lists_sweep_is_the_batched_sweep(
+    parts: list,
+    start: tuple[float, float],
+    step: tuple[float, float],
+    radius: float,
+    lim: float,
+    may_start_deeper: bool,
+    shift: float,
+) -> None:
+    """One segment's sweep against a union on plain floats (the step checks ask it of a
+    few open steps) decides as ``swept_depths`` does, or hands the question back (None):
+    only where the exits leave the bisection to decide, or inside a union whose way out
+    needs the enumeration, or for a disk against a union."""
+    from movplan.geometry import PieceLists, pad, translate
+    from movplan.geometry.sweep import swept_depths
+
+    base = pad(parts)
+    moved = translate(base, np.array([shift, -shift]))
+    # short steps among the pieces, as the step checks ask
+    p = np.array(start)
+    q = p + np.array(step)
+
+    def batched(at: float) -> bool:
+        got = swept_depths(p[None], q[None], moved, radius, at, may_start_deeper=may_start_deeper)
+        return bool(got[0][0])
+
+    plain = PieceLists(base).sweep_exceeds(
+        (float(p[0]), float(p[1])),
+        (float(q[0]), float(q[1])),
+        (shift, -shift),
+        radius,
+        lim,
+        may_start_deeper,
+    )
+    if plain is None:
+        # one piece is always decided
+        assert len(parts) > 1
+        return
+    # a tie is rounding's to decide
+    assume(batched(lim - 1e-9) == batched(lim + 1e-9))
+    assert plain == batched(lim)
+
+
+def test_piece_lists_sweep_hands_back_what_only_the_bisection_decides() -> None:
+    """Two thin overlapping bars make a union deeper (0.75) in the middle than either bar
+    (0.5) or the step's ends (0.05): no cheap proof decides a limit of 0.6 there, so the
+    plain-float sweep hands the step back to the bisection, which finds the depth; a limit
+    above the Lipschitz bound (0.75) is decided on plain floats."""
+    from movplan.geometry import PieceLists, pad
+    from movplan.geometry.sweep import swept_depths
+
+    bars = pad(
+        [
+            np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]),
+            np.array([[0.0, 0.5], [2.0, 0.5], [2.0, 1.5], [0.0, 1.5]]),
+        ]
+    )
+    lists = PieceLists(bars)
+    p, q = (1.0, 0.05), (1.0, 1.45)
+    assert lists.sweep_exceeds(p, q, (0.0, 0.0), 0.0, 0.6, False) is None
+    assert swept_depths(np.array([p]), np.array([q]), bars, 0.0, 0.6)[0][0]
+    assert lists.sweep_exceeds(p, q, (0.0, 0.0), 0.0, 0.8, False) is False
+    assert not swept_depths(np.array([p]), np.array([q]), bars, 0.0, 0.8)[0][0]
 
 
 @settings(max_examples=200, deadline=None)

@@ -6,7 +6,7 @@ import math
 from typing import TypeAlias
 
 from .padded import Padded
-from .tolerances import EPS, NUDGE_INSIDE
+from .tolerances import EPS, NUDGE_INSIDE, START_SLACK
 
 
 def _ring_angles(v: list[tuple[float, float]]) -> tuple[int, list[float]]:
@@ -169,6 +169,59 @@ class PieceLists:
             if g < gap:
                 gap = g
         return gap < c
+
+    def sweep_exceeds(
+        self,
+        p: tuple[float, float],
+        q: tuple[float, float],
+        shift: tuple[float, float],
+        radius: float,
+        lim: float,
+        may_start_deeper: bool,
+    ) -> bool | None:
+        """``swept_depths`` of one segment ``p -> q`` (where the pieces stand shifted by
+        ``shift``): whether the sweep goes deeper than ``lim``, by the same proofs on plain
+        floats, or None where only the bisection (``swept_union_depth``) can tell. A union
+        is asked about with ``radius`` 0 only (else None)."""
+        (px, py), (qx, qy), (sx, sy) = p, q, shift
+        ax, ay, bx, by = px - sx, py - sy, qx - sx, qy - sy
+        if len(self.edges) == 1:
+            if may_start_deeper:
+                start = radius - self._piece(self.edges[0], ax, ay)[0]
+                lim = max(lim, start + START_SLACK * (1.0 + abs(start)))
+            return self.segment_within(0, ax, ay, bx, by, radius - lim)
+        if radius != 0.0:
+            return None
+        # d and its way out at both ends (None: only inside, where the enumeration is
+        # needed); outside, d is the least piece distance, and the Lipschitz bound may
+        # settle it
+        sep_a = self.separation(ax, ay, 1.0 + max(abs(px), abs(py)))
+        sep_b = self.separation(bx, by, 1.0 + max(abs(qx), abs(qy)))
+        length = math.hypot(qx - px, qy - py)
+        if sep_a is None or sep_b is None:
+            return None
+        da, db = -sep_a[0], -sep_b[0]
+        if da <= 0 and db <= 0 and (da + db + length) / 2 <= lim:
+            return False
+        if may_start_deeper:
+            lim = max(lim, da + START_SLACK * (1.0 + abs(da)))
+        if max(da, db) > lim:
+            return True
+        if (da + db + length) / 2 <= lim:
+            return False
+        # a single piece deeper than lim: the union is at least as deep
+        n = len(self.edges)
+        if any(self.segment_within(k, ax, ay, bx, by, radius - lim) for k in range(n)):
+            return True
+        # the exits: where each end leaves the union; outside every piece between them,
+        # no point is deeper than the ends
+        ex, ey = (ax + da * sep_a[1], ay + da * sep_a[2]) if da > 0 else (ax, ay)
+        fx, fy = (bx + db * sep_b[1], by + db * sep_b[2]) if db > 0 else (bx, by)
+        scale = 1.0 + max(abs(px), abs(py), abs(qx), abs(qy))
+        c = radius - (radius + 1e-12 * scale)
+        if any(self.segment_within(k, ex, ey, fx, fy, c) for k in range(n)):
+            return None
+        return False
 
     def separation(self, qx: float, qy: float, scale: float) -> tuple[float, float, float] | None:
         """d of the point to the union and the direction that increases it fastest, or

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import partial
 from typing import NamedTuple
 
 import numpy as np
@@ -10,6 +12,7 @@ from numpy.typing import NDArray
 from ..geometry import (
     Array,
     Padded,
+    PieceLists,
     point_depths,
     point_signed_distances,
     refine_unions,
@@ -19,6 +22,9 @@ from ..geometry import (
 from ..geometry.sweep import swept_depths
 from ..world import World
 from .context import ROUNDING
+
+#: up to this many open steps of one object are swept on plain floats, more in one batch
+PLAIN_SWEEPS = 4
 
 
 class StepChecks(NamedTuple):
@@ -113,7 +119,16 @@ def check_steps(
                 robot - news[was_in], r, world.pads[b], refine_above=-tol, decide_at=-tol
             )[:, 0]
         robot_swept = _sweeps_past(
-            olds, news, sd_r[frm], robot_d, lengths, robot_set, r, tol, bool(world.multi_part[b])
+            olds,
+            news,
+            sd_r[frm],
+            robot_d,
+            lengths,
+            lambda: robot_set,
+            r,
+            tol,
+            bool(world.multi_part[b]),
+            lists=lambda: (world.robot_lists(b), *robot.tolist()),
         )
     if len(near):
         pieces, first = world.contact_sets(b, tuple(near.tolist()))
@@ -146,11 +161,12 @@ def check_steps(
                 start[:, c],
                 d[:, c],
                 lengths,
-                world.contact_set(b, o),
+                partial(world.contact_set, b, o),
                 0.0,
                 tol if giving else ROUNDING,
                 bool(multi[c]),
                 skip=hard[:, c],
+                lists=partial(world.contact_lists, b, o),
             )
             hard[:, c] |= swept
     blocked_robot = [
@@ -180,11 +196,12 @@ def _sweeps_past(
     start: Array,
     end: Array,
     lengths: Array,
-    pieces: Padded,
+    pieces: Callable[[], Padded],
     radius: float,
     allowed: float,
     multi: bool,
     skip: NDArray[np.bool_] | None = None,
+    lists: Callable[[], tuple[PieceLists, float, float]] | None = None,
 ) -> list[bool]:
     """For each step, whether its sweep penetrates the union of ``pieces`` deeper than
     ``allowed`` (or than the step's start, if that was deeper: a step may always get out).
@@ -192,7 +209,9 @@ def _sweeps_past(
     ``start`` and ``end`` are the signed distances at the ends, each no larger than the true
     one except inside a union of several pieces: d is 1-Lipschitz, so no point of a step of
     length l is deeper than (-start - end + l) / 2, and only the steps that bound leaves
-    open (or that touch a union) are swept exactly, all at once (``geometry.sweep``)."""
+    open (or that touch a union) are swept exactly: a few on plain floats
+    (``PieceLists.sweep_exceeds``, from ``lists``: the pieces, and where they stand), the
+    rest all at once (``geometry.sweep``). ``pieces`` are asked for only when needed."""
     bound = (-start - end + lengths) / 2
     floor = np.maximum(allowed, -start)
     open_ = bound > floor
@@ -201,16 +220,33 @@ def _sweeps_past(
     if skip is not None:
         open_ &= ~skip
     out = [False] * len(olds)
-    idx = np.nonzero(open_)[0]
-    if len(idx):
+    idx = np.nonzero(open_)[0].tolist()
+    if lists is not None and 0 < len(idx) <= PLAIN_SWEEPS:
+        got, sx, sy = lists()
+        left = []
+        for h in idx:
+            e = got.sweep_exceeds(
+                tuple(olds[h].tolist()),
+                tuple(news[h].tolist()),
+                (sx, sy),
+                radius,
+                allowed,
+                may_start_deeper=True,
+            )
+            if e is None:
+                left.append(h)
+            else:
+                out[h] = e
+        idx = left
+    if idx:
         exceeds, _ = swept_depths(
             olds[idx],
             news[idx],
-            pieces,
+            pieces(),
             radius,
             np.full(len(idx), allowed),
             may_start_deeper=True,
         )
-        for h, e in zip(idx.tolist(), exceeds.tolist(), strict=True):
+        for h, e in zip(idx, exceeds.tolist(), strict=True):
             out[h] = bool(e)
     return out
