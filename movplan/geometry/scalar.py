@@ -134,6 +134,11 @@ class PieceLists:
         best, j_in = cls._across(edges, qx, qy)
         if best <= 0.0:
             return best, j_in, best, 0.0
+        return cls._gap(edges, qx, qy)
+
+    @staticmethod
+    def _gap(edges: list[_Edge], qx: float, qy: float) -> tuple[float, int, float, float]:
+        """``_piece`` of a point outside the piece: its distance to the nearest edge."""
         gap, j_out, s_out, e_out = math.inf, 0, 0.0, 0.0
         for j, (nx, ny, off, ux, uy, al, ln) in enumerate(edges):
             sv = nx * qx + ny * qy - off
@@ -248,9 +253,15 @@ class PieceLists:
                 ):
                     return None
             return d + 0.0, nx, ny
-        found = [self._piece(edges, qx, qy) for edges in self.edges]
-        k = min(range(len(found)), key=lambda i: found[i][0])
-        d, j, sv, ev = found[k]
+        # outside every piece: the nearest piece, the first of equals; a piece whose edge
+        # line is already as far as the nearest so far cannot be nearer
+        k, (d, j, sv, ev) = 0, (math.inf, 0, 0.0, 0.0)
+        for i, edges in enumerate(self.edges):
+            if across[i][0] >= d:
+                continue
+            got = self._gap(edges, qx, qy)
+            if got[0] < d:
+                k, (d, j, sv, ev) = i, got
         nx, ny, _, ux, uy, _, _ = self.edges[k][j]
         if d <= 1e-12 * scale:
             return d, nx, ny
