@@ -154,21 +154,23 @@ def check_steps(
     # way), whatever its ends
     hard = contact & ((d < -tol) | ~gives[None, :])
     if len(near):
-        for c, (o, giving) in enumerate(zip(near.tolist(), gives.tolist(), strict=True)):
-            swept = _sweeps_past(
+        # which steps each object's bound leaves open, all objects at once; only those
+        # objects are swept
+        allowed = np.where(gives, tol, ROUNDING)
+        open_ = _open(start, d, lengths[:, None], allowed[None, :], multi[None, :], hard)
+        for c in np.nonzero(open_.any(axis=0))[0].tolist():
+            o = int(near[c])
+            idx = np.nonzero(open_[:, c])[0].tolist()
+            swept = _sweep_open(
                 olds,
                 news,
-                start[:, c],
-                d[:, c],
-                lengths,
+                idx,
                 partial(world.contact_set, b, o),
                 0.0,
-                tol if giving else ROUNDING,
-                bool(multi[c]),
-                skip=hard[:, c],
-                lists=partial(world.contact_lists, b, o),
+                float(allowed[c]),
+                partial(world.contact_lists, b, o),
             )
-            hard[:, c] |= swept
+            hard[idx, c] |= swept
     blocked_robot = [
         bool(x < -tol) or s for x, s in zip(robot_d.tolist(), robot_swept, strict=True)
     ]
@@ -200,27 +202,57 @@ def _sweeps_past(
     radius: float,
     allowed: float,
     multi: bool,
-    skip: NDArray[np.bool_] | None = None,
     lists: Callable[[], tuple[PieceLists, float, float]] | None = None,
 ) -> list[bool]:
     """For each step, whether its sweep penetrates the union of ``pieces`` deeper than
     ``allowed`` (or than the step's start, if that was deeper: a step may always get out).
+    ``start`` and ``end`` are the signed distances at the ends (``_open``)."""
+    out = [False] * len(olds)
+    idx = np.nonzero(_open(start, end, lengths, allowed, multi))[0].tolist()
+    for h, e in zip(idx, _sweep_open(olds, news, idx, pieces, radius, allowed, lists), strict=True):
+        out[h] = e
+    return out
+
+
+def _open(
+    start: Array,
+    end: Array,
+    lengths: Array,
+    allowed: Array | float,
+    multi: NDArray[np.bool_] | bool,
+    skip: NDArray[np.bool_] | None = None,
+) -> NDArray[np.bool_]:
+    """Which steps' sweeps the ends' distances leave open (any shape that broadcasts: the
+    steps of one object, or of all of them at once), except those in ``skip``.
 
     ``start`` and ``end`` are the signed distances at the ends, each no larger than the true
     one except inside a union of several pieces: d is 1-Lipschitz, so no point of a step of
     length l is deeper than (-start - end + l) / 2, and only the steps that bound leaves
-    open (or that touch a union) are swept exactly: a few on plain floats
-    (``PieceLists.sweep_exceeds``, from ``lists``: the pieces, and where they stand), the
-    rest all at once (``geometry.sweep``). ``pieces`` are asked for only when needed."""
+    open (or that touch a union) need the sweep."""
     bound = (-start - end + lengths) / 2
     floor = np.maximum(allowed, -start)
-    open_ = bound > floor
-    if multi:
-        open_ |= (start < 0) | (end < 0)
+    open_: NDArray[np.bool_] = bound > floor
+    open_ |= multi & ((start < 0) | (end < 0))
     if skip is not None:
         open_ &= ~skip
-    out = [False] * len(olds)
-    idx = np.nonzero(open_)[0].tolist()
+    return open_
+
+
+def _sweep_open(
+    olds: Array,
+    news: Array,
+    idx: list[int],
+    pieces: Callable[[], Padded],
+    radius: float,
+    allowed: float,
+    lists: Callable[[], tuple[PieceLists, float, float]] | None,
+) -> list[bool]:
+    """Whether the sweep of each step ``idx`` goes deeper than ``allowed`` (or its start):
+    a few on plain floats (``PieceLists.sweep_exceeds``, from ``lists``: the pieces, and
+    where they stand), the rest all at once (``geometry.sweep``). ``pieces`` are asked for
+    only when needed."""
+    out: dict[int, bool] = {}
+    left = idx
     if lists is not None and 0 < len(idx) <= PLAIN_SWEEPS:
         got, sx, sy = lists()
         left = []
@@ -237,16 +269,15 @@ def _sweeps_past(
                 left.append(h)
             else:
                 out[h] = e
-        idx = left
-    if idx:
+    if left:
         exceeds, _ = swept_depths(
-            olds[idx],
-            news[idx],
+            olds[left],
+            news[left],
             pieces(),
             radius,
-            np.full(len(idx), allowed),
+            np.full(len(left), allowed),
             may_start_deeper=True,
         )
-        for h, e in zip(idx, exceeds.tolist(), strict=True):
+        for h, e in zip(left, exceeds.tolist(), strict=True):
             out[h] = bool(e)
-    return out
+    return [out[h] for h in idx]
