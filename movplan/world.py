@@ -150,15 +150,7 @@ class World:
         pd = self._padded
         owner = self.part_owner
         if mask is not None:
-            pd = Padded(
-                pd.start[mask],
-                pd.unit[mask],
-                pd.length[mask],
-                pd.normal[mask],
-                pd.offset[mask],
-                pd.along[mask],
-                pd.count[mask],
-            )
+            pd = _select(pd, mask)
             owner = owner[mask]
         shift = self.offsets[owner][:, None, :]
         start = pd.start + shift
@@ -240,6 +232,9 @@ class World:
         keys = key[order]
         cut = np.nonzero(np.any(np.diff(keys, axis=0) != 0, axis=1))[0] + 1
         found_rows, found_cols, found_vals = [], [], []
+        # every part where it stands, once: each block takes its objects' rows
+        placed = self.shifted()
+        refine = -np.inf if exact else 0.0
         for rows in np.split(order, cut):
             bp = pts[rows]
             lo, hi = bp.min(axis=0), bp.max(axis=0)
@@ -252,7 +247,11 @@ class World:
             if not mask.any():
                 continue
             objs = np.unique(self.part_owner[mask])
-            d = self.robot_distances(bp, objs, -np.inf if exact else 0.0)
+            chosen = np.zeros(self.n, dtype=bool)
+            chosen[objs] = True
+            take = chosen[self.part_owner]
+            first = np.searchsorted(self.part_owner[take], objs)
+            d = union_point_distances(bp, r, _select(placed, take), first, refine)
             ri, ci = np.nonzero(d < 0.0)
             found_rows.append(rows[ri])
             found_cols.append(objs[ci])
@@ -293,3 +292,16 @@ def _rows(pd: Padded, owner: NDArray[np.int64], n: int) -> list[Padded]:
         )
         for lo, hi in itertools.pairwise(ends)
     ]
+
+
+def _select(pd: Padded, take: NDArray[np.bool_]) -> Padded:
+    """The rows of ``pd`` where ``take`` is set."""
+    return Padded(
+        pd.start[take],
+        pd.unit[take],
+        pd.length[take],
+        pd.normal[take],
+        pd.offset[take],
+        pd.along[take],
+        pd.count[take],
+    )
