@@ -324,6 +324,26 @@ def test_piece_lists_sweep_is_the_batched_sweep(
     assert plain == batched(lim)
 
 
+@settings(max_examples=300, deadline=None)
+@given(unions, st.tuples(st.floats(-1, 4), st.floats(-1, 4)), st.floats(0.05, 0.8))
+def test_piece_lists_disk_separation_is_the_batched_one(
+    parts: list, c: tuple[float, float], radius: float
+) -> None:
+    """d(disk, union) and its direction on plain floats, where it does not hand the
+    question to the enumeration, are ``union_point_separations``' own."""
+    from movplan.geometry import PieceLists, pad, union_point_separations
+
+    pd = pad(parts)
+    got = PieceLists(pd).disk_separation(radius, c[0], c[1], 1.0 + max(abs(c[0]), abs(c[1])))
+    d, u = union_point_separations(np.array([c]), radius, pd)
+    if got is None:
+        # only a disk in a union can need its boundary enumerated
+        assert len(parts) > 1 and d[0] <= 1e-9
+        return
+    assert math.isclose(got[0], d[0], abs_tol=1e-9)
+    assert np.allclose(got[1:], u[0], atol=1e-9)
+
+
 def test_piece_lists_sweep_hands_back_what_only_the_bisection_decides() -> None:
     """Two thin overlapping bars make a union deeper (0.75) in the middle than either bar
     (0.5) or the step's ends (0.05): no cheap proof decides a limit of 0.6 there, so the

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from functools import partial
 from typing import TypeAlias
 
 from .padded import Padded
@@ -186,8 +187,8 @@ class PieceLists:
     ) -> bool | None:
         """``swept_depths`` of one segment ``p -> q`` (where the pieces stand shifted by
         ``shift``): whether the sweep goes deeper than ``lim``, by the same proofs on plain
-        floats, or None where only the bisection (``swept_union_depth``) can tell. A union
-        is asked about with ``radius`` 0 only (else None)."""
+        floats, or None where only the bisection (``swept_union_depth``) or the union's
+        enumeration can tell."""
         (px, py), (qx, qy), (sx, sy) = p, q, shift
         ax, ay, bx, by = px - sx, py - sy, qx - sx, qy - sy
         if len(self.edges) == 1:
@@ -195,13 +196,12 @@ class PieceLists:
                 start = radius - self._piece(self.edges[0], ax, ay)[0]
                 lim = max(lim, start + START_SLACK * (1.0 + abs(start)))
             return self.segment_within(0, ax, ay, bx, by, radius - lim)
-        if radius != 0.0:
-            return None
         # d and its way out at both ends (None: only inside, where the enumeration is
         # needed); outside, d is the least piece distance, and the Lipschitz bound may
         # settle it
-        sep_a = self.separation(ax, ay, 1.0 + max(abs(px), abs(py)))
-        sep_b = self.separation(bx, by, 1.0 + max(abs(qx), abs(qy)))
+        sep = self.separation if radius == 0.0 else partial(self.disk_separation, radius)
+        sep_a = sep(ax, ay, 1.0 + max(abs(px), abs(py)))
+        sep_b = sep(bx, by, 1.0 + max(abs(qx), abs(qy)))
         length = math.hypot(qx - px, qy - py)
         if sep_a is None or sep_b is None:
             return None
@@ -227,6 +227,42 @@ class PieceLists:
         if any(self.segment_within(k, ex, ey, fx, fy, c) for k in range(n)):
             return None
         return False
+
+    def disk_separation(
+        self, radius: float, qx: float, qy: float, scale: float
+    ) -> tuple[float, float, float] | None:
+        """``union_point_separations`` of a disk of ``radius`` centred at the point: d and
+        the direction that increases it fastest, or None where only the union's enumeration
+        can tell (the disk is in the union and the deepest piece's way out lands in another
+        piece). ``scale`` as in ``separation``."""
+        found = [self._piece(edges, qx, qy) for edges in self.edges]
+        k = min(range(len(found)), key=lambda i: found[i][0])
+        sd, j, sv, ev = found[k]
+        nx, ny, _, ux, uy, _, _ = self.edges[k][j]
+        if sd <= 0.0:
+            ex, ey, dx, dy = qx - sd * nx, qy - sd * ny, nx, ny
+        else:
+            # as ``exits``: from the nearest point of the nearest edge toward the centre
+            gx, gy = sv * nx + ev * ux, sv * ny + ev * uy
+            gap = math.hypot(gx, gy)
+            ex, ey = qx - gx, qy - gy
+            dx, dy = (gx / gap, gy / gap) if gap > 1e-12 * scale else (nx, ny)
+        d = sd - radius + 0.0
+        if d <= 0.0 and len(self.edges) > 1:
+            # as ``covered_exits``: the disk just out of piece k, or a little way on, in
+            # another piece
+            step = 1e-7 * scale
+            cx, cy = ex + radius * dx, ey + radius * dy
+            fx, fy = cx + step * dx, cy + step * dy
+            for i, edges in enumerate(self.edges):
+                if i == k:
+                    continue
+                if (
+                    self._piece(edges, cx, cy)[0] - radius < -EPS * scale
+                    or self._piece(edges, fx, fy)[0] - radius < -NUDGE_INSIDE * step
+                ):
+                    return None
+        return d, dx, dy
 
     def separation(self, qx: float, qy: float, scale: float) -> tuple[float, float, float] | None:
         """d of the point to the union and the direction that increases it fastest, or

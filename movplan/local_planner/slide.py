@@ -159,13 +159,14 @@ def _sweeps_in(
         if (-a - b + length) / 2 <= allowed:
             continue
         o = int(near[j])
-        if not world.multi_part[o]:
-            # one convex part: the exact sweep on plain floats (numpy's cost per call
-            # would be nearly all of it)
-            lists, sx, sy = world.lists(o)
-            if lists.segment_within(0, cx - sx, cy - sy, nx - sx, ny - sy, world.radius - allowed):
-                return True
-            continue
-        if swept_depths(cur[None], new[None], world.padded(o), world.radius, allowed)[0][0]:
+        # on plain floats first (numpy's cost per call would be nearly all of it), in
+        # numpy where only the bisection or the union's enumeration can tell
+        lists, sx, sy = world.lists(o)
+        got = lists.sweep_exceeds((cx, cy), (nx, ny), (sx, sy), world.radius, allowed, False)
+        if got is None:
+            got = bool(
+                swept_depths(cur[None], new[None], world.padded(o), world.radius, allowed)[0][0]
+            )
+        if got:
             return True
     return False
