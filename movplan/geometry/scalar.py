@@ -64,10 +64,11 @@ def _ring_edges(v: list[tuple[float, float]]) -> list[_Edge]:
 
 
 class PieceLists:
-    """A padded set's real edges as plain floats, for one-point questions: with a few
-    pieces of a few edges, numpy's cost per call would be most of the time. The answers are
-    those of ``point_signed_distances`` and ``union_point_separations`` (radius 0), to
-    rounding; a point queried is taken relative to the pieces' frame (minus ``shift``)."""
+    """A padded set's real edges as plain floats, for one-point and one-segment questions:
+    with a few pieces of a few edges, numpy's cost per call would be most of the time. The
+    answers are those of ``point_signed_distances``, ``union_point_separations``,
+    ``segments_penetrate`` and ``swept_depths``, to rounding; a point queried is taken
+    relative to the pieces' frame (minus ``shift``)."""
 
     __slots__ = ("edges", "verts")
     edges: list[list[_Edge]]
