@@ -21,6 +21,7 @@ from .geometry import (
     minkowski_pieces,
     pad,
     pad_vertices,
+    take,
     translate,
     union_point_distances,
 )
@@ -150,7 +151,7 @@ class World:
         pd = self._padded
         owner = self.part_owner
         if mask is not None:
-            pd = _select(pd, mask)
+            pd = take(pd, mask)
             owner = owner[mask]
         shift = self.offsets[owner][:, None, :]
         start = pd.start + shift
@@ -192,17 +193,22 @@ class World:
                 return np.zeros((len(np.reshape(centers, (-1, 2))), 0))
 
             return nothing
-        chosen = np.zeros(self.n, dtype=bool)
-        chosen[objs] = True
-        mask = chosen[self.part_owner]
+        mask, first = self._parts_of(objs)
         shifted = self.shifted(mask)
-        first = np.searchsorted(self.part_owner[mask], objs)
         radius = self.radius
 
         def distances(centers: Array, refine_above: float = -np.inf) -> Array:
             return union_point_distances(centers, radius, shifted, first, refine_above)
 
         return distances
+
+    def _parts_of(self, objs: NDArray[np.integer]) -> tuple[NDArray[np.bool_], NDArray[np.intp]]:
+        """Which parts belong to objects ``objs`` (sorted), and where each object's first
+        part is among them: a union per object for ``union_point_distances``."""
+        chosen = np.zeros(self.n, dtype=bool)
+        chosen[objs] = True
+        mask = chosen[self.part_owner]
+        return mask, np.searchsorted(self.part_owner[mask], objs)
 
     def robot_overlap_entries(
         self, centers: Array, block: float = 4.0, exact: bool = True
@@ -247,11 +253,8 @@ class World:
             if not mask.any():
                 continue
             objs = np.unique(self.part_owner[mask])
-            chosen = np.zeros(self.n, dtype=bool)
-            chosen[objs] = True
-            take = chosen[self.part_owner]
-            first = np.searchsorted(self.part_owner[take], objs)
-            d = union_point_distances(bp, r, _select(placed, take), first, refine)
+            mask, first = self._parts_of(objs)
+            d = union_point_distances(bp, r, take(placed, mask), first, refine)
             ri, ci = np.nonzero(d < 0.0)
             found_rows.append(rows[ri])
             found_cols.append(objs[ci])
@@ -280,28 +283,4 @@ class World:
 def _rows(pd: Padded, owner: NDArray[np.int64], n: int) -> list[Padded]:
     """The rows of ``pd`` each of ``n`` owners has (``owner`` sorted), as views."""
     ends = np.searchsorted(owner, np.arange(n + 1)).tolist()
-    return [
-        Padded(
-            pd.start[lo:hi],
-            pd.unit[lo:hi],
-            pd.length[lo:hi],
-            pd.normal[lo:hi],
-            pd.offset[lo:hi],
-            pd.along[lo:hi],
-            pd.count[lo:hi],
-        )
-        for lo, hi in itertools.pairwise(ends)
-    ]
-
-
-def _select(pd: Padded, take: NDArray[np.bool_]) -> Padded:
-    """The rows of ``pd`` where ``take`` is set."""
-    return Padded(
-        pd.start[take],
-        pd.unit[take],
-        pd.length[take],
-        pd.normal[take],
-        pd.offset[take],
-        pd.along[take],
-        pd.count[take],
-    )
+    return [take(pd, slice(lo, hi)) for lo, hi in itertools.pairwise(ends)]

@@ -149,7 +149,8 @@ def translate(pd: Padded, offset: Array) -> Padded:
     )
 
 
-def take(pd: Padded, idx: NDArray[np.int64]) -> Padded:
+def take(pd: Padded, idx: NDArray[np.integer] | NDArray[np.bool_] | slice) -> Padded:
+    """The polygons ``idx`` selects (indices, a mask, or a slice, whose rows are views)."""
     return Padded(
         pd.start[idx],
         pd.unit[idx],
