@@ -317,6 +317,20 @@ ROBOT_PURPOSES: tuple[RobotPurpose, ...] = get_args(RobotPurpose)
 
 
 @dataclass(frozen=True, slots=True)
+class ObjectConfined(Event):
+    """Executable mode, before the search: ``object_id`` separates the robot's start from
+    the goal at every offset translations can take it to among the immovables alone, so no
+    plan of the mode exists (``movplan.confinement``): the run ends ``no_path`` without a
+    task state. ``hull`` is the convex hull of those offsets (counter-clockwise, relative
+    to where the object stands), ``cells`` the cells of offsets the proof examined."""
+
+    topic: ClassVar[str] = "/task/confined"
+    object_id: str
+    hull: tuple[Point, ...]
+    cells: int
+
+
+@dataclass(frozen=True, slots=True)
 class TaskRoute(Event):
     """Executable mode: a task state of the search (``node``, reached from ``parent``; the
     root's is -1) and its route for the robot from where it stands there to the goal
@@ -408,6 +422,7 @@ EVENT_TYPES: tuple[type[Event], ...] = (
     VoronoiPath,
     VoronoiEdgesDeleted,
     VoronoiObjectsDeleted,
+    ObjectConfined,
     TaskRoute,
     ClearTask,
     PushMade,
@@ -472,6 +487,7 @@ __all__ = [
     "LocalOutcome",
     "MemorySink",
     "NullSink",
+    "ObjectConfined",
     "ObjectMotion",
     "ObjectMoved",
     "PlanMotion",

@@ -142,9 +142,12 @@ class Space:
             shapely.box(x0, y0 - m_out, x1, y0),
             shapely.box(x0, y1, x1, y1 + m_out),
         ]
-        solid_parts = [
+        #: the solid as convex pieces (ccw vertices): the shrunk immovables' parts, then the
+        #: four slabs of the frame
+        self.solid_parts = [
             ccw(np.asarray(g.exterior.coords)[:-1]) for g in [*walls_in, *frame] if not g.is_empty
         ]
+        solid_parts = self.solid_parts
         movable_parts = [
             (i, c) for i, m in enumerate(self.movable) if m for c in self.part_coords[i]
         ]

@@ -24,6 +24,7 @@ from .events import (
     GridBuilt,
     LocalMoveAttempt,
     LocalMoveStarted,
+    ObjectConfined,
     ObjectMotion,
     ObjectMoved,
     PlanMotion,
@@ -111,6 +112,8 @@ class RunState:
     executed: list[tuple[int, PlanMotion]] = field(default_factory=list)
     route: tuple[Point, ...] = ()
     push: PushMade | PullMade | None = None
+    #: the proof that ended the run before its search, if one did
+    confined: ObjectConfined | None = None
     executable: dict[str, int] = field(default_factory=lambda: zero_counts(ExecutableCounters))
 
     def apply(self, seq: int, ev: Event) -> None:
@@ -210,6 +213,10 @@ def _moved(st: RunState, seq: int, ev: ObjectMoved) -> None:
     st.offsets[ev.object_id] = ev.path[-1]
 
 
+def _confined(st: RunState, seq: int, ev: ObjectConfined) -> None:
+    st.confined = ev
+
+
 def _route(st: RunState, seq: int, ev: TaskRoute) -> None:
     st.executable["routes"] += 1
     st.route = ev.path
@@ -297,6 +304,7 @@ _APPLY: dict[type[Event], Callable[[RunState, int, Any], None]] = {
     VoronoiPath: _voronoi_path,
     VoronoiEdgesDeleted: _diagram_edges_deleted,
     VoronoiObjectsDeleted: _objects_deleted,
+    ObjectConfined: _confined,
     TaskRoute: _route,
     ClearTask: _clear,
     PushMade: _push,

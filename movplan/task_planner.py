@@ -44,10 +44,12 @@ import scipy.sparse.csgraph
 import scipy.spatial
 import shapely
 
+from .confinement import confinement
 from .errors import ResourceError
 from .events import (
     ClearOutcome,
     ClearTask,
+    ObjectConfined,
     ObjectMoved,
     PullMade,
     PushMade,
@@ -760,8 +762,14 @@ class TaskPlanner:
         estimate). A state is evaluated (its route found) when it is made, so that it waits
         in the queue with its own estimate: a push that lets the robot walk on, or opens a
         shorter way, ranks by the route it opens, not by its parent's. After the first plan
-        the search goes on a while (``IMPROVE``) and returns the cheapest plan found."""
+        the search goes on a while (``IMPROVE``) and returns the cheapest plan found.
+        First, where one object confines the robot away from the goal wherever it can be
+        pushed (``movplan.confinement``), there is nothing to search: ``no_path`` at once."""
         ctx, sp = self.ctx, self.space
+        proof = confinement(sp, self.robot, self.goal)
+        if proof is not None:
+            ctx.sink.emit(ObjectConfined(ctx.tick(), sp.ids[proof.obj], proof.hull, proof.cells))
+            return "no_path", []
         root = Node(0, -1, self.robot, sp.offsets.copy(), frozenset(), 0.0)
         nodes = [root]
         heap: list[tuple[tuple[int, float, float], int]] = []

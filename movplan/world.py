@@ -143,7 +143,8 @@ class World:
 
     def bounds(self) -> Array:
         """(n, 4) bounding boxes at the current offsets."""
-        return self.base_bounds + np.concatenate((self.offsets, self.offsets), axis=1)
+        out: Array = self.base_bounds + np.concatenate((self.offsets, self.offsets), axis=1)
+        return out
 
     def shifted(self, mask: NDArray[np.bool_] | None = None) -> Padded:
         """All parts (or those selected by ``mask``), padded, at the current offsets."""

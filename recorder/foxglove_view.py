@@ -25,6 +25,7 @@ import itertools
 import math
 from typing import Any
 
+from movplan.confinement import confined_outlines
 from movplan.events import (
     CandidateSequence,
     ClearTask,
@@ -32,6 +33,7 @@ from movplan.events import (
     EdgesAdded,
     Event,
     LocalMoveAttempt,
+    ObjectConfined,
     ObjectMoved,
     PullMade,
     PushMade,
@@ -215,6 +217,14 @@ class View:
         elif isinstance(ev, SlideProgress | RobotMoved):
             self.trail.extend(ev.path if not self.trail else ev.path[1:])
             self._robot(update, ev.path[-1])
+        elif isinstance(ev, ObjectConfined):
+            objects = self.scene["objects"] if self.scene is not None else []
+            parts: list[Any] = next((o["parts"] for o in objects if o["id"] == ev.object_id), [])
+            for k, outline in enumerate(confined_outlines(parts, ev.hull)):
+                ent = self._entity(update, f"confined/{ev.object_id}/{k}")
+                self._line(ent, [*outline.tolist(), outline[0].tolist()], 0, "#dc1e1e", 3.0)
+            text = f"no plan: {ev.object_id} stands between the robot and the goal wherever it goes"
+            out.append((LOG_TOPIC, self._log(text, name)))
         elif isinstance(ev, TaskRoute):
             self._line(self._entity(update, "candidate"), list(ev.path), 0, "#ff7f0e", 2.0)
             crossing = ", ".join(ev.blockers) or "nothing"

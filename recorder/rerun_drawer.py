@@ -13,6 +13,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from movplan.confinement import confined_outlines
 from movplan.events import (
     CandidateSequence,
     ClearTask,
@@ -23,6 +24,7 @@ from movplan.events import (
     GridBuilt,
     LocalMoveAttempt,
     LocalMoveStarted,
+    ObjectConfined,
     ObjectMoved,
     PullMade,
     PushMade,
@@ -150,6 +152,8 @@ class RerunDrawer:
         self._rows: list[tuple[int, list[float]]] = []
         self._where = np.zeros((0, 2))
         self._slides: list[tuple[int, Point, tuple[Point, ...]]] = []
+        #: each object's convex parts, from the scene
+        self._parts: dict[str, Any] = {}
         self._reached: list[tuple[int, list[int]]] = []
         self._moved: set[str] = set()
         self._trail: list[Point] = []
@@ -255,6 +259,7 @@ class RerunDrawer:
         weights = [o["weight"] for o in doc["objects"] if o.get("movable", True)]
         w_min, w_max = min(weights, default=1.0), max(weights, default=1.0)
         pixel = max(hi[0] - lo[0], hi[1] - lo[1]) / FILL_PIXELS
+        self._parts = {o["id"]: o["parts"] for o in doc["objects"]}
         for o in doc["objects"]:
             w = o["weight"] if o.get("movable", True) else math.inf
             shade = style.weight_rgba(w, w_min, w_max)
@@ -486,6 +491,24 @@ class RerunDrawer:
             f"Voronoi: the next diagram leaves out {', '.join(ev.objects)} (weight {ev.weight:g})"
         )
 
+    def on_ObjectConfined(self, ev: ObjectConfined) -> None:
+        outlines = confined_outlines(self._parts.get(ev.object_id, []), ev.hull)
+        if outlines:
+            self.log(
+                "/world/confined",
+                rr.LineStrips2D(
+                    [_view(o) for o in outlines],
+                    colors=[style.DELETED],
+                    radii=0.05,
+                    labels=[f"{ev.object_id}, wherever it goes"] + [""] * (len(outlines) - 1),
+                ),
+            )
+        self.text(
+            f"no plan: {ev.object_id} stands between the robot and the goal wherever it can "
+            f"be pushed ({len(ev.hull)}-corner hull of offsets, {ev.cells} cells examined)",
+            "WARN",
+        )
+
     def on_TaskRoute(self, ev: TaskRoute) -> None:
         if ev.path:
             self.log(
@@ -562,6 +585,7 @@ HANDLERS: dict[type[Event], Callable[[RerunDrawer, Any], None]] = {
     VoronoiPath: RerunDrawer.on_VoronoiPath,
     VoronoiEdgesDeleted: RerunDrawer.on_VoronoiEdgesDeleted,
     VoronoiObjectsDeleted: RerunDrawer.on_VoronoiObjectsDeleted,
+    ObjectConfined: RerunDrawer.on_ObjectConfined,
     TaskRoute: RerunDrawer.on_TaskRoute,
     ClearTask: RerunDrawer.on_ClearTask,
     PushMade: RerunDrawer.on_PushMade,

@@ -16,12 +16,14 @@ from dataclasses import dataclass
 from typing import Any
 from xml.sax.saxutils import escape
 
+from movplan.confinement import confined_outlines
 from movplan.events import (
     EVENT_TYPES,
     CandidateSequence,
     Event,
     LocalMoveAttempt,
     LocalMoveStarted,
+    ObjectConfined,
     ObjectMoved,
     PullMade,
     PushMade,
@@ -51,6 +53,8 @@ class Frame:
     w: tuple[Point, ...] | None = None
     sequence: list[Point] | None = None
     path: list[Point] | None = None
+    #: where a confined object can be (``ObjectConfined``), outlined
+    confined: list[list[Point]] | None = None
 
 
 #: the event types the filmstrip draws from; every other one only feeds the fold (a test holds
@@ -64,6 +68,7 @@ DRAWN: frozenset[type[Event]] = frozenset(
         SlideProgress,
         ShoveAsideCall,
         LocalMoveAttempt,
+        ObjectConfined,
         TaskRoute,
         PushMade,
         PullMade,
@@ -123,6 +128,19 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
                     )
                 )
             mark = dict(att.offsets)
+        elif isinstance(e, ObjectConfined) and st.document is not None:
+            parts = next(o["parts"] for o in st.document["objects"] if o["id"] == e.object_id)
+            shoves.append(
+                Frame(
+                    f"step {e.step}: {e.object_id} between s and t wherever it goes",
+                    dict(st.offsets),
+                    robot=st.robot,
+                    confined=[
+                        [(float(x), float(y)) for x, y in o]
+                        for o in confined_outlines(parts, e.hull)
+                    ],
+                )
+            )
         elif isinstance(e, PushMade | PullMade):
             push_from = (e, dict(st.offsets))
         elif push_from is not None and (
@@ -157,7 +175,9 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
     count = f"{len(chain)}" if chain or not first_route else f"{len(first_route)} points"
     frames = [
         Frame(
-            f"step {events[0].step}: s, t and {what} ({count})",
+            f"step {events[0].step}: s, t and {what} ({count})"
+            if chain or first_route or not any(isinstance(e, ObjectConfined) for e in events)
+            else f"step {events[0].step}: s and t",
             dict(st.initial),
             robot=(float(start[0]), float(start[1])),
             sequence=[st.positions[n] for n in chain if n in st.positions] or first_route,
@@ -289,7 +309,7 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
             f'fill="{weight_hex(w, w_min, w_max)}" stroke="#000" stroke-width="0.5"/>'
         )
         out.append(f'<text x="{lx + 18:.1f}" y="{ly + 12}" font-size="11">{escape(label)}</text>')
-    executable = any(isinstance(e, TaskRoute) for e in log.events)
+    executable = any(isinstance(e, TaskRoute | ObjectConfined) for e in log.events)
     key = (
         "dashed: before the push; blue: robot; red dots: the first route"
         if executable
@@ -323,6 +343,12 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
                     f'<polygon points="{pts}" fill="{weight_hex(w, w_min, w_max)}" '
                     'stroke="#000" stroke-width="0.8"/>'
                 )
+        for outline in f.confined or []:
+            pts = " ".join(xy(p, ox, oy) for p in outline)
+            out.append(
+                f'<polygon points="{pts}" fill="#dc1e1e" fill-opacity="0.15" stroke="#dc1e1e" '
+                'stroke-width="1.5" stroke-dasharray="5 3"/>'
+            )
         if f.w:
             pts = " ".join(xy(p, ox, oy) for p in f.w)
             out.append(f'<polygon points="{pts}" fill="none" stroke="#ff7f0e" stroke-width="1.5"/>')

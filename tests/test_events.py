@@ -24,6 +24,7 @@ def recorded_events() -> list[Event]:
         ("paper/fig5", "voronoi", "chen-hwang"),
         ("examples/doorway", "grid", "executable"),
         ("examples/dead-end", "grid", "executable"),  # a pull
+        ("examples/jammed-bar", "grid", "executable"),  # a proof that there is no plan
     )
     for name, planner, mode in runs:
         sink = MemorySink()

@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 
 from ..errors import ParamsError, SceneError
-from ..events import Event, LocalMoveAttempt, LocalMoveStarted, ShoveAsideCall
+from ..events import Event, LocalMoveAttempt, LocalMoveStarted, ObjectConfined, ShoveAsideCall
 from ..params import EXECUTABLE_MODE, PlanParams, parse_param, resolve_params
 from ..planner import plan
 from ..run import PlanResult, motion_to_json
@@ -26,9 +26,12 @@ class WhySink:
     def __init__(self) -> None:
         self.failed: list[tuple[tuple[int, int], str, list[str]]] = []
         self._blocks: list[str] = []
+        self.confined: ObjectConfined | None = None
 
     def emit(self, event: Event) -> None:
-        if isinstance(event, LocalMoveStarted):
+        if isinstance(event, ObjectConfined):
+            self.confined = event
+        elif isinstance(event, LocalMoveStarted):
             self._blocks = []
         elif isinstance(event, ShoveAsideCall) and event.kind not in ("separated",):
             what = {
@@ -47,6 +50,11 @@ class WhySink:
             self.failed.append((event.edge, event.outcome, self._blocks))
 
     def reason(self) -> str:
+        if self.confined is not None:
+            return (
+                f"why        {self.confined.object_id} stands between the robot and the goal "
+                "wherever it can be pushed (proved before the search)"
+            )
         if not self.failed:
             return ""
         edge, outcome, blocks = self.failed[-1]

@@ -128,7 +128,7 @@ def check_steps(
             r,
             tol,
             bool(world.multi_part[b]),
-            lists=lambda: (world.robot_lists(b), *robot.tolist()),
+            lists=lambda: (world.robot_lists(b), float(robot[0]), float(robot[1])),
         )
     if len(near):
         pieces, first = world.contact_sets(b, tuple(near.tolist()))

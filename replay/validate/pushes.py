@@ -15,6 +15,10 @@ An object motion outside a push or a pull is nothing the robot did. Each motion'
 mode; the order the members move in (front first) makes each one's sweep a check against
 where the others stand, and a pull's robot-first order checks the robot against the object
 where it stood and the object against the robot where it went.
+
+An ``ObjectConfined`` ends the run before its search: it comes before any task state, names
+a movable whose offsets' hull holds its own place, is the proof ``movplan.confinement``
+derives from the scene alone, and no task state follows it.
 """
 
 from __future__ import annotations
@@ -23,8 +27,12 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from movplan.events import ClearTask, PullMade, PushMade, RobotMoved, TaskRoute
+import shapely
+
+from movplan.confinement import confinement
+from movplan.events import ClearTask, ObjectConfined, PullMade, PushMade, RobotMoved, TaskRoute
 from movplan.geometry import generalized_distance
+from movplan.push import Space
 from movplan.scene import Scene
 from movplan.world import World
 
@@ -50,11 +58,41 @@ class PushCheck:
         self.routes: dict[int, TaskRoute] = {}
         self.children: dict[int, int] = {}  # child -> the node whose expansion made it
         self.expanded: set[int] = set()
+        #: the proof that ended the run before its search
+        self.proof: ObjectConfined | None = None
+
+    def confined(self, seq: int, ev: ObjectConfined, contact_tolerance: float) -> None:
+        """A proof that no plan exists: before any task state, of a movable whose offsets'
+        hull holds its own place, and the one the scene itself gives."""
+        ck = self.ck
+        if self.routes or self.proof is not None:
+            ck.add(seq, "a confinement proof after the search began")
+        self.proof = ev
+        if not self.movable.get(ev.object_id, False):
+            ck.add(seq, f"{ev.object_id!r} is confined, but it is not a movable object")
+            return
+        hull = shapely.MultiPoint(ev.hull).convex_hull if ev.hull else shapely.Point()
+        if hull.is_empty or hull.distance(shapely.Point(0.0, 0.0)) > 1e-9:
+            ck.add(seq, f"the hull of {ev.object_id!r}'s offsets does not hold its own place")
+        sp = Space(self.scene, contact_tolerance)
+        start, goal = self.scene.robot.start, self.scene.robot.goal
+        got = confinement(sp, (start[0], start[1]), (goal[0], goal[1]))
+        same_proof = (
+            got is not None
+            and sp.ids[got.obj] == ev.object_id
+            and got.cells == ev.cells
+            and len(got.hull) == len(ev.hull)
+            and all(same(a, b) for a, b in zip(got.hull, ev.hull, strict=True))
+        )
+        if not same_proof:
+            ck.add(seq, f"the scene does not prove {ev.object_id!r} confined as the log says")
 
     def route(self, seq: int, ev: TaskRoute) -> None:
         """A task state's route: a new node, made by its parent's expansion (the root's
         parent is -1), from where the robot stands there to the goal."""
         ck = self.ck
+        if self.proof is not None:
+            ck.add(seq, "a task state after the run was proved to have no plan")
         if ev.node in self.routes:
             ck.add(seq, f"task state {ev.node} evaluated twice")
         if not self.routes:

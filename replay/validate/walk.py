@@ -12,6 +12,7 @@ from movplan.events import (
     GridBuilt,
     LocalMoveAttempt,
     LocalMoveStarted,
+    ObjectConfined,
     ObjectMotion,
     ObjectMoved,
     PullMade,
@@ -71,6 +72,7 @@ RULES: dict[type[Event], str] = {
     VoronoiPath: "search.check_voronoi_path",
     VoronoiEdgesDeleted: "search.DeletionCheck.deleted_edges",
     VoronoiObjectsDeleted: "search.check_deleted",
+    ObjectConfined: "pushes.PushCheck.confined: before the search, re-derived from the scene",
     TaskRoute: "pushes.PushCheck.route: from the robot to the goal, crossing movables",
     ClearTask: "pushes.PushCheck.clear; its outcomes counted against the result's counters",
     PushMade: "pushes.PushCheck.begin: contact, chain, weight, capacity",
@@ -80,7 +82,7 @@ RULES: dict[type[Event], str] = {
 }
 #: the events of one mode only (``params.mode``): in a run of the other they are violations
 EXECUTABLE_ONLY: frozenset[type[Event]] = frozenset(
-    {TaskRoute, ClearTask, PushMade, PullMade, RobotMoved}
+    {ObjectConfined, TaskRoute, ClearTask, PushMade, PullMade, RobotMoved}
 )
 #: the events both modes write; every other one belongs to the paper's
 BOTH_MODES: frozenset[type[Event]] = frozenset({RunManifest, SceneLoaded, ObjectMoved, RunResult})
@@ -183,6 +185,8 @@ def check_events(
                 pushes.moved(seq, ev.object_id, ev.path)
             else:
                 drivers.moved(seq, ev.object_id, ev.path, attempt_offsets, robot)
+        elif isinstance(ev, ObjectConfined):
+            pushes.confined(seq, ev, params.contact_tolerance)
         elif isinstance(ev, TaskRoute):
             pushes.route(seq, ev)
         elif isinstance(ev, ClearTask):
@@ -222,6 +226,8 @@ def check_events(
                 ck.add(seq, f"subgoal {ev.node} promoted without a call reaching it")
         elif isinstance(ev, RunResult):
             result = (seq, ev)
+            if pushes.proof is not None and ev.status != "no_path":
+                ck.add(seq, f"result says {ev.status}, but the run was proved to have no plan")
         rec.apply(seq, ev)
     if not log.partial:
         # a cut log may end inside a call, before the call's own event

@@ -1,0 +1,182 @@
+"""Confinement: the executable mode's proof, before its search, that one object closes the
+way wherever it can be pushed; sound on scenes it must not claim, caught when forged."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from movplan import MemorySink, load_scene, plan, resolve_params
+from movplan import task_planner as tp
+from movplan.confinement import confinement
+from movplan.events import ClearTask, Event, ObjectConfined, RunResult, TaskRoute
+from movplan.push import Space
+from movplan.scene import Scene, parse_scene
+from recorder.mcap_sink import McapSink
+from replay.reader import read_log
+from replay.validate import validate
+
+from .conftest import SCENES
+
+
+def run(scene: Scene, **params: Any) -> tuple[Any, list[Event]]:
+    sink = MemorySink()
+    res = plan(scene, resolve_params(scene.planner, mode="executable", **params), sink=sink)
+    return res, sink.events
+
+
+def report_of(events: list[Event], path: Path) -> list[str]:
+    with McapSink(path) as sink:
+        for e in events:
+            sink.emit(e)
+    return [str(v) for v in validate(read_log(path), physical=True).violations]
+
+
+def room(travel: float, length: float = 7.96) -> Scene:
+    """An 8 x 6 room crossed by a bar (left end at 0.02, ``length`` long), its ends held
+    in guides ``travel`` above and below it; the robot below, the goal above. A bar short
+    of the right wall by more than the robot's diameter leaves a way past its end."""
+    lo, hi = 2.8 - travel, 3.2 + travel
+    guides = [
+        [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+        for x0, x1 in ((0.0, 0.6), (7.4, 8.0))
+        for y0, y1 in ((lo - 0.25, lo), (hi, hi + 0.25))
+    ]
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "bar-room",
+        "workspace": {"min": [0, 0], "max": [8, 6]},
+        "robot": {"radius": 0.4, "start": [2, 1.2], "goal": [2, 4.8], "push_capacity": 20},
+        "objects": [
+            {"id": "guides", "movable": False, "parts": guides},
+            {
+                "id": "bar",
+                "weight": 1.5,
+                "parts": [[[0.02, 2.8], [0.02 + length, 2.8], [0.02 + length, 3.2], [0.02, 3.2]]],
+            },
+            {"id": "crate", "weight": 1.0, "parts": [[[5, 1], [6, 1], [6, 2], [5, 2]]]},
+        ],
+        "planner": {"cell_size": 0.8, "samples_per_cell": 8, "seed": 0},
+    }
+    return parse_scene(doc, "bar-room")
+
+
+def proof(scene: Scene) -> Any:
+    prm = resolve_params(scene.planner)
+    return confinement(Space(scene, prm.contact_tolerance), scene.robot.start, scene.robot.goal)
+
+
+def test_a_bar_held_in_its_guides_is_proved_to_close_the_room(tmp_path: Path) -> None:
+    scene = load_scene(SCENES / "examples" / "jammed-bar.json")
+    res, events = run(scene)
+    assert res.status == "no_path"
+    confined = [e for e in events if isinstance(e, ObjectConfined)]
+    assert [e.object_id for e in confined] == ["bar"]
+    # nothing searched: no task state, no subtask
+    assert not [e for e in events if isinstance(e, TaskRoute | ClearTask)]
+    # the hull holds the bar's own place and its few centimetres of play
+    xs = [p[0] for p in confined[0].hull]
+    ys = [p[1] for p in confined[0].hull]
+    assert min(xs) < 0 < max(xs) and min(ys) < 0 < max(ys)
+    assert max(ys) - min(ys) < 0.2
+    assert report_of(events, tmp_path / "run.mcap") == []
+
+
+def test_mog23s_bar_is_proved_to_span_the_room_wherever_it_goes() -> None:
+    """The world the search spent its whole budget on (9 s): its L-shaped bar spans the
+    room from wall to wall and can move a few decimetres at most."""
+    scene = load_scene(SCENES / "bench" / "moghaddam-2016" / "mog23.json")
+    got = proof(scene)
+    assert got is not None
+    assert Space(scene, resolve_params(scene.planner).contact_tolerance).ids[got.obj] == "path810"
+
+
+def test_a_bar_that_can_be_pushed_out_of_the_way_is_not_claimed() -> None:
+    """Without guides the bar can be pushed to the top wall, past the goal: the robot then
+    goes under it. The test must see that (it examines every offset, not only the bar's)."""
+    scene = load_scene(SCENES / "examples" / "jammed-bar.json")
+    doc = dataclasses.replace(scene, objects=tuple(o for o in scene.objects if o.id != "guides"))
+    assert proof(doc) is None
+    res, _ = run(doc)
+    assert res.status == "success"
+
+
+@pytest.mark.parametrize("name", ["paper/fig2", "paper/fig5", "examples/filled-doorway"])
+def test_solvable_scenes_are_not_claimed(name: str) -> None:
+    assert proof(load_scene(SCENES / f"{name}.json")) is None
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    # held fast, free to be pushed past the goal, or anywhere between
+    travel=st.one_of(st.floats(0.0, 0.05), st.floats(2.3, 2.5), st.floats(0.0, 2.5)),
+    length=st.floats(6.0, 7.96),
+)
+def test_a_claim_is_never_made_where_the_search_finds_a_plan(travel: float, length: float) -> None:
+    """Soundness: bars of random length in guides of random play (from about 2.3 up the bar
+    can be pushed past the goal, and the robot goes under it). Where the proof claims, the
+    search with the proof switched off must find no plan either."""
+    scene = room(travel, length)
+    claimed = proof(scene) is not None
+    with pytest.MonkeyPatch.context() as m:
+        m.setattr(tp, "confinement", lambda *a: None)
+        res, _ = run(scene, max_subtasks=40)
+    if claimed:
+        assert res.status != "success"
+    if length > 7.96 - 1e-9 and travel < 0.01:
+        # held fast: the proof is what makes it quick
+        assert claimed
+
+
+def _forge(events: list[Event], change: Any) -> list[Event]:
+    return [c for c in (change(e) for e in events) if c is not None]
+
+
+def test_a_confinement_claimed_of_a_scene_that_does_not_prove_it_is_caught(
+    tmp_path: Path,
+) -> None:
+    """A doorway run cut after its scene, with a proof that its crate closes the way and a
+    no_path result: consistent, and false."""
+    scene = load_scene(SCENES / "examples" / "doorway.json")
+    _, events = run(scene)
+    head = [e for e in events if not isinstance(e, TaskRoute | ClearTask)][:2]
+    result = next(e for e in events if isinstance(e, RunResult))
+    lie = ObjectConfined(head[-1].step + 1, "crate", ((0.0, 0.0), (0.1, 0.0), (0.0, 0.1)), 1)
+    fake = dataclasses.replace(
+        result, step=lie.step + 1, status="no_path", plan=(), final_offsets={}
+    )
+    found = report_of([*head, lie, fake], tmp_path / "lie.mcap")
+    assert any("does not prove 'crate' confined" in v for v in found), found
+
+
+def test_a_plan_after_a_proof_that_there_is_none_is_caught(tmp_path: Path) -> None:
+    """A proof inserted before a solved run's search: the task states after it, and its
+    success, contradict it."""
+    scene = load_scene(SCENES / "examples" / "doorway.json")
+    _, events = run(scene)
+    first = next(e for e in events if isinstance(e, TaskRoute))
+
+    def insert(e: Event) -> Event:
+        if e is first:
+            return ObjectConfined(e.step, "crate", ((0.0, 0.0),), 1)
+        return e
+
+    found = report_of(_forge(events, insert), tmp_path / "both.mcap")
+    assert any("does not prove" in v for v in found), found
+    assert any("proved to have no plan" in v for v in found), found
+
+
+def test_a_proof_naming_an_immovable_is_caught(tmp_path: Path) -> None:
+    scene = load_scene(SCENES / "examples" / "jammed-bar.json")
+    _, events = run(scene)
+
+    def rename(e: Event) -> Event:
+        return dataclasses.replace(e, object_id="guides") if isinstance(e, ObjectConfined) else e
+
+    found = report_of(_forge(events, rename), tmp_path / "wall.mcap")
+    assert any("not a movable object" in v for v in found), found
