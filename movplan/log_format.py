@@ -28,6 +28,10 @@ History (``CHANGELOG.md`` says more):
   (``revisions/SceneLoaded.r4.schema.json``). A Voronoi manifest records the knob; one
   without it (r0-r4) tested Yen's k shortest paths and reads back as ``k-shortest``. Grid and
   executable-mode runs write the messages r4 wrote.
+- ``movplan.log/1`` r6: the executable mode's proof, before its search, that one object closes
+  the way wherever it can be pushed: ``ObjectConfined`` (topic ``/task/confined``), then the
+  ``no_path`` result with no task state. Runs without such a proof write the messages r5
+  wrote.
 
 The schemas a log carries are generated from the event annotations (``movplan.codec``) and
 must equal the files checked in under ``movplan/schemas/log-1/``: a test holds the two equal,
