@@ -34,7 +34,7 @@ import heapq
 import itertools
 import math
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -103,9 +103,6 @@ CROSSING = 1.0
 #: a push's last part-step, found by halving, when it is at least this part of a step
 BISECTIONS = 6
 MIN_PART_STEP = 0.1
-#: pull headings asked about at a time: the robot grasps only where no push clears x, and
-#: the first pull that does ends the subtask's pulls
-PULL_BATCH = 4
 #: contacts per heading whose first step is checked for all headings at once (the rest of a
 #: heading's only when the robot reaches none of these)
 FIRST_CONTACTS = 8
@@ -508,89 +505,84 @@ class TaskPlanner:
         while whole * step < longest:
             whole += 1
         for pull in (False, True) if pulls else (False,):
-            for batch in _batches(headings, PULL_BATCH if pull else len(headings)):
+            if pull and clearing:
+                # the robot grasps only where no push clears x
+                break
+            tries = self._tries(x, headings, maps, pull)
+            reached = [t for t in tries if t.contact is not None and t.walk is not None]
+            reach = iter(
+                sp.reach(
+                    [t.chain for t in reached],
+                    np.array([t.contact for t in reached]).reshape(-1, 2),
+                    np.array([t.heading for t in reached]).reshape(-1, 2),
+                    (whole + 1) * step,
+                    pull,
+                ).tolist()
+            )
+            for t in tries:
                 if pull and clearing:
-                    # the robot grasps only where no push clears x
                     break
-                tries = self._tries(x, batch, maps, pull)
-                reached = [t for t in tries if t.contact is not None and t.walk is not None]
-                reach = iter(
-                    sp.reach(
-                        [t.chain for t in reached],
-                        np.array([t.contact for t in reached]).reshape(-1, 2),
-                        np.array([t.heading for t in reached]).reshape(-1, 2),
-                        (whole + 1) * step,
-                        pull,
-                    ).tolist()
+                if t.contact is None or t.walk is None:
+                    # a push from there would move: the robot is what cannot get there
+                    if t.unreached is not None:
+                        unreached.append(t.unreached)
+                    continue
+                far = next(reach)
+                u, chain, c = t.heading, t.chain, t.contact
+                approach, a_len = t.walk
+                reg = region.pulled() if pull else region
+                before = reg.covered(sp, chain)
+                weight = sum(sp.weight[m] for m in chain)
+                best: tuple[float, Option] | None = None
+                steps: list[Option] = []
+                done = False
+                # how much of the region each whole step leaves the chain in, up to
+                # the first that clears it or the first the push cannot make: only
+                # that far is asked
+                if not step < far:
+                    asked = 0
+                elif math.isfinite(far):
+                    asked = min(whole, int(far // step) + 1)
+                else:
+                    asked = whole
+                ks = np.arange(1, asked + 1)
+                along = reg.covered_along(
+                    sp, chain, np.stack([u[0] * ks * step, u[1] * ks * step], 1)
                 )
-                for t in tries:
-                    if pull and clearing:
+                clears = np.flatnonzero(along <= 1e-9)
+                left = along[: clears[0] + 1 if len(clears) else asked].tolist()
+                limit = len(left) if len(clears) or asked == whole else whole
+                n, stop = _whole_steps(far, step, limit)
+                dists = [(k * step, left[k - 1]) for k in range(1, n + 1)]
+                if stop:
+                    hit = sp.sweep_hit(chain, u * ((n + 1) * step))
+                    if hit is not None:
+                        stopped.append((a_len, hit, u, chain, n * step, reg))
+                    # the last part-step the sweeps allow: a push stops where it meets
+                    # something, not at the last whole step before it
+                    last = _as_far(far, n * step, (n + 1) * step)
+                    if last - n * step >= MIN_PART_STEP * step:
+                        to = (float(u[0] * last), float(u[1] * last))
+                        dists.append((last, reg.covered(sp, chain, to)))
+                for dist, after in dists:
+                    out.candidates += 1
+                    push = Push(chain, c, (float(u[0] * dist), float(u[1] * dist)), weight, pull)
+                    option = Option(push, approach, a_len + push.distance * (1.0 + weight))
+                    steps.append(option)
+                    if after <= 1e-9:
+                        clearing.append(option)
+                        done = True
                         break
-                    if t.contact is None or t.walk is None:
-                        # a push from there would move: the robot is what cannot get there
-                        if t.unreached is not None:
-                            unreached.append(t.unreached)
-                        continue
-                    far = next(reach)
-                    u, chain, c = t.heading, t.chain, t.contact
-                    approach, a_len = t.walk
-                    reg = region.pulled() if pull else region
-                    before = reg.covered(sp, chain)
-                    weight = sum(sp.weight[m] for m in chain)
-                    best: tuple[float, Option] | None = None
-                    steps: list[Option] = []
-                    done = False
-                    # how much of the region each whole step leaves the chain in, up to
-                    # the first that clears it or the first the push cannot make: only
-                    # that far is asked
-                    if not step < far:
-                        asked = 0
-                    elif math.isfinite(far):
-                        asked = min(whole, int(far // step) + 1)
-                    else:
-                        asked = whole
-                    ks = np.arange(1, asked + 1)
-                    along = reg.covered_along(
-                        sp, chain, np.stack([u[0] * ks * step, u[1] * ks * step], 1)
-                    )
-                    clears = np.flatnonzero(along <= 1e-9)
-                    left = along[: clears[0] + 1 if len(clears) else asked].tolist()
-                    limit = len(left) if len(clears) or asked == whole else whole
-                    n, stop = _whole_steps(far, step, limit)
-                    dists = [(k * step, left[k - 1]) for k in range(1, n + 1)]
-                    if stop:
-                        hit = sp.sweep_hit(chain, u * ((n + 1) * step))
-                        if hit is not None:
-                            stopped.append((a_len, hit, u, chain, n * step, reg))
-                        # the last part-step the sweeps allow: a push stops where it meets
-                        # something, not at the last whole step before it
-                        last = _as_far(far, n * step, (n + 1) * step)
-                        if last - n * step >= MIN_PART_STEP * step:
-                            to = (float(u[0] * last), float(u[1] * last))
-                            dists.append((last, reg.covered(sp, chain, to)))
-                    for dist, after in dists:
-                        out.candidates += 1
-                        push = Push(
-                            chain, c, (float(u[0] * dist), float(u[1] * dist)), weight, pull
-                        )
-                        option = Option(push, approach, a_len + push.distance * (1.0 + weight))
-                        steps.append(option)
-                        if after <= 1e-9:
-                            clearing.append(option)
-                            done = True
-                            break
-                        gain = before - after
-                        if gain > 1e-6 and (best is None or gain > best[0] + 1e-9):
-                            best = (gain, option)
-                    if best is not None and not done:
-                        advancing.append(best)
-                    if steps and not done:
-                        # the farthest push on this heading, and the one half as far
-                        for o in {
-                            id(o): o for o in (steps[-1], steps[(len(steps) - 1) // 2])
-                        }.values():
-                            if best is None or best[1] is not o:
-                                farthest.append(o)
+                    gain = before - after
+                    if gain > 1e-6 and (best is None or gain > best[0] + 1e-9):
+                        best = (gain, option)
+                if best is not None and not done:
+                    advancing.append(best)
+                if steps and not done:
+                    # the farthest push on this heading, and the one half as far
+                    for o in {id(o): o for o in (steps[-1], steps[(len(steps) - 1) // 2])}.values():
+                        if best is None or best[1] is not o:
+                            farthest.append(o)
         if clearing:
             out.outcome = "cleared"
             out.options = _distinct(sorted(clearing, key=lambda o: o.cost), CLEARING)
@@ -1083,11 +1075,6 @@ def _distinct(options: list[Option], k: int, taken: Sequence[Option] = ()) -> li
 
 def _line(path: list[Point]) -> shapely.Geometry:
     return shapely.LineString(path) if len(path) > 1 else shapely.Point(path[0])
-
-
-def _batches(items: list[np.ndarray], size: int) -> Iterator[list[np.ndarray]]:
-    for i in range(0, len(items), max(size, 1)):
-        yield items[i : i + size]
 
 
 def _whole_steps(reach: float, step: float, limit: int) -> tuple[int, bool]:
