@@ -499,6 +499,7 @@ class TaskPlanner:
         stopped: list[tuple[float, int, np.ndarray, tuple[int, ...], float, Region]] = []
         #: contacts a push could start from that the robot cannot reach
         unreached: list[Point] = []
+        share: dict[tuple[bool, tuple[int, ...]], float] = {}
         headings = self.headings + _normals(shape)
         pulls = self.prm.manipulation == "push-pull"
         whole = 0  # whole steps a push along u may take before it passes ``longest``
@@ -531,7 +532,10 @@ class TaskPlanner:
                 u, chain, c = t.heading, t.chain, t.contact
                 approach, a_len = t.walk
                 reg = region.pulled() if pull else region
-                before = reg.covered(sp, chain)
+                # the same chain on many headings: its share of the region is asked once
+                before = share.get((pull, chain))
+                if before is None:
+                    before = share[(pull, chain)] = reg.covered(sp, chain)
                 weight = sum(sp.weight[m] for m in chain)
                 best: tuple[float, Option] | None = None
                 steps: list[Option] = []
@@ -546,8 +550,10 @@ class TaskPlanner:
                 else:
                     asked = whole
                 ks = np.arange(1, asked + 1)
-                along = reg.covered_along(
-                    sp, chain, np.stack([u[0] * ks * step, u[1] * ks * step], 1)
+                along = (
+                    reg.covered_along(sp, chain, np.stack([u[0] * ks * step, u[1] * ks * step], 1))
+                    if asked
+                    else np.zeros(0)
                 )
                 clears = np.flatnonzero(along <= 1e-9)
                 left = along[: clears[0] + 1 if len(clears) else asked].tolist()
