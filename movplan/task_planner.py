@@ -496,7 +496,9 @@ class TaskPlanner:
         clearing: list[Option] = []
         advancing: list[tuple[float, Option]] = []
         farthest: list[Option] = []
-        stopped: list[tuple[float, int, np.ndarray, tuple[int, ...], float, Region]] = []
+        #: headings whose push something stopped short: (the walk's length, the heading,
+        #: the chain, how far it went, the step it could not make, the region)
+        stopped: list[tuple[float, np.ndarray, tuple[int, ...], float, float, Region]] = []
         #: contacts a push could start from that the robot cannot reach
         unreached: list[Point] = []
         share: dict[tuple[bool, tuple[int, ...]], float] = {}
@@ -561,9 +563,8 @@ class TaskPlanner:
                 n, stop = _whole_steps(far, step, limit)
                 dists = [(k * step, left[k - 1]) for k in range(1, n + 1)]
                 if stop:
-                    hit = sp.sweep_hit(chain, u * ((n + 1) * step))
-                    if hit is not None:
-                        stopped.append((a_len, hit, u, chain, n * step, reg))
+                    # what stopped it is asked only if a making-way subtask needs it
+                    stopped.append((a_len, u, chain, n * step, (n + 1) * step, reg))
                     # the last part-step the sweeps allow: a push stops where it meets
                     # something, not at the last whole step before it
                     last = _as_far(far, n * step, (n + 1) * step)
@@ -602,8 +603,9 @@ class TaskPlanner:
         out.options += _distinct(far, DISPLACING, taken=out.options)
         if depth < MAX_SUBTASK_DEPTH:
             tried: set[int] = set()
-            for _, y, u, chain, s0, reg in sorted(stopped, key=lambda t: t[0]):
-                if y in tried or not sp.movable[y] or sp.weight[y] > sp.capacity:
+            for _, u, chain, s0, s1, reg in sorted(stopped, key=lambda t: t[0]):
+                y = sp.sweep_hit(chain, u * s1)
+                if y is None or y in tried or not sp.movable[y] or sp.weight[y] > sp.capacity:
                     continue
                 tried.add(y)
                 way = self._needed(chain, u, s0, reg, longest)
