@@ -500,7 +500,7 @@ class TaskPlanner:
         #: the chain, how far it went, the step it could not make, the region)
         stopped: list[tuple[float, np.ndarray, tuple[int, ...], float, float, Region]] = []
         #: contacts a push could start from that the robot cannot reach
-        unreached: list[Point] = []
+        unreached: list[tuple[Point, tuple[int, ...], np.ndarray]] = []
         share: dict[tuple[bool, tuple[int, ...]], float] = {}
         headings = self.headings + _normals(shape)
         pulls = self.prm.manipulation == "push-pull"
@@ -528,7 +528,7 @@ class TaskPlanner:
                 if t.contact is None or t.walk is None:
                     # a push from there would move: the robot is what cannot get there
                     if t.unreached is not None:
-                        unreached.append(t.unreached)
+                        unreached.append((t.unreached, t.chain, t.heading))
                     continue
                 far = next(reach)
                 u, chain, c = t.heading, t.chain, t.contact
@@ -615,7 +615,9 @@ class TaskPlanner:
                 if len(tried) == MAKING_WAY:
                     break
             # the objects in the way of the robot to a contact it cannot reach
-            for c in unreached[:ACCESS]:
+            # those a push from would move its chain by a step: asked until ACCESS are found
+            movable_from = (c for c, chain, u in unreached if sp.sweep_clear(chain, u * step))
+            for c in itertools.islice(movable_from, ACCESS):
                 found = self.route(target=c, closed=self.closed | {x})
                 if found is None:
                     continue
@@ -682,8 +684,7 @@ class TaskPlanner:
             if walk is not None:
                 out.append(Try(u, chain, at, walk, None))
             else:
-                could = pushable is not None and sp.sweep_clear(chain, u * step)
-                out.append(Try(u, chain, None, None, pushable if could else None))
+                out.append(Try(u, chain, None, None, pushable))
         return out
 
     def _movable_from(
@@ -1008,8 +1009,9 @@ class Try(NamedTuple):
     #: the first contact the robot reaches and can push (or pull) from, and the walk there
     contact: Point | None
     walk: Walk | None
-    #: when it reaches none: the first contact a push would move from, were the robot
-    #: there (an access subtask may open the way), or None
+    #: when it reaches none: the first contact a push would move the chain from, were the
+    #: robot there, or None (an access subtask may open the way to it if the chain's first
+    #: step is clear, asked only then: ``Subtask.unreached``)
     unreached: Point | None
 
 
