@@ -242,17 +242,35 @@ def _with_ends(
             dist = np.hypot(*(d.nodes - p).T)
             order = np.argsort(dist, kind="stable")
             if solid is not None:
-                segs = shapely.linestrings(
-                    np.stack([np.broadcast_to(p, d.nodes[order].shape), d.nodes[order]], axis=1)
-                )
-                clear = order[~shapely.intersects(solid, segs)]
-                order = clear if len(clear) else order
+                order = _nearest_clear(p, d.nodes, order, links, solid)
             for k in order[:links]:
                 q = d.nodes[k]
                 line = [(float(p[0]), float(p[1])), (float(q[0]), float(q[1]))]
                 adj[end][int(k) + 2] = (float(dist[k]), line)
                 adj[int(k) + 2][end] = (float(dist[k]), line[::-1])
     return Diagram(nodes, adj, d.objects)
+
+
+def _nearest_clear(
+    p: Array, nodes: Array, order: NDArray[np.intp], links: int, solid: shapely.Geometry
+) -> NDArray[np.intp]:
+    """The first ``links`` of ``order`` (nodes nearest p first) whose segment from p crosses
+    none of ``solid``, or all of ``order`` if none does: asked of the nearest first, in
+    blocks that double, not of every node of the diagram (400,000 on a 200 m warehouse)."""
+    found: list[NDArray[np.intp]] = []
+    have, lo, size = 0, 0, max(4 * links, 16)
+    while lo < len(order) and have < links:
+        block = order[lo : lo + size]
+        segs = shapely.linestrings(
+            np.stack([np.broadcast_to(p, nodes[block].shape), nodes[block]], axis=1)
+        )
+        clear = block[~shapely.intersects(solid, segs)]
+        found.append(clear)
+        have += len(clear)
+        lo, size = lo + size, 2 * size
+    if not have:
+        return order
+    return np.concatenate(found)[:links]
 
 
 #: a shortest-path search towards a fixed t: (source, banned nodes, banned edges) -> path
