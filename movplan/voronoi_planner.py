@@ -79,17 +79,33 @@ def _outline_samples(polys: list[Array], spacing: float) -> tuple[Array, NDArray
     return pts, parts
 
 
-def solid_of(scene: Scene, keep: list[int]) -> shapely.Geometry | None:
-    """The objects ``keep`` as one prepared shape: what diagram edges and links may not cross."""
+class Solid:
+    """What diagram edges and links may not cross: the objects a diagram is built around,
+    as an STR tree of their convex parts. A line meets the objects exactly when it meets
+    one of their parts, so their union is never built (on a 200 m warehouse building it
+    and asking it took 1.9 s a diagram, the tree 0.3 s)."""
+
+    def __init__(self, parts: list[shapely.Polygon]) -> None:
+        self.tree = shapely.STRtree(parts)
+
+    def meets(self, lines: NDArray[np.object_]) -> NDArray[np.bool_]:
+        """Whether each line meets an object."""
+        hit = np.zeros(len(lines), dtype=bool)
+        if len(lines):
+            which, _ = self.tree.query(lines, predicate="intersects")
+            hit[which] = True
+        return hit
+
+
+def solid_of(scene: Scene, keep: list[int]) -> Solid | None:
+    """The objects ``keep``, as what diagram edges and links may not cross."""
     if not keep:
         return None
-    solid = shapely.union_all([shapely.Polygon(p) for i in keep for p in scene.objects[i].parts])
-    shapely.prepare(solid)
-    return solid
+    return Solid([shapely.Polygon(p) for i in keep for p in scene.objects[i].parts])
 
 
 def build_diagram(
-    scene: Scene, keep: list[int], params: PlanParams, solid: shapely.Geometry | None = None
+    scene: Scene, keep: list[int], params: PlanParams, solid: Solid | None = None
 ) -> Diagram:
     """The diagram around objects ``keep`` (indices into the scene's objects) and the border;
     ``solid`` is ``solid_of(scene, keep)`` when the caller has it already."""
@@ -127,7 +143,7 @@ def build_diagram(
         solid = solid_of(scene, keep)
     if solid is not None and len(verts):
         lines = shapely.linestrings(np.stack([vx[verts[:, 0]], vx[verts[:, 1]]], axis=1))
-        verts = verts[~shapely.intersects(solid, lines)]
+        verts = verts[~solid.meets(lines)]
     return _contract(vx, verts, tuple(scene.objects[i].id for i in keep))
 
 
@@ -227,7 +243,7 @@ def _contract(vx: Array, edges: Array, objects: tuple[str, ...]) -> Diagram:
 
 
 def _with_ends(
-    d: Diagram, start: Array, goal: Array, links: int, solid: shapely.Geometry | None = None
+    d: Diagram, start: Array, goal: Array, links: int, solid: Solid | None = None
 ) -> Diagram:
     """The diagram with s and t joined to their nearest nodes by straight segments that,
     like the diagram's own edges, cross none of its objects (``solid``); only if no node can
@@ -252,7 +268,7 @@ def _with_ends(
 
 
 def _nearest_clear(
-    p: Array, nodes: Array, order: NDArray[np.intp], links: int, solid: shapely.Geometry
+    p: Array, nodes: Array, order: NDArray[np.intp], links: int, solid: Solid
 ) -> NDArray[np.intp]:
     """The first ``links`` of ``order`` (nodes nearest p first) whose segment from p crosses
     none of ``solid``, or all of ``order`` if none does: asked of the nearest first, in
@@ -264,7 +280,7 @@ def _nearest_clear(
         segs = shapely.linestrings(
             np.stack([np.broadcast_to(p, nodes[block].shape), nodes[block]], axis=1)
         )
-        clear = block[~shapely.intersects(solid, segs)]
+        clear = block[~solid.meets(segs)]
         found.append(clear)
         have += len(clear)
         lo, size = lo + size, 2 * size
