@@ -221,7 +221,8 @@ def _contract(vx: Array, edges: Array, objects: tuple[str, ...]) -> Diagram:
         rank = np.arange(len(chain_of)) - first_inner
         flat[(slot[chain_of] + 2 + rank)[mine]] = inner[mine]
     coords = vx[flat]
-    pieces = np.hypot(*np.diff(coords, axis=0).T).tolist()
+    lengths = np.hypot(*np.diff(coords, axis=0).T)
+    pieces = lengths.tolist()
     points = [(float(x), float(y)) for x, y in coords.tolist()]
     adj: list[dict[int, tuple[float, list[tuple[float, float]]]]] = [{} for _ in kept]
     for lo, hi in itertools.pairwise(at.tolist()):
@@ -233,7 +234,7 @@ def _contract(vx: Array, edges: Array, objects: tuple[str, ...]) -> Diagram:
             for x in pieces[lo : hi - 1]:
                 length += x
         else:
-            length = float(np.hypot(*np.diff(coords[lo:hi], axis=0).T).sum())
+            length = float(lengths[lo : hi - 1].sum())
         a, b = int(index[flat[lo]]), int(index[flat[hi - 1]])
         if a != b and (b not in adj[a] or adj[a][b][0] > length):
             adj[a][b] = (length, line)
