@@ -180,3 +180,48 @@ def test_a_proof_naming_an_immovable_is_caught(tmp_path: Path) -> None:
 
     found = report_of(_forge(events, rename), tmp_path / "wall.mcap")
     assert any("not a movable object" in v for v in found), found
+
+
+def test_every_view_draws_where_the_confined_object_can_go(tmp_path: Path) -> None:
+    """rerun, Foxglove and the filmstrip each draw the proof: the object swept over the hull
+    of its offsets, which holds the bar where it stands."""
+    import xml.etree.ElementTree as ET
+
+    import shapely
+
+    from recorder.foxglove_view import SCENE_TOPIC, View
+    from recorder.rerun_drawer import RerunDrawer
+    from replay.render import frames_of, render_svg
+
+    from .test_consumers import _Recording
+
+    scene = load_scene(SCENES / "examples" / "jammed-bar.json")
+    _, events = run(scene)
+    rec = _Recording()
+    drawer = RerunDrawer(rec, live=False)  # type: ignore[arg-type]
+    for ev in events:
+        drawer.draw(ev)
+    assert "/world/confined" in rec.paths
+
+    view = View()
+    drawn = [msg for ev in events for topic, msg in view.draw(ev) if topic == SCENE_TOPIC]
+    assert "confined/bar/0" in [e.id for m in drawn for e in m.entities]
+
+    _, frames = frames_of(read_log(_record(events, tmp_path / "run.mcap")))
+    proof = [f for f in frames if f.confined]
+    assert len(proof) == 1 and "bar" in proof[0].caption
+    outline = shapely.Polygon(proof[0].confined[0])
+    bar = shapely.Polygon(next(o for o in scene.objects if o.id == "bar").parts[0])
+    # the play: 5 cm each way in the guides, and the margins the pushes keep
+    assert outline.covers(bar) and outline.area < bar.area * 1.5
+    root = ET.fromstring(render_svg(read_log(tmp_path / "run.mcap")))
+    assert any(
+        p.get("stroke") == "#dc1e1e" for p in root.iter("{http://www.w3.org/2000/svg}polygon")
+    )
+
+
+def _record(events: list[Event], path: Path) -> Path:
+    with McapSink(path) as sink:
+        for e in events:
+            sink.emit(e)
+    return path
