@@ -4,12 +4,12 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean golden bench-scenes figures sweep report-check
+.PHONY: demo test lint bench clean golden bench-scenes figures sweep report-check constraints
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/pip install --quiet -c constraints.txt -e '.[dev]'
 	touch $(STAMP)
 
 demo: $(STAMP)
@@ -48,3 +48,11 @@ sweep: $(STAMP)
 # otherwise skips for want of one
 report-check: $(STAMP)
 	$(BIN)/python -m pytest tests/test_report.py -k browser -rs
+
+# the versions a clean clone installs, from a venv built from pyproject.toml's ranges alone
+constraints:
+	rm -rf /tmp/movplan-constraints && $(PYTHON) -m venv /tmp/movplan-constraints
+	/tmp/movplan-constraints/bin/pip install --quiet --upgrade pip
+	/tmp/movplan-constraints/bin/pip install --quiet -e '.[dev]'
+	{ sed -n '1,/^# Refresh/p' constraints.txt; /tmp/movplan-constraints/bin/pip freeze --exclude-editable; } > constraints.new
+	mv constraints.new constraints.txt
