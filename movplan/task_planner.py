@@ -194,6 +194,22 @@ class Roadmap:
         self.edges = pairs.reshape(-1, 2)
         a, b = self.pts[self.edges[:, 0]], self.pts[self.edges[:, 1]]
         self.length = np.hypot(*(b - a).T)
+        # the graph's structure, built once: each stored entry's edge and row, so that a
+        # graph of new weights is the structure less its closed edges, not a new sort
+        n, e = len(self.pts), len(self.edges)
+        ids = scipy.sparse.csr_matrix(
+            (
+                np.concatenate([np.arange(e), np.arange(e)]) + 1.0,
+                (
+                    np.concatenate([self.edges[:, 0], self.edges[:, 1]]),
+                    np.concatenate([self.edges[:, 1], self.edges[:, 0]]),
+                ),
+            ),
+            shape=(n, n),
+        )
+        self._entry_edge = ids.data.astype(np.intp) - 1
+        self._entry_row = np.repeat(np.arange(n), np.diff(ids.indptr))
+        self._entry_col = ids.indices
         grow = space.r * LATTICE_MARGIN
         self.grown = [
             sh.buffer(space.d + grow, quad_segs=4) if m else None
@@ -242,16 +258,15 @@ class Roadmap:
         return f
 
     def graph(self, pen: np.ndarray) -> scipy.sparse.csr_matrix:
-        """The roadmap; an edge costs its length x (1 + its ends' mean penalty)."""
+        """The roadmap; an edge costs its length x (1 + its ends' mean penalty), and an
+        edge of infinite cost is left out. The arrays are those a sparse matrix built from
+        the finite edges would have (rows, then columns, in order)."""
         a, b = self.edges[:, 0], self.edges[:, 1]
-        w = self.length * (1.0 + 0.5 * (pen[a] + pen[b]))
+        w = (self.length * (1.0 + 0.5 * (pen[a] + pen[b])))[self._entry_edge]
         ok = np.isfinite(w)
-        a, b, w = a[ok], b[ok], w[ok]
         n = len(self.pts)
-        return scipy.sparse.csr_matrix(
-            (np.concatenate([w, w]), (np.concatenate([a, b]), np.concatenate([b, a]))),
-            shape=(n, n),
-        )
+        indptr = np.concatenate([[0], np.cumsum(np.bincount(self._entry_row[ok], minlength=n))])
+        return scipy.sparse.csr_matrix((w[ok], self._entry_col[ok], indptr), shape=(n, n))
 
     def near(self, p: Point, radius: float) -> np.ndarray:
         return np.asarray(self.tree.query_ball_point(p, radius), dtype=np.intp)
