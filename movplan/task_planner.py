@@ -514,7 +514,8 @@ class TaskPlanner:
         #: headings whose push something stopped short: (the walk's length, the heading,
         #: the chain, how far it went, the step it could not make, the region)
         stopped: list[tuple[float, np.ndarray, tuple[int, ...], float, float, Region]] = []
-        #: contacts a push could start from that the robot cannot reach
+        #: contacts a push could start from that the robot cannot reach, with the chain
+        #: and the heading (whether the chain can make its first step is asked later)
         unreached: list[tuple[Point, tuple[int, ...], np.ndarray]] = []
         share: dict[tuple[bool, tuple[int, ...]], float] = {}
         headings = self.headings + _normals(shape)
@@ -653,7 +654,8 @@ class TaskPlanner:
         """For each heading x may be pushed (or pulled) on: the chain, and the first
         contact the robot reaches and can push from by one step with the walk there
         ((approach, length)); or, when it reaches none, no contact and the first one it
-        could push from were it there (None if none), which an access subtask may open.
+        could push from were it there (None if none), which an access subtask may open if
+        the chain's first step is clear (asked there, for the few it takes).
         A pull holds x on the side it goes to and drags x alone (nothing it would drive
         ahead follows the robot)."""
         sp, step = self.space, self.h
