@@ -889,3 +889,31 @@ def test_the_greedy_queue_puts_plans_first_then_orders_by_route_alone(
     for n in nodes:
         weight = 1.0 if n.blocker is None else 10.0
         assert _rank(n, 10.0)[1] == n.cost + weight * n.estimate
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**31), st.floats(0.0, 0.5))
+def test_a_roadmap_graph_is_the_sparse_matrix_of_its_finite_edges(seed: int, closed: float) -> None:
+    """The graph taken from the structure built once has the arrays (and so the Dijkstra)
+    that a sparse matrix built from the finite edges alone has, closed points and all."""
+    import scipy.sparse
+
+    scene = load_scene(SCENES / "paper" / "fig5.json")
+    prm = resolve_params(scene.planner, mode="executable")
+    tp = TaskPlanner(scene, prm, Context(prm, MemorySink(), scene.robot.push_capacity))
+    rm = tp.map
+    rng = np.random.default_rng(seed)
+    pen = rng.uniform(0, 3, len(rm.pts))
+    pen[rng.random(len(rm.pts)) < closed] = math.inf
+    a, b = rm.edges[:, 0], rm.edges[:, 1]
+    w = rm.length * (1.0 + 0.5 * (pen[a] + pen[b]))
+    ok = np.isfinite(w)
+    a, b, w = a[ok], b[ok], w[ok]
+    n = len(rm.pts)
+    expect = scipy.sparse.csr_matrix(
+        (np.concatenate([w, w]), (np.concatenate([a, b]), np.concatenate([b, a]))), shape=(n, n)
+    )
+    got = rm.graph(pen)
+    assert np.array_equal(got.indptr, expect.indptr)
+    assert np.array_equal(got.indices, expect.indices)
+    assert np.array_equal(got.data, expect.data)

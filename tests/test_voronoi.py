@@ -367,3 +367,53 @@ def test_contraction_of_a_lone_cycle_and_of_loops_only() -> None:
         nodes, adj = _contract_by_walking(vx, edges.astype(np.intp))
         assert [tuple(p) for p in got.nodes.tolist()] == nodes
         assert [sorted(a.items()) for a in got.adj] == adj
+
+
+def _boxes(rng: np.random.Generator, k: int) -> list[Any]:
+    import shapely
+
+    lo = rng.uniform(0, 9, (k, 2))
+    size = rng.uniform(0.2, 2.0, (k, 2))
+    return [shapely.box(*a, *(a + s)) for a, s in zip(lo, size, strict=True)]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 12), st.integers(0, 2**31))
+def test_a_line_meets_the_solid_exactly_when_it_meets_the_union(k: int, seed: int) -> None:
+    """``Solid`` asks a tree of the (overlapping) parts what the union of them would
+    answer: the same answer for every line, touching ones included."""
+    import shapely
+
+    from movplan.voronoi_planner import Solid
+
+    rng = np.random.default_rng(seed)
+    parts = _boxes(rng, k)
+    a = rng.uniform(-1, 11, (200, 2))
+    b = a + rng.normal(0, 1.5, a.shape)
+    # and lines along the parts' own edges, which touch them
+    edge = np.array([shapely.get_coordinates(p)[:2] for p in parts])
+    lines = shapely.linestrings(np.concatenate([np.stack([a, b], 1), edge]))
+    union = shapely.union_all(parts)
+    assert np.array_equal(Solid(parts).meets(lines), shapely.intersects(union, lines))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 300), st.integers(1, 6), st.integers(0, 2**31))
+def test_the_ends_join_the_nearest_nodes_they_see(n: int, links: int, seed: int) -> None:
+    """Asked in doubling blocks, the nodes s or t is joined to are the first ``links`` of
+    those, nearest first, whose segment meets no object: what asking every node gives,
+    and every node in order when none is clear."""
+    import shapely
+
+    from movplan.voronoi_planner import Solid, _nearest_clear
+
+    rng = np.random.default_rng(seed)
+    parts = _boxes(rng, int(rng.integers(1, 15)))
+    nodes = rng.uniform(0, 10, (n, 2))
+    p = rng.uniform(0, 10, 2)
+    order = np.argsort(np.hypot(*(nodes - p).T), kind="stable")
+    segs = shapely.linestrings(np.stack([np.broadcast_to(p, nodes.shape), nodes[order]], 1))
+    clear = order[~shapely.intersects(shapely.union_all(parts), segs)]
+    expect = clear[:links] if len(clear) else order
+    got = _nearest_clear(p, nodes, order, links, Solid(parts))
+    assert np.array_equal(got[:links] if len(clear) else got, expect)
