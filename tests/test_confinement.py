@@ -225,3 +225,17 @@ def _record(events: list[Event], path: Path) -> Path:
         for e in events:
             sink.emit(e)
     return path
+
+
+def test_the_summary_says_why_there_is_no_plan() -> None:
+    """The proof's object on a confined run; on a search that ends without a plan, how
+    many subtasks it made and the object that blocked its routes most."""
+    from .conftest import movplan
+
+    r = movplan("plan", str(SCENES / "examples" / "jammed-bar.json"), "--mode", "executable")
+    assert r.returncode == 1
+    assert "why        bar stands between the robot and the goal" in r.stdout
+    fig5 = str(SCENES / "paper" / "fig5.json")
+    r = movplan("plan", fig5, "--mode", "executable", "-p", "max_subtasks=5")
+    assert r.returncode == 1 and "budget_exhausted" in r.stdout
+    assert "why        5 subtasks found no plan" in r.stdout and "by t-shape" in r.stdout

@@ -11,7 +11,14 @@ from typing import Annotated
 import typer
 
 from ..errors import ParamsError, SceneError
-from ..events import Event, LocalMoveAttempt, LocalMoveStarted, ObjectConfined, ShoveAsideCall
+from ..events import (
+    ClearTask,
+    Event,
+    LocalMoveAttempt,
+    LocalMoveStarted,
+    ObjectConfined,
+    ShoveAsideCall,
+)
 from ..params import EXECUTABLE_MODE, PlanParams, parse_param, resolve_params
 from ..planner import plan
 from ..run import PlanResult, motion_to_json
@@ -27,10 +34,16 @@ class WhySink:
         self.failed: list[tuple[tuple[int, int], str, list[str]]] = []
         self._blocks: list[str] = []
         self.confined: ObjectConfined | None = None
+        #: the executable mode's subtasks: per object cleared, how many, how many in vain
+        self.subtasks: dict[str, list[int]] = {}
 
     def emit(self, event: Event) -> None:
         if isinstance(event, ObjectConfined):
             self.confined = event
+        elif isinstance(event, ClearTask):
+            got = self.subtasks.setdefault(event.object_id, [0, 0])
+            got[0] += 1
+            got[1] += event.outcome == "cannot_clear"
         elif isinstance(event, LocalMoveStarted):
             self._blocks = []
         elif isinstance(event, ShoveAsideCall) and event.kind not in ("separated",):
@@ -54,6 +67,14 @@ class WhySink:
             return (
                 f"why        {self.confined.object_id} stands between the robot and the goal "
                 "wherever it can be pushed (proved before the search)"
+            )
+        if self.subtasks:
+            n = sum(k for k, _ in self.subtasks.values())
+            obj, (k, vain) = max(self.subtasks.items(), key=lambda kv: (kv[1][0], kv[0]))
+            return (
+                f"why        {_count(n, 'subtask', 'subtasks')} found no plan; the routes "
+                f"were blocked most by {obj} ({k} subtasks, {vain} with no push that clears "
+                "or shortens its stretch)"
             )
         if not self.failed:
             return ""
