@@ -176,7 +176,7 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
     frames = [
         Frame(
             f"step {events[0].step}: s, t and {what} ({count})"
-            if chain or first_route or not any(isinstance(e, ObjectConfined) for e in events)
+            if chain or first_route or st.confined is None
             else f"step {events[0].step}: s and t",
             dict(st.initial),
             robot=(float(start[0]), float(start[1])),
