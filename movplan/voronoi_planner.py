@@ -32,7 +32,6 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 from numpy.typing import NDArray
-from scipy.spatial import Voronoi
 
 from .dijkstra import shortest_path
 from .errors import ResourceError
@@ -51,6 +50,7 @@ from .local_planner import Context, Motion, Runs
 from .params import PlanParams
 from .run import GOAL, START, PlanResult, Status, call_local, emit_run_start, finish_run
 from .scene import Scene
+from .voronoi_sites import Triangulation
 from .world import World
 
 
@@ -104,31 +104,51 @@ def solid_of(scene: Scene, keep: list[int]) -> Solid | None:
     return Solid([shapely.Polygon(p) for i in keep for p in scene.objects[i].parts])
 
 
+class Sites:
+    """A diagram's sites: points along the border's ring (its four sides four sites: the
+    room's walls are different walls) and every object's outline, each labelled with its
+    object, triangulated. The diagram of fewer objects deletes their sites
+    (``voronoi_sites``), which rebuilds the triangulation only around them."""
+
+    def __init__(self, scene: Scene, keep: list[int], spacing: float) -> None:
+        lo = np.array(scene.workspace.min, dtype=np.float64)
+        hi = np.array(scene.workspace.max, dtype=np.float64)
+        corners = np.array([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]])
+        outlines = [_outlines(scene, i) for i in keep]
+        pts, parts = _outline_samples([corners, *(r for rs in outlines for r in rs)], spacing)
+        corners_of = [sum(len(r) for r in rs) for rs in outlines]
+        edge_site = np.concatenate(
+            [np.arange(-1, -5, -1), np.repeat(np.array(keep, dtype=np.intp), corners_of)]
+        )
+        self.points = pts
+        #: the object each point is a site of (-1 to -4: the border's sides)
+        self.label = np.repeat(edge_site, parts)
+        self.keep = list(keep)
+        self.lo, self.hi = lo, hi
+        self.triangulation = Triangulation(pts)
+
+    def delete(self, gone: list[int]) -> None:
+        """The sites of objects ``gone`` taken out."""
+        self.triangulation.delete(np.isin(self.label, gone))
+        out = set(gone)
+        self.keep = [i for i in self.keep if i not in out]
+
+
 def build_diagram(
-    scene: Scene, keep: list[int], params: PlanParams, solid: Solid | None = None
+    scene: Scene,
+    keep: list[int],
+    params: PlanParams,
+    solid: Solid | None = None,
+    sites: Sites | None = None,
 ) -> Diagram:
     """The diagram around objects ``keep`` (indices into the scene's objects) and the border;
-    ``solid`` is ``solid_of(scene, keep)`` when the caller has it already."""
-    spacing = params.voronoi_spacing
-    lo = np.array(scene.workspace.min, dtype=np.float64)
-    hi = np.array(scene.workspace.max, dtype=np.float64)
-    # the border's ring first, its four sides four sites (the room's walls are different
-    # walls), then each object's outline, one site
-    corners = np.array([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]])
-    outlines = [_outlines(scene, i) for i in keep]
-    pts, parts = _outline_samples([corners, *(r for rs in outlines for r in rs)], spacing)
-    corners_of = [sum(len(r) for r in rs) for rs in outlines]
-    edge_site = np.concatenate(
-        [np.arange(-1, -5, -1), np.repeat(np.array(keep, dtype=np.intp), corners_of)]
-    )
-    lab = np.repeat(edge_site, parts)
-    vor = Voronoi(pts)
-    ridges = np.array(vor.ridge_points)
-    verts = np.array(vor.ridge_vertices)
-    finite = (verts >= 0).all(axis=1)
-    ridges, verts = ridges[finite], verts[finite]
-    vx = vor.vertices
-    inside = ((vx >= lo) & (vx <= hi)).all(axis=1)
+    ``solid`` is ``solid_of(scene, keep)`` and ``sites`` the sites of ``keep`` when the
+    caller has them already."""
+    if sites is None:
+        sites = Sites(scene, keep, params.voronoi_spacing)
+    pts, lab, lo, hi = sites.points, sites.label, sites.lo, sites.hi
+    vx, ridges, verts = sites.triangulation.dual()
+    inside = np.asarray(((vx >= lo) & (vx <= hi)).all(axis=1), dtype=bool)
     ok = inside[verts[:, 0]] & inside[verts[:, 1]]
     ridges, verts = ridges[ok], verts[ok]
     differ = lab[ridges[:, 0]] != lab[ridges[:, 1]]
@@ -512,6 +532,7 @@ def plan_voronoi(
     final = world0.offsets.copy()
     #: the stretches (subgoal to subgoal) where L failed, for the diagrams after
     failed: list[tuple[Point, Point]] = []
+    sites: Sites | None = None
     for level in range(len(weights) + 1):
         if status is not None:
             break
@@ -527,8 +548,16 @@ def plan_voronoi(
             i for i in movable if level == 0 or scene.objects[i].weight > weights[level - 1]
         ]
         solid = solid_of(scene, sorted(keep))
+        if sites is None:
+            sites = Sites(scene, sorted(keep), prm.voronoi_spacing)
+        else:
+            sites.delete(sorted(set(sites.keep) - set(keep)))
         diagram = _with_ends(
-            build_diagram(scene, sorted(keep), prm, solid), start, goal, prm.voronoi_links, solid
+            build_diagram(scene, sorted(keep), prm, solid, sites),
+            start,
+            goal,
+            prm.voronoi_links,
+            solid,
         )
         counters["diagrams"] += 1
         graph_edges = tuple(
