@@ -357,6 +357,41 @@ def mirrored(doc: dict[str, Any], axis: str) -> dict[str, Any]:
     return out
 
 
+def transposed(doc: dict[str, Any]) -> dict[str, Any]:
+    """A scene document with x and y swapped (mirrored across the diagonal through the
+    workspace's lower left corner): the same problem turned, which a planner's lattices
+    and headings meet differently again. Each part's points are reversed, to keep their
+    turn; everything else is kept."""
+
+    def swap(p: list[float]) -> list[float]:
+        return [p[1], p[0], *p[2:]]
+
+    out: dict[str, Any] = json.loads(json.dumps(doc))
+    out["workspace"]["min"] = swap(doc["workspace"]["min"])
+    out["workspace"]["max"] = swap(doc["workspace"]["max"])
+    out["robot"]["start"] = swap(doc["robot"]["start"])
+    out["robot"]["goal"] = swap(doc["robot"]["goal"])
+    for obj, was in zip(out["objects"], doc["objects"], strict=True):
+        obj["parts"] = [[swap(p) for p in reversed(part)] for part in was["parts"]]
+    return out
+
+
+#: the square's eight symmetries as they act on a scene: transposed (``t``) first, then
+#: mirrored along x and/or y; "" is the scene as it is
+ORIENTATIONS = ("", "x", "y", "xy", "t", "tx", "ty", "txy")
+
+
+def oriented(doc: dict[str, Any], code: str) -> dict[str, Any]:
+    """A scene document turned by one of ``ORIENTATIONS``."""
+    if code not in ORIENTATIONS:
+        raise ValueError(f"orientation must be one of {ORIENTATIONS}, got {code!r}")
+    out = transposed(doc) if "t" in code else doc
+    for axis in MIRRORS:
+        if axis in code:
+            out = mirrored(out, axis)
+    return out
+
+
 def load_scene(path: str | Path) -> Scene:
     """Read and check a scene file; every failure is a :class:`SceneError` naming the file.
     A ``.svg`` file is a namosim scenario, imported with the default rules

@@ -216,6 +216,9 @@ class Roadmap:
             for sh, m in zip(space.shape, space.movable, strict=True)
         ]
         self.reach: dict[int, np.ndarray] = {}
+        #: the points of each reach inside the object grown by ``Space.d`` itself: the
+        #: rest of the reach (its margin) is clear of the object, only edges there may not be
+        self.core: dict[int, np.ndarray] = {}
         for i, m in enumerate(space.movable):
             if m:
                 self.update(i)
@@ -240,6 +243,9 @@ class Roadmap:
             p = self.pts[near]
             near = near[shapely.contains_xy(g, p[:, 0] - dx, p[:, 1] - dy)]
         self.reach[i] = near
+        core = self.space.inflated0[i]
+        p = self.pts[near]
+        self.core[i] = near[shapely.intersects_xy(core, p[:, 0] - dx, p[:, 1] - dy)]
 
     def penalty(self, closed_objects: set[int]) -> np.ndarray:
         """Extra cost per unit length at each point (inf: closed)."""
@@ -257,12 +263,23 @@ class Roadmap:
             f[near] = False
         return f
 
-    def graph(self, pen: np.ndarray) -> scipy.sparse.csr_matrix:
+    def clear_of_cores(self) -> np.ndarray:
+        """Points outside every movable grown by ``Space.d``: where the robot's centre may
+        stand, though an edge from one in a reach's margin may clip the object."""
+        f = np.ones(len(self.pts), dtype=bool)
+        for near in self.core.values():
+            f[near] = False
+        return f
+
+    def graph(self, pen: np.ndarray, veto: np.ndarray | None = None) -> scipy.sparse.csr_matrix:
         """The roadmap; an edge costs its length x (1 + its ends' mean penalty), and an
-        edge of infinite cost is left out. The arrays are those a sparse matrix built from
-        the finite edges would have (rows, then columns, in order)."""
+        edge of infinite cost (or ``veto``ed) is left out. The arrays are those a sparse
+        matrix built from the finite edges would have (rows, then columns, in order)."""
         a, b = self.edges[:, 0], self.edges[:, 1]
-        w = (self.length * (1.0 + 0.5 * (pen[a] + pen[b])))[self._entry_edge]
+        per_edge = self.length * (1.0 + 0.5 * (pen[a] + pen[b]))
+        if veto is not None:
+            per_edge = np.where(veto, np.inf, per_edge)
+        w = per_edge[self._entry_edge]
         ok = np.isfinite(w)
         n = len(self.pts)
         indptr = np.concatenate([[0], np.cumsum(np.bincount(self._entry_row[ok], minlength=n))])
@@ -298,6 +315,7 @@ class TaskPlanner:
         #: points, and a state is routed when it is made, then expanded later
         self._walk_maps: dict[tuple[object, ...], tuple[WalkMap | None, Walks]] = {}
         self._walks: Walks = {}
+        self._wide: dict[tuple[object, ...], WalkMap | None] = {}
         self.counts = zero_counts(ExecutableCounters)
         ux = [
             (math.cos(2 * math.pi * k / HEADINGS), math.sin(2 * math.pi * k / HEADINGS))
@@ -431,6 +449,34 @@ class TaskPlanner:
         )
         return dist + at[1], pred, at[0]
 
+    def _wide_walk_map(self) -> WalkMap | None:
+        """The walk map through the reaches' margins too, each edge there checked against
+        the movables: the robot passes between an object and a wall closer than the
+        margin's lattice allows (kept per state as the walk map is)."""
+        key = ("wide", self.robot, self.space.offsets.tobytes())
+        if key in self._wide:
+            return self._wide[key]
+        rm = self.map
+        free = rm.free()
+        ok = rm.clear_of_cores()
+        pen = np.where(ok, 0.0, np.inf)
+        a, b = rm.edges[:, 0], rm.edges[:, 1]
+        edgy = np.flatnonzero(ok[a] & ok[b] & ~(free[a] & free[b]))
+        veto = np.zeros(len(rm.edges), dtype=bool)
+        if len(edgy):
+            veto[edgy] = ~self.space.segments_clear(rm.pts[a[edgy]], rm.pts[b[edgy]])
+        at = self._attach(self.robot, None, ok)
+        got: WalkMap | None = None
+        if at is not None:
+            dist, pred = scipy.sparse.csgraph.dijkstra(
+                rm.graph(pen, veto), directed=False, indices=at[0], return_predecessors=True
+            )
+            got = (dist + at[1], pred, at[0])
+        if len(self._wide) >= WALK_MAPS:
+            del self._wide[next(iter(self._wide))]
+        self._wide[key] = got
+        return got
+
     def walk_to(self, maps: WalkMap, c: Point) -> tuple[list[Point], float] | None:
         """The robot's path to ``c`` through the free space, string-pulled, and its length."""
         if c not in self._walks:
@@ -443,6 +489,12 @@ class TaskPlanner:
             return [self.robot, c], math.dist(self.robot, c)
         free = np.isfinite(dist)
         at = self._attach(c, dist, free, reaches=WALK_REACH)
+        if at is None:
+            wide = self._wide_walk_map()
+            if wide is None:
+                return None
+            dist, pred, _ = wide
+            at = self._attach(c, dist, np.isfinite(dist), reaches=WALK_REACH)
         if at is None:
             return None
         back = [c, *self.map.back(at[0], pred), self.robot]
@@ -465,7 +517,13 @@ class TaskPlanner:
         for c, seen, ks in zip(todo, sight.tolist(), rings, strict=True):
             if seen:
                 self._walks[c] = ([self.robot, c], math.dist(self.robot, c))
-            elif not np.isfinite(dist[np.asarray(ks, dtype=np.intp)]).any():
+                continue
+            near = np.asarray(ks, dtype=np.intp)
+            if np.isfinite(dist[near]).any():
+                continue
+            # nothing of the walk map to join: unreachable, unless through the margins
+            wide = self._wide_walk_map()
+            if wide is None or not np.isfinite(wide[0][near]).any():
                 self._walks[c] = None
 
     def _pull(self, path: list[Point]) -> list[Point]:

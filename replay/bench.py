@@ -11,7 +11,7 @@ from pathlib import Path
 from movplan.bench import paper_scenes
 from movplan.params import resolve_params
 from movplan.planner import plan
-from movplan.scene import Scene, load_scene, mirrored, parse_scene
+from movplan.scene import Scene, load_scene, oriented, parse_scene
 from movplan.warehouse import make_warehouse
 from recorder.mcap_sink import McapSink
 
@@ -119,7 +119,8 @@ def bench_modes(
 ) -> None:
     """#18's targets, both modes side by side: the doorways, the paper's figures, the
     Moghaddam worlds (seed 0), and random warehouses (how many plans push remotely);
-    ``mirror`` ("x" or "y"): every scene mirrored so (``movplan.scene.mirrored``)."""
+    ``mirror`` (one of ``movplan.scene.ORIENTATIONS``: "x", "y", "t", "tx", ...): every
+    scene turned so first (``movplan.scene.oriented``)."""
     from movplan.bundled import scenes_root
 
     root = scenes_root()
@@ -131,9 +132,9 @@ def bench_modes(
     rows: dict[str, list[tuple[str, float | None, float, bool, int]]] = {m: [] for m in modes}
 
     def prepared(scene: Scene) -> Scene:
-        return scene if mirror is None else parse_scene(mirrored(scene.document, mirror))
+        return scene if mirror is None else parse_scene(oriented(scene.document, mirror))
 
-    facing = "" if mirror is None else f", every scene mirrored along {mirror}"
+    facing = "" if mirror is None else f", every scene turned {mirror!r}"
     echo(f"modes: each scene with seed 0 (planning time: median of {repeats}){facing}")
     echo(f"  {'scene':<16} {'chen-hwang':<38} executable")
     with tempfile.TemporaryDirectory() as tmp:

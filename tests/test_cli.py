@@ -116,10 +116,13 @@ def test_an_executable_run_reports_its_pushes_not_subgoals() -> None:
     assert "subgoals   " in r.stdout and "pushes " not in r.stdout
 
 
-def test_bench_mirror_goes_with_modes_along_x_or_y() -> None:
+def test_bench_mirror_goes_with_modes_and_is_one_of_the_orientations() -> None:
     for args, said in [
         (("bench", "--mirror", "x"), "--mirror goes with --modes"),
-        (("bench", "--modes", "--mirror", "z"), "--mirror must be one of x, y, got 'z'"),
+        (
+            ("bench", "--modes", "--mirror", "z"),
+            "--mirror must be one of x, y, xy, t, tx, ty, txy, got 'z'",
+        ),
     ]:
         r = movplan(*args)
         assert r.returncode == 2

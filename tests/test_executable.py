@@ -789,6 +789,33 @@ def test_fig5_the_papers_failure_is_solved_by_pushes_the_robot_drives(tmp_path: 
     assert remote_pushes(log) == []
 
 
+def test_the_robot_walks_between_an_object_and_a_wall_closer_than_the_margin(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """mog01 transposed and mirrored along y (``movplan.scene.oriented``): once table_01 is
+    pulled, the way to table_02 passes between table_01's corner and a wall's, where no
+    roadmap point lies outside table_01's reach with its margin. The walk map through the
+    margins (each edge there checked against the movables) finds it, and the plan
+    validates physically; without it no contact of table_02 is reached and the search
+    ends at once with no plan."""
+    import movplan.task_planner as task_planner
+    from movplan.scene import oriented
+
+    doc = json.loads((SCENES / "bench" / "moghaddam-2016" / "mog01.json").read_text())
+    scene = parse_scene(oriented(doc, "ty"), "mog01-ty")
+    prm = resolve_params(scene.planner, mode="executable")
+    sink = MemorySink()
+    res = plan(scene, prm, sink=sink)
+    assert res.status == "success"
+    log = read_log(record(sink.events, tmp_path / "run.mcap"))
+    report = validate(log, physical=True)
+    assert report.ok, [str(v) for v in report.violations]
+    assert remote_pushes(log) == []
+    monkeypatch.setattr(task_planner.TaskPlanner, "_wide_walk_map", lambda self: None)
+    res = plan(scene, prm, sink=MemorySink())
+    assert res.status == "no_path" and res.counters["clear_tasks"] == 2
+
+
 def test_greedy_order_reaches_the_puzzle_the_weighted_order_runs_out_on(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

@@ -330,6 +330,43 @@ def test_a_scene_mirrored_is_the_same_problem_facing_the_other_way(axis: str) ->
         assert rounded(mirrored(flipped, axis)) == rounded(doc)  # to rounding
 
 
+def test_a_scene_transposed_is_the_same_problem_turned() -> None:
+    """Every bundled scene transposed loads (its parts keep their turn), every point with
+    x and y swapped, the areas the same; transposed twice, it is the document it was. Of
+    the eight orientations, each is the scene's points moved by its own symmetry of the
+    workspace's box."""
+    from movplan.scene import ORIENTATIONS, oriented, transposed
+
+    for path in BUNDLED:
+        doc = json.loads(path.read_text())
+        turned = transposed(doc)
+        scene, turn = parse_scene(doc), parse_scene(turned, str(path))
+        assert turn.robot.start == scene.robot.start[::-1]
+        assert turn.robot.goal == scene.robot.goal[::-1]
+        for a, b in zip(scene.objects, turn.objects, strict=True):
+            for pa, pb in zip(a.parts, b.parts, strict=True):
+                assert sorted(map(tuple, pa[:, ::-1].tolist())) == sorted(map(tuple, pb.tolist()))
+                assert area(pa) == pytest.approx(area(pb))
+        assert transposed(turned) == doc
+    doc = json.loads((SCENES / "paper" / "fig2.json").read_text())
+    (x0, y0), (x1, y1) = doc["workspace"]["min"], doc["workspace"]["max"]
+    sx, sy = doc["robot"]["start"]
+    starts = set()
+    for code in ORIENTATIONS:
+        x, y = (sy, sx) if "t" in code else (sx, sy)
+        lo, hi = ((y0, x0), (y1, x1)) if "t" in code else ((x0, y0), (x1, y1))
+        x = lo[0] + hi[0] - x if "x" in code else x
+        y = lo[1] + hi[1] - y if "y" in code else y
+        turned_scene = parse_scene(oriented(doc, code))
+        assert turned_scene.robot.start == pytest.approx((x, y)), code
+        # the start and the first object's first corner: no two orientations alike
+        corner = turned_scene.objects[0].parts[0].min(axis=0)
+        starts.add((*turned_scene.robot.start, *corner.round(9).tolist()))
+    assert len(starts) == 8
+    with pytest.raises(ValueError, match="orientation must be one of"):
+        oriented(doc, "yx")
+
+
 def rounded(v: Any) -> Any:
     if isinstance(v, float):
         return round(v, 9)

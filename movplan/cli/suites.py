@@ -18,7 +18,7 @@ import typer
 
 from ..errors import ParamsError, SceneError
 from ..params import parse_param
-from ..scene import MIRRORS, iter_scene_files
+from ..scene import ORIENTATIONS, iter_scene_files
 from .app import fail, read_log_or_fail
 
 
@@ -278,8 +278,9 @@ def bench_cmd(
     mirror: Annotated[
         str | None,
         typer.Option(
-            help="With --modes: every scene mirrored along x (left to right) or y (top to "
-            "bottom) first, the same problems facing the other way."
+            help="With --modes: every scene turned first, the same problems facing another "
+            "way: mirrored along x (left to right), y (top to bottom) or both (xy), "
+            "transposed (t: x and y swapped), or transposed then mirrored (tx, ty, txy)."
         ),
     ] = None,
 ) -> None:
@@ -295,8 +296,8 @@ def bench_cmd(
         fail(f"--repeats must be >= 1, got {repeats}")
     if mirror is not None and not modes:
         fail("--mirror goes with --modes")
-    if mirror is not None and mirror not in MIRRORS:
-        fail(f"--mirror must be one of {', '.join(MIRRORS)}, got {mirror!r}")
+    if mirror is not None and mirror not in ORIENTATIONS[1:]:
+        fail(f"--mirror must be one of {', '.join(ORIENTATIONS[1:])}, got {mirror!r}")
     if modes:
         from replay.bench import bench_modes
 
