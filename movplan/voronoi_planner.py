@@ -97,11 +97,31 @@ class Solid:
         return hit
 
 
-def solid_of(scene: Scene, keep: list[int]) -> Solid | None:
-    """The objects ``keep``, as what diagram edges and links may not cross."""
+def part_polygons(scene: Scene) -> list[list[shapely.Polygon]]:
+    """Each object's convex parts as polygons, made in one call (one a part took 0.14 s on
+    a 200 m warehouse's 12,000 parts, and each weight level asked again)."""
+    parts = [np.asarray(p, dtype=np.float64) for o in scene.objects for p in o.parts]
+    if not parts:
+        return [[] for _ in scene.objects]
+    rings = np.repeat(np.arange(len(parts)), [len(p) for p in parts])
+    flat = shapely.polygons(shapely.linearrings(np.concatenate(parts), indices=rings)).tolist()
+    out, at = [], 0
+    for o in scene.objects:
+        out.append(flat[at : at + len(o.parts)])
+        at += len(o.parts)
+    return out
+
+
+def solid_of(
+    scene: Scene, keep: list[int], polygons: list[list[shapely.Polygon]] | None = None
+) -> Solid | None:
+    """The objects ``keep``, as what diagram edges and links may not cross (``polygons``:
+    ``part_polygons(scene)``, when the caller has them)."""
     if not keep:
         return None
-    return Solid([shapely.Polygon(p) for i in keep for p in scene.objects[i].parts])
+    if polygons is None:
+        polygons = part_polygons(scene)
+    return Solid([p for i in keep for p in polygons[i]])
 
 
 class Sites:
@@ -533,6 +553,7 @@ def plan_voronoi(
     #: the stretches (subgoal to subgoal) where L failed, for the diagrams after
     failed: list[tuple[Point, Point]] = []
     sites: Sites | None = None
+    polygons = part_polygons(scene)
     for level in range(len(weights) + 1):
         if status is not None:
             break
@@ -547,7 +568,7 @@ def plan_voronoi(
         keep = immovable + [
             i for i in movable if level == 0 or scene.objects[i].weight > weights[level - 1]
         ]
-        solid = solid_of(scene, sorted(keep))
+        solid = solid_of(scene, sorted(keep), polygons)
         if sites is None:
             sites = Sites(scene, sorted(keep), prm.voronoi_spacing)
         else:

@@ -28,6 +28,31 @@ from .geometry import (
 from .scene import Scene
 
 
+def _buckets(
+    lo: Array, hi: Array, origin: Array, block: float, top: NDArray[np.int64]
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """The boxes [lo, hi] (one a row) by the square blocks of side ``block`` from ``origin``
+    they reach, blocks 0..``top`` on each axis: block (i, j)'s boxes, ascending, are
+    ``members[start[k]:start[k + 1]]`` with k = i * (top[1] + 1) + j. A block's own keys
+    are floored the same way, so a box that meets a point of the block is among them."""
+    k0 = np.floor((lo - origin) / block).astype(np.int64)
+    k1 = np.floor((hi - origin) / block).astype(np.int64)
+    k0 = np.maximum(k0, 0)
+    k1 = np.minimum(k1, top)
+    nx = np.maximum(k1[:, 0] - k0[:, 0] + 1, 0)
+    ny = np.maximum(k1[:, 1] - k0[:, 1] + 1, 0)
+    per = nx * ny
+    box = np.repeat(np.arange(len(lo)), per)
+    rank = np.arange(int(per.sum())) - np.repeat(np.cumsum(per) - per, per)
+    i = k0[box, 0] + rank // ny[box]
+    j = k0[box, 1] + rank % ny[box]
+    cell = i * (int(top[1]) + 1) + j
+    order = np.argsort(cell, kind="stable")
+    cells = (int(top[0]) + 1) * (int(top[1]) + 1)
+    start = np.concatenate([[0], np.cumsum(np.bincount(cell, minlength=cells))]).astype(np.intp)
+    return start, box[order].astype(np.intp)
+
+
 class World:
     def __init__(self, scene: Scene, offsets: Array | None = None) -> None:
         self.scene = scene
@@ -234,7 +259,8 @@ class World:
         starts = self._padded.start + self.offsets[self.part_owner][:, None, :]
         part_lo = starts.min(axis=1) - r
         part_hi = starts.max(axis=1) + r
-        key = np.floor((pts - pts.min(axis=0)) / block).astype(np.int64)
+        origin = pts.min(axis=0)
+        key = np.floor((pts - origin) / block).astype(np.int64)
         order = np.lexsort((key[:, 1], key[:, 0]))
         keys = key[order]
         cut = np.nonzero(np.any(np.diff(keys, axis=0) != 0, axis=1))[0] + 1
@@ -242,20 +268,29 @@ class World:
         # every part where it stands, once: each block takes its objects' rows
         placed = self.shifted()
         refine = -np.inf if exact else 0.0
+        side = int(key[:, 1].max()) + 1
+        start, members = _buckets(part_lo, part_hi, origin, block, key.max(axis=0))
+        part_first = np.searchsorted(self.part_owner, np.arange(self.n))
+        part_count = np.bincount(self.part_owner, minlength=self.n)
         for rows in np.split(order, cut):
             bp = pts[rows]
+            at = int(key[rows[0], 0]) * side + int(key[rows[0], 1])
+            # the parts whose boxes reach the block's square, then those reaching its points
+            cand = members[start[at] : start[at + 1]]
             lo, hi = bp.min(axis=0), bp.max(axis=0)
-            mask = (
-                (part_lo[:, 0] <= hi[0])
-                & (part_hi[:, 0] >= lo[0])
-                & (part_lo[:, 1] <= hi[1])
-                & (part_hi[:, 1] >= lo[1])
-            )
-            if not mask.any():
+            cand = cand[
+                (part_lo[cand, 0] <= hi[0])
+                & (part_hi[cand, 0] >= lo[0])
+                & (part_lo[cand, 1] <= hi[1])
+                & (part_hi[cand, 1] >= lo[1])
+            ]
+            if not len(cand):
                 continue
-            objs = np.unique(self.part_owner[mask])
-            mask, first = self._parts_of(objs)
-            d = union_point_distances(bp, r, take(placed, mask), first, refine)
+            objs = np.unique(self.part_owner[cand])
+            counts = part_count[objs]
+            first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp)
+            idx = np.repeat(part_first[objs] - first, counts) + np.arange(int(counts.sum()))
+            d = union_point_distances(bp, r, take(placed, idx), first, refine)
             ri, ci = np.nonzero(d < 0.0)
             found_rows.append(rows[ri])
             found_cols.append(objs[ci])

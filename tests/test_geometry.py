@@ -503,3 +503,45 @@ def test_corners_of_a_union_where_pieces_meet(parts: list, point: list) -> None:
     polys = [np.array(p) for p in parts]
     want = shapely.distance(shapely.Point(point), geom(polys).boundary)
     assert math.isclose(-union_depth(np.array(point), pad(polys), 0.0)[0], want, abs_tol=1e-9)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 40), st.integers(0, 2**31), st.floats(0.3, 6.0))
+def test_sparse_robot_overlaps_are_the_dense_ones(n: int, seed: int, block: float) -> None:
+    """``World.robot_overlap_entries`` asks each block of centres only the parts its
+    bucket holds: its entries are exactly the negative ones of the dense distances of
+    every centre to every object (objects of one part and of several, some offset, boxes
+    from tiny to longer than many blocks), value for value."""
+    from movplan.scene import parse_scene
+    from movplan.world import World
+
+    rng = np.random.default_rng(seed)
+    objects = []
+    for i in range(n):
+        # one object a 3 m slot, so that none overlaps; boxes from tiny to the slot's size
+        x, y = 3.0 * (i % 8) + rng.uniform(0, 0.3), 3.0 * (i // 8) + rng.uniform(0, 0.3)
+        w, h = rng.uniform(0.05, 1.2, 2)
+        parts = [[[x, y], [x + w, y], [x + w, y + h], [x, y + h]]]
+        if rng.random() < 0.3:
+            parts.append([[x + w, y], [x + w + h, y], [x + w, y + h]])
+        objects.append({"id": f"o{i}", "parts": parts, "weight": 1.0})
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "boxes",
+        "workspace": {"min": [-5, -5], "max": [40, 40]},
+        "robot": {"radius": 0.4, "start": [-4, -4], "goal": [39, 39]},
+        "objects": objects,
+    }
+    scene = parse_scene(doc)
+    world = World(scene, rng.uniform(-0.5, 0.5, (n, 2)))
+    centres = rng.uniform(-2, 26, (300, 2))
+    for exact in (True, False):
+        rows, cols, depths = world.robot_overlap_entries(centres, block=block, exact=exact)
+        dense = world.robot_distances(centres, refine_above=-np.inf if exact else 0.0)
+        want_r, want_c = np.nonzero(dense < 0)
+        got = sorted(zip(rows.tolist(), cols.tolist(), depths.tolist(), strict=True))
+        want = sorted(
+            zip(want_r.tolist(), want_c.tolist(), dense[want_r, want_c].tolist(), strict=True)
+        )
+        assert [g[:2] for g in got] == [w[:2] for w in want]
+        assert np.allclose([g[2] for g in got], [w[2] for w in want], rtol=0, atol=1e-12)

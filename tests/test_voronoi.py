@@ -417,3 +417,20 @@ def test_the_ends_join_the_nearest_nodes_they_see(n: int, links: int, seed: int)
     expect = clear[:links] if len(clear) else order
     got = _nearest_clear(p, nodes, order, links, Solid(parts))
     assert np.array_equal(got[:links] if len(clear) else got, expect)
+
+
+def test_part_polygons_are_each_parts_own_polygon() -> None:
+    """Made in one call, each object's part polygons are those ``shapely.Polygon`` makes of
+    each part, coordinate for coordinate, on every bundled scene and a warehouse."""
+    import shapely
+
+    from movplan.voronoi_planner import part_polygons
+
+    scenes = [load_scene(p) for p in sorted(SCENES.rglob("*.json"))]
+    scenes.append(parse_scene(make_warehouse(30, 80, 3)))
+    for scene in scenes:
+        got = part_polygons(scene)
+        assert [len(g) for g in got] == [len(o.parts) for o in scene.objects]
+        for polys, obj in zip(got, scene.objects, strict=True):
+            for poly, part in zip(polys, obj.parts, strict=True):
+                assert shapely.equals_exact(poly, shapely.Polygon(part), 0.0)
