@@ -737,12 +737,12 @@ def test_a_walk_map_is_kept_for_the_places_it_was_made_for() -> None:
     assert tp.walk_map() is not None and tp._walks == {}  # made again
 
 
-@pytest.mark.parametrize("axis", ["x", "y"])
-def test_the_paper_figures_mirrored_keep_the_paper_choices(axis: str) -> None:
-    """The same problems facing the other way (``movplan.scene.mirrored``): the roadmap's
-    lattice meets them differently, the choices must not change. Fig. 2 and Fig. 4: the
-    triangle; Fig. 3: only light crates."""
-    from movplan.scene import mirrored
+@pytest.mark.parametrize("axis", ["x", "y", "xy", "t", "tx", "ty", "txy"])
+def test_the_paper_figures_turned_keep_the_paper_choices(axis: str) -> None:
+    """The same problems facing another way (``movplan.scene.oriented``: mirrored,
+    transposed, or both): the roadmap's lattice meets them differently, the choices must
+    not change. Fig. 2 and Fig. 4: the triangle; Fig. 3: only light crates."""
+    from movplan.scene import oriented
 
     for name, check in [
         ("fig2", lambda moved: moved == {"triangle"}),
@@ -750,7 +750,7 @@ def test_the_paper_figures_mirrored_keep_the_paper_choices(axis: str) -> None:
         ("fig3", lambda moved: moved and all(i.startswith("crate") for i in moved)),
     ]:
         doc = json.loads((SCENES / "paper" / f"{name}.json").read_text())
-        scene = parse_scene(mirrored(doc, axis), name)
+        scene = parse_scene(oriented(doc, axis), name)
         sink = MemorySink()
         res = plan(scene, resolve_params(scene.planner, mode="executable"), sink=sink)
         assert res.status == "success", (name, axis)
