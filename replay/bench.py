@@ -11,7 +11,8 @@ from pathlib import Path
 from movplan.bench import paper_scenes
 from movplan.params import resolve_params
 from movplan.planner import plan
-from movplan.scene import Scene, load_scene, oriented, parse_scene
+from movplan.run import PlanResult
+from movplan.scene import ORIENTATIONS, Scene, load_scene, oriented, parse_scene
 from movplan.warehouse import make_warehouse
 from recorder.mcap_sink import McapSink
 
@@ -90,12 +91,66 @@ def validation_sweep(
     return runs, rejected
 
 
+def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[dict[str, object]]:
+    """The executable mode on the Moghaddam worlds in all eight orientations
+    (``movplan.scene.ORIENTATIONS``), seed 0, one run each: what it solves should not hang on
+    which way a world faces. A row per world (each orientation's outcome and subtasks), the
+    solved count of the runs not proved impossible, the logs failing ``--physical``, the
+    median and worst planning time. Returns the runs."""
+    from movplan.bundled import scenes_root
+
+    worlds = sorted((scenes_root() / "bench" / "moghaddam-2016").glob("*.json"))
+    worlds = worlds[:1] if quick else worlds
+    codes = [c or "as is" for c in ORIENTATIONS]
+    echo("executable mode, the Moghaddam worlds in eight orientations (seed 0, one run each):")
+    echo("  outcome and subtasks: ok = solved, proved = no plan proved, budget = out of budget")
+    echo(f"  {'world':<8}" + "".join(f" {c:>12}" for c in codes))
+    runs: list[dict[str, object]] = []
+    short = {"success": "ok", "no_path": "no_path", "budget_exhausted": "budget"}
+    with tempfile.TemporaryDirectory() as tmp:
+        for path in worlds:
+            doc = load_scene(path).document
+            cells = []
+            for code in ORIENTATIONS:
+                scene = parse_scene(oriented(doc, code), f"{path.stem}-{code or 'o'}")
+                status, _, t, ok, remote, res = _mode_run(scene, "executable", 0, 1, Path(tmp))
+                subtasks = int(res.counters["clear_tasks"])
+                proved = status == "no_path" and subtasks == 0
+                runs.append(
+                    {
+                        "world": path.stem,
+                        "orientation": code,
+                        "status": status,
+                        "proved": proved,
+                        "subtasks": subtasks,
+                        "time_s": t,
+                        "valid": ok and not remote,
+                    }
+                )
+                word = "proved" if proved else short.get(status, status)
+                cells.append(f"{word} {subtasks}" + ("" if ok and not remote else " INVALID"))
+            echo(f"  {path.stem:<8}" + "".join(f" {c:>12}" for c in cells))
+    open_runs = [r for r in runs if not r["proved"]]
+    solved = [r for r in open_runs if r["status"] == "success"]
+    times = sorted(float(str(r["time_s"])) for r in runs)
+    worst = max(runs, key=lambda r: float(str(r["time_s"])))
+    echo(
+        f"  solved {len(solved)}/{len(open_runs)} of the runs not proved impossible "
+        f"({len(runs) - len(open_runs)} proved), "
+        f"{sum(not r['valid'] for r in runs)} invalid under --physical; planning median "
+        f"{statistics.median(times) * 1000:.0f} ms, worst {times[-1] * 1000:.0f} ms "
+        f"({worst['world']} {worst['orientation'] or 'as is'}, {worst['status']})"
+    )
+    return runs
+
+
 def _mode_run(
     scene: Scene, mode: str, seed: int, repeats: int, tmp: Path
-) -> tuple[str, float | None, float, bool, int]:
+) -> tuple[str, float | None, float, bool, int, PlanResult]:
     """One scene in one mode: status, cost (None without a plan), median planning time
     (of ``repeats`` runs with no sink: the recorded run's time includes writing its log),
-    whether the log validates with ``--physical``'s rules, and its remote pushes."""
+    whether the log validates with ``--physical``'s rules, its remote pushes, and the
+    recorded run's result."""
     from .validate import remote_pushes
 
     params = resolve_params(scene.planner, seed=seed, mode=mode)
@@ -107,7 +162,7 @@ def _mode_run(
     remote = remote_pushes(log) or []
     ok = validate(log, physical=True).ok
     cost = res.cost.total if res.status == "success" else None
-    return res.status, cost, statistics.median(times), ok, len(remote)
+    return res.status, cost, statistics.median(times), ok, len(remote), res
 
 
 def bench_modes(
@@ -142,7 +197,7 @@ def bench_modes(
             scene = prepared(load_scene(path))
             cells = []
             for mode in modes:
-                row = _mode_run(scene, mode, 0, repeats, Path(tmp))
+                row = _mode_run(scene, mode, 0, repeats, Path(tmp))[:5]
                 rows[mode].append(row)
                 status, cost, t, ok, remote = row
                 shown = f"{cost:7.2f}" if cost is not None else f"{'-':>7}"
@@ -168,7 +223,7 @@ def bench_modes(
             remote_plans = solved = 0
             for seed in range(n):
                 wh = prepared(parse_scene(make_warehouse(20.0, 60, seed=seed)))
-                status, _, _, _, remote = _mode_run(wh, mode, 0, 1, Path(tmp))
+                status, _, _, _, remote, _ = _mode_run(wh, mode, 0, 1, Path(tmp))
                 solved += status == "success"
                 remote_plans += remote > 0
             echo(f"  {mode:<12} solved {solved}/{n}, plans with a remote push {remote_plans}")

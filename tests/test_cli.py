@@ -116,6 +116,25 @@ def test_an_executable_run_reports_its_pushes_not_subgoals() -> None:
     assert "subgoals   " in r.stdout and "pushes " not in r.stdout
 
 
+def test_bench_orientations_turns_each_world_eight_ways() -> None:
+    """``bench --orientations --quick``: one Moghaddam world in all eight orientations, a
+    row of eight outcomes with their subtasks, and a summary that counts the runs it
+    returns; every log valid under --physical. With another bench it is refused."""
+    from replay.bench import bench_orientations
+
+    lines: list[str] = []
+    runs = bench_orientations(True, lines.append)
+    assert len(runs) == 8 and len({r["orientation"] for r in runs}) == 8
+    row = next(line for line in lines if line.strip().startswith("mog01"))
+    assert len(row.split()) == 1 + 2 * 8
+    solved = sum(r["status"] == "success" for r in runs)
+    assert f"solved {solved}/8 " in lines[-1] and "0 invalid" in lines[-1]
+    assert all(r["valid"] for r in runs)
+    r = movplan("bench", "--orientations", "--modes")
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == ["movplan: --orientations goes alone"]
+
+
 def test_bench_mirror_goes_with_modes_and_is_one_of_the_orientations() -> None:
     for args, said in [
         (("bench", "--mirror", "x"), "--mirror goes with --modes"),

@@ -275,6 +275,14 @@ def bench_cmd(
             "warehouses): status, cost, time, --physical validity, remote pushes."
         ),
     ] = False,
+    orientations: Annotated[
+        bool,
+        typer.Option(
+            help="Instead: the executable mode on the Moghaddam worlds in all eight "
+            "orientations (as they are, mirrored, transposed, both), seed 0: what it solves "
+            "should not hang on which way a world faces."
+        ),
+    ] = False,
     mirror: Annotated[
         str | None,
         typer.Option(
@@ -298,6 +306,13 @@ def bench_cmd(
         fail("--mirror goes with --modes")
     if mirror is not None and mirror not in ORIENTATIONS[1:]:
         fail(f"--mirror must be one of {', '.join(ORIENTATIONS[1:])}, got {mirror!r}")
+    if orientations:
+        if modes or scale or validation_sweep is not None:
+            fail("--orientations goes alone")
+        from replay.bench import bench_orientations
+
+        bench_orientations(quick, typer.echo)
+        raise typer.Exit(0)
     if modes:
         from replay.bench import bench_modes
 
