@@ -453,7 +453,7 @@ class TaskPlanner:
         """The walk map through the reaches' margins too, each edge there checked against
         the movables: the robot passes between an object and a wall closer than the
         margin's lattice allows (kept per state as the walk map is)."""
-        key = ("wide", self.robot, self.space.offsets.tobytes())
+        key = (self.robot, self.space.offsets.tobytes())
         if key in self._wide:
             return self._wide[key]
         rm = self.map

@@ -71,12 +71,24 @@ class Triangulation:
         gone = gone & self.alive
         if not gone.any():
             return
+        # the live sites no triangle has: duplicates of another site (qhull keeps one) or
+        # within its rounding of one; one that stood in for a deleted site must come back,
+        # so a cavity near any is triangulated anew with the rest
+        used = np.zeros(len(self.points), dtype=bool)
+        used[self.triangles.ravel()] = True
         self.alive &= ~gone
         hit = gone[self.triangles].any(axis=1)
+        cavity = self.triangles[hit]
+        orphans = self.points[self.alive & ~used]
+        if len(orphans) and len(cavity):
+            box = self.points[cavity.ravel()]
+            lo, hi = box.min(axis=0), box.max(axis=0)
+            if ((orphans >= lo) & (orphans <= hi)).all(axis=1).any():
+                self.triangles = self._whole()
+                return
         if hit.sum() > REBUILD_SHARE * len(self.triangles):
             self.triangles = self._whole()
             return
-        cavity = self.triangles[hit]
         survive = self.triangles[~hit]
         corners = np.unique(cavity[~gone[cavity]])
         if len(corners) < 3:

@@ -13,8 +13,9 @@ from movplan.voronoi_sites import MERGE, REBUILD_SHARE, Triangulation
 
 
 def _points(kind: int, n: int, seed: int) -> Array:
-    """Random sites, or the degenerate ones outlines give: a grid, or rectangles' outlines
-    sampled evenly (cocircular fours everywhere)."""
+    """Random sites, or the degenerate ones outlines give: a grid, rectangles' outlines
+    sampled evenly (cocircular fours everywhere), or those with every site a second time
+    (touching objects share samples)."""
     rng = np.random.default_rng(seed)
     if kind == 0:
         return rng.uniform(0, 10, (n + 4, 2))
@@ -32,7 +33,11 @@ def _points(kind: int, n: int, seed: int) -> Array:
             m = max(1, int(np.ceil(np.hypot(b[0] - a[0], b[1] - a[1]) / step)))
             t = np.arange(m)[:, None] / m
             out.append(lo + np.array(a) + (np.array(b) - np.array(a)) * t)
-    return np.unique(np.concatenate(out).round(9), axis=0)
+    pts = np.unique(np.concatenate(out).round(9), axis=0)
+    if kind == 3:
+        # each site twice, the copies after (a deletion takes one and leaves its twin)
+        pts = np.concatenate([pts, pts[rng.permutation(len(pts))]])
+    return pts
 
 
 def _ridges(vx: Array, sites: Array, verts: Array, extent: float) -> dict[tuple[int, int], Array]:
@@ -75,7 +80,7 @@ def test_the_dual_is_qhulls_voronoi(kind: int, n: int, seed: int) -> None:
 
 
 @settings(max_examples=150, deadline=None)
-@given(st.integers(0, 2), st.integers(0, 120), st.integers(0, 2**31), st.floats(0.0, 0.7))
+@given(st.integers(0, 3), st.integers(0, 120), st.integers(0, 2**31), st.floats(0.0, 0.7))
 def test_deleting_sites_gives_the_triangulation_of_those_left(
     kind: int, n: int, seed: int, share: float
 ) -> None:
