@@ -40,9 +40,15 @@ def _points(kind: int, n: int, seed: int) -> Array:
     return pts
 
 
-def _ridges(vx: Array, sites: Array, verts: Array, extent: float) -> dict[tuple[int, int], Array]:
-    """Each ridge longer than the merge tolerance, by its two sites: its two ends."""
+def _ridges(
+    vx: Array, sites: Array, verts: Array, extent: float, same: Array | None = None
+) -> dict[tuple[int, int], Array]:
+    """Each ridge longer than the merge tolerance, by its two sites (``same``: each site's
+    first twin, where sites repeat: which of two equal sites a triangulation keeps is
+    qhull's choice): its two ends."""
     out = {}
+    if same is not None and len(sites):
+        sites = same[sites]
     for (a, b), (u, v) in zip(sites.tolist(), verts.tolist(), strict=True):
         ends = vx[[u, v]]
         if np.hypot(*(ends[0] - ends[1])) > 10 * MERGE * extent:
@@ -90,6 +96,8 @@ def test_deleting_sites_gives_the_triangulation_of_those_left(
     pts = _points(kind, n, seed)
     rng = np.random.default_rng(seed)
     tri = Triangulation(pts)
+    _, where, back = np.unique(pts, axis=0, return_index=True, return_inverse=True)
+    first = where[back.ravel()]
     for _ in range(3):
         gone = np.zeros(len(pts), dtype=bool)
         if rng.random() < 0.5:
@@ -103,8 +111,8 @@ def test_deleting_sites_gives_the_triangulation_of_those_left(
         live = np.flatnonzero(tri.alive)
         fresh = Triangulation(pts[live])
         vx, sites, verts = fresh.dual()
-        want = _ridges(vx, live[sites] if len(sites) else sites, verts, tri.extent)
-        _same(_ridges(*tri.dual(), tri.extent), want, 1e-7 * tri.extent)
+        want = _ridges(vx, live[sites] if len(sites) else sites, verts, tri.extent, first)
+        _same(_ridges(*tri.dual(), tri.extent, first), want, 1e-7 * tri.extent)
 
 
 def test_a_small_deletion_fills_its_cavity_and_a_large_one_rebuilds() -> None:
