@@ -209,7 +209,8 @@ def _contract(vx: Array, edges: Array, objects: tuple[str, ...]) -> Diagram:
         return Diagram(np.zeros((0, 2)), [], objects)
     # both directions of each distinct edge, sorted: each vertex's neighbours in order
     n = len(vx)
-    both = np.unique(np.concatenate([e[:, 0] * n + e[:, 1], e[:, 1] * n + e[:, 0]]))
+    both = np.sort(np.concatenate([e[:, 0] * n + e[:, 1], e[:, 1] * n + e[:, 0]]))
+    both = both[np.concatenate([[True], both[1:] != both[:-1]])]
     frm, to = both // n, both % n
     degree = np.bincount(frm, minlength=n)
     keep = (degree > 0) & (degree != 2)
@@ -262,21 +263,27 @@ def _contract(vx: Array, edges: Array, objects: tuple[str, ...]) -> Diagram:
         flat[(slot[chain_of] + 2 + rank)[mine]] = inner[mine]
     coords = vx[flat]
     lengths = np.hypot(*np.diff(coords, axis=0).T)
-    pieces = lengths.tolist()
-    points = [(float(x), float(y)) for x, y in coords.tolist()]
+    points = list(zip(coords[:, 0].tolist(), coords[:, 1].tolist(), strict=True))
+    # each chain's length as numpy sums its pieces (not ``sum``: Python 3.12's compensates):
+    # in order for fewer than 8, a column of them at a time for every such chain at once,
+    # and by numpy itself (pairwise) from 8 on: the lengths of every diagram before, to
+    # the bit
+    starts, ends = at[:-1], at[1:]
+    count = ends - starts - 1
+    total = np.zeros(len(starts))
+    for j in range(7):
+        has = count > j
+        total[has] += lengths[starts[has] + j]
+    for c in np.flatnonzero(count >= 8).tolist():
+        total[c] = lengths[starts[c] : ends[c] - 1].sum()
     adj: list[dict[int, tuple[float, list[tuple[float, float]]]]] = [{} for _ in kept]
-    for lo, hi in itertools.pairwise(at.tolist()):
-        line = points[lo:hi]
-        # summed as numpy sums a short array, in order (not ``sum``: Python 3.12's
-        # compensates), else by numpy itself: the lengths of every diagram before
-        if hi - lo <= 8:
-            length = 0.0
-            for x in pieces[lo : hi - 1]:
-                length += x
-        else:
-            length = float(lengths[lo : hi - 1].sum())
-        a, b = int(index[flat[lo]]), int(index[flat[hi - 1]])
+    ends_a = index[flat[starts]].tolist()
+    ends_b = index[flat[ends - 1]].tolist()
+    for lo, hi, a, b, length in zip(
+        starts.tolist(), ends.tolist(), ends_a, ends_b, total.tolist(), strict=True
+    ):
         if a != b and (b not in adj[a] or adj[a][b][0] > length):
+            line = points[lo:hi]
             adj[a][b] = (length, line)
             adj[b][a] = (length, line[::-1])
     nodes = np.array([vx[v] for v in kept.tolist()]).reshape(-1, 2)
