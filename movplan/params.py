@@ -168,7 +168,7 @@ class PlanParams:
         3, int, "voronoi: diagram nodes s and t are joined to", **AT_LEAST_ONE
     )
     max_subtasks: int = _knob(
-        100,
+        150,
         int,
         "executable mode: budget of subtasks (task states expanded) before budget_exhausted",
         **AT_LEAST_ONE,
