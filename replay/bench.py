@@ -7,6 +7,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import NamedTuple
 
 from movplan.bench import paper_scenes
 from movplan.params import resolve_params
@@ -91,13 +92,28 @@ def validation_sweep(
     return runs, rejected
 
 
-def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[dict[str, object]]:
+class Turned(NamedTuple):
+    """One world in one orientation (``bench_orientations``)."""
+
+    world: str
+    orientation: str
+    status: str
+    #: no plan, proved before the search (``ObjectConfined``)
+    proved: bool
+    subtasks: int
+    time_s: float
+    #: the log validates with ``--physical`` and has no remote push
+    valid: bool
+
+
+def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[Turned]:
     """The executable mode on the Moghaddam worlds in all eight orientations
     (``movplan.scene.ORIENTATIONS``), seed 0, one run each: what it solves should not hang on
     which way a world faces. A row per world (each orientation's outcome and subtasks), the
     solved count of the runs not proved impossible, the logs failing ``--physical``, the
     median and worst planning time. Returns the runs."""
     from movplan.bundled import scenes_root
+    from movplan.events import ObjectConfined
 
     worlds = sorted((scenes_root() / "bench" / "moghaddam-2016").glob("*.json"))
     worlds = worlds[:1] if quick else worlds
@@ -105,7 +121,7 @@ def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[dict[st
     echo("executable mode, the Moghaddam worlds in eight orientations (seed 0, one run each):")
     echo("  outcome and subtasks: ok = solved, proved = no plan proved, budget = out of budget")
     echo(f"  {'world':<8}" + "".join(f" {c:>12}" for c in codes))
-    runs: list[dict[str, object]] = []
+    runs: list[Turned] = []
     short = {"success": "ok", "no_path": "no_path", "budget_exhausted": "budget"}
     with tempfile.TemporaryDirectory() as tmp:
         for path in worlds:
@@ -114,32 +130,31 @@ def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[dict[st
             for code in ORIENTATIONS:
                 scene = parse_scene(oriented(doc, code), f"{path.stem}-{code or 'o'}")
                 status, _, t, ok, remote, res = _mode_run(scene, "executable", 0, 1, Path(tmp))
-                subtasks = int(res.counters["clear_tasks"])
-                proved = status == "no_path" and subtasks == 0
-                runs.append(
-                    {
-                        "world": path.stem,
-                        "orientation": code,
-                        "status": status,
-                        "proved": proved,
-                        "subtasks": subtasks,
-                        "time_s": t,
-                        "valid": ok and not remote,
-                    }
+                log = read_log(Path(tmp) / f"{scene.name}-executable-0.mcap")
+                proved = any(isinstance(e, ObjectConfined) for e in log.events)
+                run = Turned(
+                    path.stem,
+                    code,
+                    status,
+                    proved,
+                    int(res.counters["clear_tasks"]),
+                    t,
+                    ok and not remote,
                 )
+                runs.append(run)
                 word = "proved" if proved else short.get(status, status)
-                cells.append(f"{word} {subtasks}" + ("" if ok and not remote else " INVALID"))
+                cells.append(f"{word} {run.subtasks}" + ("" if run.valid else " INVALID"))
             echo(f"  {path.stem:<8}" + "".join(f" {c:>12}" for c in cells))
-    open_runs = [r for r in runs if not r["proved"]]
-    solved = [r for r in open_runs if r["status"] == "success"]
-    times = sorted(float(str(r["time_s"])) for r in runs)
-    worst = max(runs, key=lambda r: float(str(r["time_s"])))
+    open_runs = [r for r in runs if not r.proved]
+    solved = [r for r in open_runs if r.status == "success"]
+    worst = max(runs, key=lambda r: r.time_s)
     echo(
         f"  solved {len(solved)}/{len(open_runs)} of the runs not proved impossible "
         f"({len(runs) - len(open_runs)} proved), "
-        f"{sum(not r['valid'] for r in runs)} invalid under --physical; planning median "
-        f"{statistics.median(times) * 1000:.0f} ms, worst {times[-1] * 1000:.0f} ms "
-        f"({worst['world']} {worst['orientation'] or 'as is'}, {worst['status']})"
+        f"{sum(not r.valid for r in runs)} invalid under --physical; planning median "
+        f"{statistics.median(r.time_s for r in runs) * 1000:.0f} ms, worst "
+        f"{worst.time_s * 1000:.0f} ms ({worst.world} {worst.orientation or 'as is'}, "
+        f"{worst.status})"
     )
     return runs
 

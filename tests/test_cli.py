@@ -124,12 +124,12 @@ def test_bench_orientations_turns_each_world_eight_ways() -> None:
 
     lines: list[str] = []
     runs = bench_orientations(True, lines.append)
-    assert len(runs) == 8 and len({r["orientation"] for r in runs}) == 8
+    assert len(runs) == 8 and len({r.orientation for r in runs}) == 8
     row = next(line for line in lines if line.strip().startswith("mog01"))
     assert len(row.split()) == 1 + 2 * 8
-    solved = sum(r["status"] == "success" for r in runs)
+    solved = sum(r.status == "success" for r in runs)
     assert f"solved {solved}/8 " in lines[-1] and "0 invalid" in lines[-1]
-    assert all(r["valid"] for r in runs)
+    assert all(r.valid for r in runs) and not any(r.proved for r in runs)
     r = movplan("bench", "--orientations", "--modes")
     assert r.returncode == 2
     assert r.stderr.strip().splitlines() == ["movplan: --orientations goes alone"]
