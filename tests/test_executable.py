@@ -821,8 +821,8 @@ def test_greedy_order_reaches_the_puzzle_the_weighted_order_runs_out_on(
 ) -> None:
     """mog15: the wide box must be dragged over where the first push leaves the tall one.
     Ordered by route estimate alone the search solves it; weighted A* (``GREED`` 10, the
-    order before session 12) keeps going back to cheap shallow states and spends its 100
-    expansions without a plan."""
+    order before session 12) keeps going back to cheap shallow states and spends its whole
+    budget (150 expansions) without a plan."""
     import movplan.task_planner as task_planner
 
     greedy, _ = run("bench/moghaddam-2016/mog15")
@@ -830,7 +830,7 @@ def test_greedy_order_reaches_the_puzzle_the_weighted_order_runs_out_on(
     weighted, _ = run("bench/moghaddam-2016/mog15")
     assert greedy.status == "success"
     assert weighted.status == "budget_exhausted"
-    assert weighted.counters["clear_tasks"] == 100
+    assert weighted.counters["clear_tasks"] == resolve_params({}, mode="executable").max_subtasks
 
 
 def test_once_a_plan_is_found_the_search_goes_on_in_cost_order(
