@@ -33,8 +33,9 @@ more than ``MAX_CELLS`` cells, nor a set of objects that block only together.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import shapely
@@ -189,10 +190,13 @@ def _component(geom: shapely.Geometry, p: Point) -> shapely.Polygon | None:
 
 
 def confined_outlines(
-    parts: Sequence[Sequence[Sequence[float]]], hull: Sequence[Point]
+    objects: Sequence[Mapping[str, Any]], object_id: str, hull: Sequence[Point]
 ) -> list[np.ndarray]:
-    """Where a confined object can be, as the views draw it: per convex part, the hull of
-    the part moved to every corner of its offsets' hull (the part swept over the hull)."""
+    """Where a confined object can be, as the views draw it: per convex part of the object
+    ``object_id`` of a scene document's ``objects``, the hull of the part moved to every
+    corner of its offsets' hull (the part swept over the hull); nothing for an object the
+    scene does not have (a damaged log's)."""
+    parts: Sequence[Any] = next((o["parts"] for o in objects if o["id"] == object_id), [])
     if not hull:
         return []
     h = np.asarray(hull, dtype=np.float64).reshape(-1, 2)

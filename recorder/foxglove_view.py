@@ -219,8 +219,7 @@ class View:
             self._robot(update, ev.path[-1])
         elif isinstance(ev, ObjectConfined):
             objects = self.scene["objects"] if self.scene is not None else []
-            parts: list[Any] = next((o["parts"] for o in objects if o["id"] == ev.object_id), [])
-            for k, outline in enumerate(confined_outlines(parts, ev.hull)):
+            for k, outline in enumerate(confined_outlines(objects, ev.object_id, ev.hull)):
                 ent = self._entity(update, f"confined/{ev.object_id}/{k}")
                 self._line(ent, [*outline.tolist(), outline[0].tolist()], 0, "#dc1e1e", 3.0)
             text = f"no plan: {ev.object_id} stands between the robot and the goal wherever it goes"

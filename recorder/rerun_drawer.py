@@ -153,7 +153,7 @@ class RerunDrawer:
         self._where = np.zeros((0, 2))
         self._slides: list[tuple[int, Point, tuple[Point, ...]]] = []
         #: each object's convex parts, from the scene
-        self._parts: dict[str, Any] = {}
+        self._objects: list[Any] = []
         self._reached: list[tuple[int, list[int]]] = []
         self._moved: set[str] = set()
         self._trail: list[Point] = []
@@ -259,7 +259,7 @@ class RerunDrawer:
         weights = [o["weight"] for o in doc["objects"] if o.get("movable", True)]
         w_min, w_max = min(weights, default=1.0), max(weights, default=1.0)
         pixel = max(hi[0] - lo[0], hi[1] - lo[1]) / FILL_PIXELS
-        self._parts = {o["id"]: o["parts"] for o in doc["objects"]}
+        self._objects = doc["objects"]
         for o in doc["objects"]:
             w = o["weight"] if o.get("movable", True) else math.inf
             shade = style.weight_rgba(w, w_min, w_max)
@@ -492,7 +492,7 @@ class RerunDrawer:
         )
 
     def on_ObjectConfined(self, ev: ObjectConfined) -> None:
-        outlines = confined_outlines(self._parts.get(ev.object_id, []), ev.hull)
+        outlines = confined_outlines(self._objects, ev.object_id, ev.hull)
         if outlines:
             self.log(
                 "/world/confined",

@@ -129,7 +129,6 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
                 )
             mark = dict(att.offsets)
         elif isinstance(e, ObjectConfined) and st.document is not None:
-            parts = next(o["parts"] for o in st.document["objects"] if o["id"] == e.object_id)
             shoves.append(
                 Frame(
                     f"step {e.step}: {e.object_id} between s and t wherever it goes",
@@ -137,7 +136,7 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
                     robot=st.robot,
                     confined=[
                         [(float(x), float(y)) for x, y in o]
-                        for o in confined_outlines(parts, e.hull)
+                        for o in confined_outlines(st.document["objects"], e.object_id, e.hull)
                     ],
                 )
             )

@@ -220,6 +220,36 @@ def test_every_view_draws_where_the_confined_object_can_go(tmp_path: Path) -> No
     )
 
 
+def test_a_proof_naming_an_object_the_scene_lacks_is_drawn_as_nothing(tmp_path: Path) -> None:
+    """A damaged log whose proof names no object of its scene: the validator says so, and
+    the views draw the proof's caption but no outline, in place of a traceback."""
+    import xml.etree.ElementTree as ET
+
+    from recorder.foxglove_view import SCENE_TOPIC, View
+    from replay.render import frames_of, render_svg
+
+    scene = load_scene(SCENES / "examples" / "jammed-bar.json")
+    _, events = run(scene)
+
+    def rename(e: Event) -> Event:
+        return dataclasses.replace(e, object_id="nope") if isinstance(e, ObjectConfined) else e
+
+    forged = _forge(events, rename)
+    found = report_of(forged, tmp_path / "nope.mcap")
+    assert any("'nope' is confined, but it is not a movable object" in v for v in found), found
+    log = read_log(tmp_path / "nope.mcap")
+    _, frames = frames_of(log)
+    proof = [f for f in frames if "nope" in f.caption]
+    assert len(proof) == 1 and proof[0].confined == []
+    root = ET.fromstring(render_svg(log))
+    assert not any(
+        p.get("stroke") == "#dc1e1e" for p in root.iter("{http://www.w3.org/2000/svg}polygon")
+    )
+    view = View()
+    drawn = [msg for ev in forged for topic, msg in view.draw(ev) if topic == SCENE_TOPIC]
+    assert not [e.id for m in drawn for e in m.entities if e.id.startswith("confined/")]
+
+
 def _record(events: list[Event], path: Path) -> Path:
     with McapSink(path) as sink:
         for e in events:
