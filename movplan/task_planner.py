@@ -258,16 +258,16 @@ class Roadmap:
 
     def free(self) -> np.ndarray:
         """Points clear of every movable too, where the robot walks without pushing."""
-        f = np.ones(len(self.pts), dtype=bool)
-        for near in self.reach.values():
-            f[near] = False
-        return f
+        return self._outside(self.reach)
 
     def clear_of_cores(self) -> np.ndarray:
         """Points outside every movable grown by ``Space.d``: where the robot's centre may
         stand, though an edge from one in a reach's margin may clip the object."""
+        return self._outside(self.core)
+
+    def _outside(self, sets: dict[int, np.ndarray]) -> np.ndarray:
         f = np.ones(len(self.pts), dtype=bool)
-        for near in self.core.values():
+        for near in sets.values():
             f[near] = False
         return f
 
@@ -438,14 +438,18 @@ class TaskPlanner:
         self._walks = got[1]
         return got[0]
 
-    def _walk_map(self) -> WalkMap | None:
-        free = self.map.free()
+    def _walk_map(
+        self, usable: np.ndarray | None = None, veto: np.ndarray | None = None
+    ) -> WalkMap | None:
+        """Dijkstra from the robot over the roadmap's ``usable`` points (default the free
+        ones), less the ``veto``ed edges."""
+        free = self.map.free() if usable is None else usable
         pen = np.where(free, 0.0, np.inf)
         at = self._attach(self.robot, None, free)
         if at is None:
             return None
         dist, pred = scipy.sparse.csgraph.dijkstra(
-            self.map.graph(pen), directed=False, indices=at[0], return_predecessors=True
+            self.map.graph(pen, veto), directed=False, indices=at[0], return_predecessors=True
         )
         return dist + at[1], pred, at[0]
 
@@ -459,19 +463,12 @@ class TaskPlanner:
         rm = self.map
         free = rm.free()
         ok = rm.clear_of_cores()
-        pen = np.where(ok, 0.0, np.inf)
         a, b = rm.edges[:, 0], rm.edges[:, 1]
         edgy = np.flatnonzero(ok[a] & ok[b] & ~(free[a] & free[b]))
         veto = np.zeros(len(rm.edges), dtype=bool)
         if len(edgy):
             veto[edgy] = ~self.space.segments_clear(rm.pts[a[edgy]], rm.pts[b[edgy]])
-        at = self._attach(self.robot, None, ok)
-        got: WalkMap | None = None
-        if at is not None:
-            dist, pred = scipy.sparse.csgraph.dijkstra(
-                rm.graph(pen, veto), directed=False, indices=at[0], return_predecessors=True
-            )
-            got = (dist + at[1], pred, at[0])
+        got = self._walk_map(ok, veto)
         if len(self._wide) >= WALK_MAPS:
             del self._wide[next(iter(self._wide))]
         self._wide[key] = got

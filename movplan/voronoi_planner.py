@@ -143,15 +143,12 @@ class Sites:
         self.points = pts
         #: the object each point is a site of (-1 to -4: the border's sides)
         self.label = np.repeat(edge_site, parts)
-        self.keep = list(keep)
         self.lo, self.hi = lo, hi
         self.triangulation = Triangulation(pts)
 
     def delete(self, gone: list[int]) -> None:
         """The sites of objects ``gone`` taken out."""
         self.triangulation.delete(np.isin(self.label, gone))
-        out = set(gone)
-        self.keep = [i for i in self.keep if i not in out]
 
 
 def build_diagram(
@@ -559,27 +556,22 @@ def plan_voronoi(
     final = world0.offsets.copy()
     #: the stretches (subgoal to subgoal) where L failed, for the diagrams after
     failed: list[tuple[Point, Point]] = []
-    sites: Sites | None = None
     polygons = part_polygons(scene)
+    # every object's sites, triangulated once: each level deletes the lightest ones' sites
+    sites = Sites(scene, list(range(len(scene.objects))), prm.voronoi_spacing)
     for level in range(len(weights) + 1):
         if status is not None:
             break
         if level > 0:
-            gone = [
-                scene.objects[i].id
-                for i in movable
-                if scene.objects[i].weight == weights[level - 1]
-            ]
+            lightest = [i for i in movable if scene.objects[i].weight == weights[level - 1]]
+            gone = [scene.objects[i].id for i in lightest]
             counters["objects_deleted"] += len(gone)
             out.emit(VoronoiObjectsDeleted(ctx.tick(), tuple(gone), float(weights[level - 1])))
+            sites.delete(lightest)
         keep = immovable + [
             i for i in movable if level == 0 or scene.objects[i].weight > weights[level - 1]
         ]
         solid = solid_of(scene, sorted(keep), polygons)
-        if sites is None:
-            sites = Sites(scene, sorted(keep), prm.voronoi_spacing)
-        else:
-            sites.delete(sorted(set(sites.keep) - set(keep)))
         diagram = _with_ends(
             build_diagram(scene, sorted(keep), prm, solid, sites),
             start,

@@ -65,6 +65,9 @@ class World:
         self.part_owner = np.array(
             [i for i, o in enumerate(scene.objects) for _ in o.parts], dtype=np.int64
         )
+        # an object's parts are one run of rows, in order: where each starts, how many
+        self._part_first = np.searchsorted(self.part_owner, np.arange(self.n))
+        self._part_count = np.bincount(self.part_owner, minlength=self.n)
         self.base_bounds = np.array([o.bounds() for o in scene.objects]).reshape(-1, 4)
         self._padded = pad([p for o in scene.objects for p in o.parts]) if self.n else None
         # each object's parts are its rows of the stack: padded once, not once an object
@@ -171,8 +174,9 @@ class World:
         out: Array = self.base_bounds + np.concatenate((self.offsets, self.offsets), axis=1)
         return out
 
-    def shifted(self, mask: NDArray[np.bool_] | None = None) -> Padded:
-        """All parts (or those selected by ``mask``), padded, at the current offsets."""
+    def shifted(self, mask: NDArray[np.bool_] | NDArray[np.intp] | None = None) -> Padded:
+        """All parts (or those ``mask`` selects: a mask or indices), padded, at the current
+        offsets."""
         assert self._padded is not None
         pd = self._padded
         owner = self.part_owner
@@ -219,8 +223,8 @@ class World:
                 return np.zeros((len(np.reshape(centers, (-1, 2))), 0))
 
             return nothing
-        mask, first = self._parts_of(objs)
-        shifted = self.shifted(mask)
+        rows, first = self._parts_of(objs)
+        shifted = self.shifted(rows)
         radius = self.radius
 
         def distances(centers: Array, refine_above: float = -np.inf) -> Array:
@@ -228,13 +232,14 @@ class World:
 
         return distances
 
-    def _parts_of(self, objs: NDArray[np.integer]) -> tuple[NDArray[np.bool_], NDArray[np.intp]]:
-        """Which parts belong to objects ``objs`` (sorted), and where each object's first
-        part is among them: a union per object for ``union_point_distances``."""
-        chosen = np.zeros(self.n, dtype=bool)
-        chosen[objs] = True
-        mask = chosen[self.part_owner]
-        return mask, np.searchsorted(self.part_owner[mask], objs)
+    def _parts_of(self, objs: NDArray[np.integer]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """The rows of the parts of objects ``objs`` (sorted, distinct), in order, and where
+        each object's first part is among them: a union per object for
+        ``union_point_distances``."""
+        counts = self._part_count[objs]
+        first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp)
+        rows = np.repeat(self._part_first[objs] - first, counts) + np.arange(int(counts.sum()))
+        return rows.astype(np.intp), first
 
     def robot_overlap_entries(
         self, centers: Array, block: float = 4.0, exact: bool = True
@@ -268,10 +273,9 @@ class World:
         # every part where it stands, once: each block takes its objects' rows
         placed = self.shifted()
         refine = -np.inf if exact else 0.0
-        side = int(key[:, 1].max()) + 1
-        start, members = _buckets(part_lo, part_hi, origin, block, key.max(axis=0))
-        part_first = np.searchsorted(self.part_owner, np.arange(self.n))
-        part_count = np.bincount(self.part_owner, minlength=self.n)
+        top = key.max(axis=0)
+        side = int(top[1]) + 1
+        start, members = _buckets(part_lo, part_hi, origin, block, top)
         for rows in np.split(order, cut):
             bp = pts[rows]
             at = int(key[rows[0], 0]) * side + int(key[rows[0], 1])
@@ -287,10 +291,8 @@ class World:
             if not len(cand):
                 continue
             objs = np.unique(self.part_owner[cand])
-            counts = part_count[objs]
-            first = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp)
-            idx = np.repeat(part_first[objs] - first, counts) + np.arange(int(counts.sum()))
-            d = union_point_distances(bp, r, take(placed, idx), first, refine)
+            parts, first = self._parts_of(objs)
+            d = union_point_distances(bp, r, take(placed, parts), first, refine)
             ri, ci = np.nonzero(d < 0.0)
             found_rows.append(rows[ri])
             found_cols.append(objs[ci])
