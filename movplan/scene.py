@@ -8,7 +8,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -349,12 +349,7 @@ def mirrored(doc: dict[str, Any], axis: str) -> dict[str, Any]:
         q[k] = min(max(lo + hi - q[k], lo), hi)
         return q
 
-    out: dict[str, Any] = json.loads(json.dumps(doc))
-    out["robot"]["start"] = flip(doc["robot"]["start"])
-    out["robot"]["goal"] = flip(doc["robot"]["goal"])
-    for obj, was in zip(out["objects"], doc["objects"], strict=True):
-        obj["parts"] = [[flip(p) for p in reversed(part)] for part in was["parts"]]
-    return out
+    return _moved(doc, flip, workspace=False)
 
 
 def transposed(doc: dict[str, Any]) -> dict[str, Any]:
@@ -366,13 +361,23 @@ def transposed(doc: dict[str, Any]) -> dict[str, Any]:
     def swap(p: list[float]) -> list[float]:
         return [p[1], p[0], *p[2:]]
 
+    return _moved(doc, swap, workspace=True)
+
+
+def _moved(
+    doc: dict[str, Any], f: Callable[[list[float]], list[float]], *, workspace: bool
+) -> dict[str, Any]:
+    """A copy of ``doc`` with the isometry ``f`` applied to the robot's start and goal and
+    to every part's points, reversed (``f`` turns them the other way round), and to the
+    workspace's corners if ``workspace``."""
     out: dict[str, Any] = json.loads(json.dumps(doc))
-    out["workspace"]["min"] = swap(doc["workspace"]["min"])
-    out["workspace"]["max"] = swap(doc["workspace"]["max"])
-    out["robot"]["start"] = swap(doc["robot"]["start"])
-    out["robot"]["goal"] = swap(doc["robot"]["goal"])
+    if workspace:
+        out["workspace"]["min"] = f(doc["workspace"]["min"])
+        out["workspace"]["max"] = f(doc["workspace"]["max"])
+    out["robot"]["start"] = f(doc["robot"]["start"])
+    out["robot"]["goal"] = f(doc["robot"]["goal"])
     for obj, was in zip(out["objects"], doc["objects"], strict=True):
-        obj["parts"] = [[swap(p) for p in reversed(part)] for part in was["parts"]]
+        obj["parts"] = [[f(p) for p in reversed(part)] for part in was["parts"]]
     return out
 
 
