@@ -12,7 +12,6 @@ from typing import NamedTuple
 from movplan.bench import paper_scenes
 from movplan.params import resolve_params
 from movplan.planner import plan
-from movplan.run import PlanResult
 from movplan.scene import ORIENTATIONS, Scene, load_scene, oriented, parse_scene
 from movplan.warehouse import make_warehouse
 from recorder.mcap_sink import McapSink
@@ -113,7 +112,6 @@ def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[Turned]
     solved count of the runs not proved impossible, the logs failing ``--physical``, the
     median and worst planning time. Returns the runs."""
     from movplan.bundled import scenes_root
-    from movplan.events import ObjectConfined
 
     worlds = sorted((scenes_root() / "bench" / "moghaddam-2016").glob("*.json"))
     worlds = worlds[:1] if quick else worlds
@@ -129,20 +127,18 @@ def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[Turned]
             cells = []
             for code in ORIENTATIONS:
                 scene = parse_scene(oriented(doc, code), f"{path.stem}-{code or 'o'}")
-                status, _, t, ok, remote, res = _mode_run(scene, "executable", 0, 1, Path(tmp))
-                log = read_log(Path(tmp) / f"{scene.name}-executable-0.mcap")
-                proved = any(isinstance(e, ObjectConfined) for e in log.events)
+                got = _mode_run(scene, "executable", 0, 1, Path(tmp))
                 run = Turned(
                     path.stem,
                     code,
-                    status,
-                    proved,
-                    int(res.counters["clear_tasks"]),
-                    t,
-                    ok and not remote,
+                    got.status,
+                    got.proved,
+                    got.subtasks,
+                    got.time_s,
+                    got.valid and not got.remote,
                 )
                 runs.append(run)
-                word = "proved" if proved else short.get(status, status)
+                word = "proved" if run.proved else short.get(run.status, run.status)
                 cells.append(f"{word} {run.subtasks}" + ("" if run.valid else " INVALID"))
             echo(f"  {path.stem:<8}" + "".join(f" {c:>12}" for c in cells))
     open_runs = [r for r in runs if not r.proved]
@@ -159,13 +155,27 @@ def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[Turned]
     return runs
 
 
-def _mode_run(
-    scene: Scene, mode: str, seed: int, repeats: int, tmp: Path
-) -> tuple[str, float | None, float, bool, int, PlanResult]:
-    """One scene in one mode: status, cost (None without a plan), median planning time
-    (of ``repeats`` runs with no sink: the recorded run's time includes writing its log),
-    whether the log validates with ``--physical``'s rules, its remote pushes, and the
-    recorded run's result."""
+class ModeRun(NamedTuple):
+    """One scene in one mode (``_mode_run``)."""
+
+    status: str
+    #: None without a plan
+    cost: float | None
+    #: median planning time of the runs with no sink (the recorded run's includes its log)
+    time_s: float
+    #: the log validates with ``--physical``'s rules
+    valid: bool
+    remote: int
+    #: the task states expanded (0 in the paper's mode)
+    subtasks: int
+    #: no plan, proved before the search (``ObjectConfined``)
+    proved: bool
+
+
+def _mode_run(scene: Scene, mode: str, seed: int, repeats: int, tmp: Path) -> ModeRun:
+    """One scene in one mode, recorded and validated, then timed ``repeats`` times."""
+    from movplan.events import ObjectConfined
+
     from .validate import remote_pushes
 
     params = resolve_params(scene.planner, seed=seed, mode=mode)
@@ -177,7 +187,9 @@ def _mode_run(
     remote = remote_pushes(log) or []
     ok = validate(log, physical=True).ok
     cost = res.cost.total if res.status == "success" else None
-    return res.status, cost, statistics.median(times), ok, len(remote), res
+    subtasks = res.counters.get("clear_tasks", 0) or 0
+    proved = any(isinstance(e, ObjectConfined) for e in log.events)
+    return ModeRun(res.status, cost, statistics.median(times), ok, len(remote), subtasks, proved)
 
 
 def bench_modes(
@@ -199,7 +211,7 @@ def bench_modes(
     worlds = sorted((root / "bench" / "moghaddam-2016").glob("*.json"))
     paths += worlds[:3] if quick else worlds
     modes = ("chen-hwang", "executable")
-    rows: dict[str, list[tuple[str, float | None, float, bool, int]]] = {m: [] for m in modes}
+    rows: dict[str, list[ModeRun]] = {m: [] for m in modes}
 
     def prepared(scene: Scene) -> Scene:
         return scene if mirror is None else parse_scene(oriented(scene.document, mirror))
@@ -212,21 +224,20 @@ def bench_modes(
             scene = prepared(load_scene(path))
             cells = []
             for mode in modes:
-                row = _mode_run(scene, mode, 0, repeats, Path(tmp))[:5]
+                row = _mode_run(scene, mode, 0, repeats, Path(tmp))
                 rows[mode].append(row)
-                status, cost, t, ok, remote = row
-                shown = f"{cost:7.2f}" if cost is not None else f"{'-':>7}"
+                shown = f"{row.cost:7.2f}" if row.cost is not None else f"{'-':>7}"
                 cells.append(
-                    f"{status:<16} {shown} {t * 1000:7.0f} ms"
-                    + ("" if ok else " INVALID")
-                    + (f" remote {remote}" if remote else "")
+                    f"{row.status:<16} {shown} {row.time_s * 1000:7.0f} ms"
+                    + ("" if row.valid else " INVALID")
+                    + (f" remote {row.remote}" if row.remote else "")
                 )
             echo(f"  {scene.name:<16} {cells[0]:<38} {cells[1]}")
         for mode in modes:
             got = rows[mode]
-            solved = sum(r[0] == "success" for r in got)
-            ts = sorted(r[2] for r in got)
-            invalid = sum(not r[3] for r in got)
+            solved = sum(r.status == "success" for r in got)
+            ts = sorted(r.time_s for r in got)
+            invalid = sum(not r.valid for r in got)
             echo(
                 f"  {mode:<12} solved {solved}/{len(got)}, planning median "
                 f"{statistics.median(ts) * 1000:.0f} ms, worst {ts[-1] * 1000:.0f} ms, "
@@ -238,7 +249,7 @@ def bench_modes(
             remote_plans = solved = 0
             for seed in range(n):
                 wh = prepared(parse_scene(make_warehouse(20.0, 60, seed=seed)))
-                status, _, _, _, remote, _ = _mode_run(wh, mode, 0, 1, Path(tmp))
-                solved += status == "success"
-                remote_plans += remote > 0
+                got_wh = _mode_run(wh, mode, 0, 1, Path(tmp))
+                solved += got_wh.status == "success"
+                remote_plans += got_wh.remote > 0
             echo(f"  {mode:<12} solved {solved}/{n}, plans with a remote push {remote_plans}")
