@@ -216,9 +216,6 @@ class Roadmap:
             for sh, m in zip(space.shape, space.movable, strict=True)
         ]
         self.reach: dict[int, np.ndarray] = {}
-        #: the points of each reach inside the object grown by ``Space.d`` itself: the
-        #: rest of the reach (its margin) is clear of the object, only edges there may not be
-        self.core: dict[int, np.ndarray] = {}
         for i, m in enumerate(space.movable):
             if m:
                 self.update(i)
@@ -243,9 +240,6 @@ class Roadmap:
             p = self.pts[near]
             near = near[shapely.contains_xy(g, p[:, 0] - dx, p[:, 1] - dy)]
         self.reach[i] = near
-        core = self.space.inflated0[i]
-        p = self.pts[near]
-        self.core[i] = near[shapely.intersects_xy(core, p[:, 0] - dx, p[:, 1] - dy)]
 
     def penalty(self, closed_objects: set[int]) -> np.ndarray:
         """Extra cost per unit length at each point (inf: closed)."""
@@ -261,9 +255,17 @@ class Roadmap:
         return self._outside(self.reach)
 
     def clear_of_cores(self) -> np.ndarray:
-        """Points outside every movable grown by ``Space.d``: where the robot's centre may
-        stand, though an edge from one in a reach's margin may clip the object."""
-        return self._outside(self.core)
+        """Points outside every movable grown by ``Space.d`` itself, not by the reach's
+        margin too: where the robot's centre may stand, though an edge from one in a
+        margin may clip the object (asked only by the walk map through the margins, so
+        found here, not kept up to date as each object moves)."""
+        core: dict[int, np.ndarray] = {}
+        for i, near in self.reach.items():
+            g = self.space.inflated0[i]
+            dx, dy = self.space.offsets[i]
+            p = self.pts[near]
+            core[i] = near[shapely.intersects_xy(g, p[:, 0] - dx, p[:, 1] - dy)]
+        return self._outside(core)
 
     def _outside(self, sets: dict[int, np.ndarray]) -> np.ndarray:
         f = np.ones(len(self.pts), dtype=bool)
