@@ -183,13 +183,14 @@ def test_stale_partials_of_dead_processes_are_removed(tmp_path: Path) -> None:
 
 def test_sigterm_finishes_the_run_as_interrupted(tmp_path: Path) -> None:
     """What a CI timeout sends: the run ends after the current local move, with status
-    interrupted and a finished, valid log."""
+    interrupted and a finished, valid log. The signal goes as soon as the log's partial file
+    exists (the handler is in by then): a wait after it raced the run on a fast machine,
+    where Fig. 5 at this step plans in about 0.35 s."""
     out = tmp_path / "run.mcap"
-    proc = movplan_process("plan", FIG5, "--out", str(out), "-p", "step=0.01")
+    proc = movplan_process("plan", FIG5, "--out", str(out), "-p", "step=0.002")
     deadline = time.monotonic() + 60
     while not list(tmp_path.glob(".run.mcap.partial-*")) and time.monotonic() < deadline:
-        time.sleep(0.02)
-    time.sleep(0.3)
+        time.sleep(0.005)
     proc.send_signal(signal.SIGTERM)
     stdout, _ = proc.communicate(timeout=120)
     assert proc.returncode == 1, stdout
