@@ -364,18 +364,6 @@ class ClearTask(Event):
 
 
 @dataclass(frozen=True, slots=True)
-class SearchBroadened(Event):
-    """Executable mode: every task state was expanded and none reached the goal, so the
-    search widens its branching to ``breadth`` (one more child of each kind a subtask
-    makes) and expands ``states`` again, those it expanded since it last widened; each
-    such expansion's ``ClearTask`` lists only the children not made before."""
-
-    topic: ClassVar[str] = "/task/broadened"
-    breadth: int
-    states: tuple[int, ...]
-
-
-@dataclass(frozen=True, slots=True)
 class PushMade(Event):
     """Executable mode: the robot, at ``contact``, drives ``chain`` (the object it touches
     first, then those each touches ahead) by ``shift``; the chain's ``ObjectMoved`` events
@@ -437,7 +425,6 @@ EVENT_TYPES: tuple[type[Event], ...] = (
     ObjectConfined,
     TaskRoute,
     ClearTask,
-    SearchBroadened,
     PushMade,
     PullMade,
     RobotMoved,
@@ -513,7 +500,6 @@ __all__ = [
     "RunManifest",
     "RunResult",
     "SceneLoaded",
-    "SearchBroadened",
     "ShoveAsideCall",
     "ShoveOutcome",
     "Sink",

@@ -32,9 +32,6 @@ History (``CHANGELOG.md`` says more):
   the way wherever it can be pushed: ``ObjectConfined`` (topic ``/task/confined``), then the
   ``no_path`` result with no task state. Runs without such a proof write the messages r5
   wrote.
-- ``movplan.log/1`` r7: the executable mode's search widening its branching when it has run
-  dry: ``SearchBroadened`` (topic ``/task/broadened``), after which the states it names may be
-  expanded a second time. Runs whose search never runs dry write the messages r6 wrote.
 
 The schemas a log carries are generated from the event annotations (``movplan.codec``) and
 must equal the files checked in under ``movplan/schemas/log-1/``: a test holds the two equal,

@@ -36,7 +36,6 @@ from .events import (
     RunManifest,
     RunResult,
     SceneLoaded,
-    SearchBroadened,
     ShoveAsideCall,
     SlideProgress,
     SubgoalPromoted,
@@ -115,8 +114,6 @@ class RunState:
     push: PushMade | PullMade | None = None
     #: the proof that ended the run before its search, if one did
     confined: ObjectConfined | None = None
-    #: how many times the search widened its branching (``SearchBroadened``)
-    breadth: int = 0
     executable: dict[str, int] = field(default_factory=lambda: zero_counts(ExecutableCounters))
 
     def apply(self, seq: int, ev: Event) -> None:
@@ -220,10 +217,6 @@ def _confined(st: RunState, seq: int, ev: ObjectConfined) -> None:
     st.confined = ev
 
 
-def _broadened(st: RunState, seq: int, ev: SearchBroadened) -> None:
-    st.breadth = ev.breadth
-
-
 def _route(st: RunState, seq: int, ev: TaskRoute) -> None:
     st.executable["routes"] += 1
     st.route = ev.path
@@ -314,7 +307,6 @@ _APPLY: dict[type[Event], Callable[[RunState, int, Any], None]] = {
     ObjectConfined: _confined,
     TaskRoute: _route,
     ClearTask: _clear,
-    SearchBroadened: _broadened,
     PushMade: _push,
     PullMade: _pull,
     RobotMoved: _robot_moved,

@@ -18,12 +18,7 @@ routes), greedy best-first on the route's estimate (``GREED``):
    stretch of route, and the farthest pushes on other headings; the pushes of another
    object out of the way of a push it stopped (one level deeper); and the same state with
    X kept out of the routes.
-3. **Broaden.** When every state is expanded with no plan found and budget left, the
-   search widens its branching by one of each kind of child (``BROADEN``) and expands
-   the states it expanded again, in its order (``SearchBroadened``): a child made before
-   is not made twice, so only the wider choices are new (iterative broadening, Ginsberg
-   and Harvey 1992).
-4. **Execute.** The branch to the first state whose route meets no movable is executed:
+3. **Execute.** The branch to the first state whose route meets no movable is executed:
    each push's approach (a free path, string-pulled), the push (``PushMade``, then an
    ``ObjectMoved`` per member, then the robot's ``push`` motion), and the route to the goal.
 
@@ -60,7 +55,6 @@ from .events import (
     PushMade,
     RobotMoved,
     RobotPurpose,
-    SearchBroadened,
     Sink,
     TaskRoute,
 )
@@ -153,13 +147,6 @@ IMPROVE_FROM = 2
 #: (mog25 23.79 against 31.65, mirrored mog03 15.16 against 21.33; mog13 17.59 against
 #: 11.12 the other way) and 820.2 in session 11's weighted search
 IMPROVE_GREED = 1.0
-#: times the search may widen its branching by one child of each kind (clearing,
-#: advancing, displacing pushes, objects making way, contacts to open) and go over the
-#: states it expanded again, when every state is expanded with no plan found. On the 15
-#: Moghaddam worlds with start and goal swapped, in the eight orientations, the one widening
-#: solves the three that ended no_path (mog15, mog17 x and txy), and a second found nothing
-#: more
-BROADEN = 1
 #: bytes a roadmap point costs while planning (its coordinates, about 4 edges with their
 #: lengths and exact checks, the sparse graph, the Dijkstras' arrays): the 50 m warehouse's
 #: 57,477 points took 80 MB above the interpreter, rounded up
@@ -332,8 +319,6 @@ class TaskPlanner:
         self._walks: Walks = {}
         self._wide: dict[tuple[object, ...], WalkMap | None] = {}
         self.counts = zero_counts(ExecutableCounters)
-        #: how many times the branching has been widened (``BROADEN``)
-        self.breadth = 0
         ux = [
             (math.cos(2 * math.pi * k / HEADINGS), math.sin(2 * math.pi * k / HEADINGS))
             for k in range(HEADINGS)
@@ -680,15 +665,15 @@ class TaskPlanner:
                             farthest.append(o)
         if clearing:
             out.outcome = "cleared"
-            out.options = _distinct(sorted(clearing, key=lambda o: o.cost), CLEARING + self.breadth)
+            out.options = _distinct(sorted(clearing, key=lambda o: o.cost), CLEARING)
             return out
         if advancing:
             ranked = [o for _, o in sorted(advancing, key=lambda go: (-go[0], go[1].cost))]
             out.outcome = "advanced"
-            out.options = _distinct(ranked, ADVANCING + self.breadth)
+            out.options = _distinct(ranked, ADVANCING)
         # pushes that only move the object elsewhere: the next state's route judges them
         far = sorted(farthest, key=lambda o: (-o.push.distance, o.cost))
-        out.options += _distinct(far, DISPLACING + self.breadth, taken=out.options)
+        out.options += _distinct(far, DISPLACING, taken=out.options)
         if depth < MAX_SUBTASK_DEPTH:
             tried: set[int] = set()
             for _, u, chain, s0, s1, reg in sorted(stopped, key=lambda t: t[0]):
@@ -700,12 +685,12 @@ class TaskPlanner:
                 sub = self.clear(y, Region(way, by_reach=False), depth + 1)
                 out.candidates += sub.candidates
                 out.making_way += [o for o in sub.options if not set(o.push.chain) & set(chain)]
-                if len(tried) == MAKING_WAY + self.breadth:
+                if len(tried) == MAKING_WAY:
                     break
             # the objects in the way of the robot to a contact it cannot reach
             # those a push from would move its chain by a step: asked until ACCESS are found
             movable_from = (c for c, chain, u in unreached if sp.sweep_clear(chain, u * step))
-            for c in itertools.islice(movable_from, ACCESS + self.breadth):
+            for c in itertools.islice(movable_from, ACCESS):
                 found = self.route(target=c, closed=self.closed | {x})
                 if found is None:
                     continue
@@ -884,20 +869,7 @@ class TaskPlanner:
         best: Node | None = None
         stop_at = 0
         exhausted = False
-        #: the states expanded at this breadth, in order
-        expanded: list[int] = []
-        while True:
-            if not heap:
-                if best is not None or not expanded or self.breadth >= BROADEN:
-                    break
-                if expansions >= self.prm.max_subtasks:
-                    exhausted = True
-                    break
-                self.breadth += 1
-                ctx.sink.emit(SearchBroadened(ctx.tick(), self.breadth, tuple(expanded)))
-                heap = [(_rank(nodes[i], greed), i) for i in expanded]
-                heapq.heapify(heap)
-                expanded = []
+        while heap:
             _, nid = heapq.heappop(heap)
             node = nodes[nid]
             if node.blocker is None:
@@ -924,7 +896,6 @@ class TaskPlanner:
             if cancel is not None and cancel():
                 return "interrupted", []
             expansions += 1
-            expanded.append(nid)
             self.load(node)
             x, rest = self.subtask(node)
             task = self.clear(x, rest)

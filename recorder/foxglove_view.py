@@ -41,7 +41,6 @@ from movplan.events import (
     RunManifest,
     RunResult,
     SceneLoaded,
-    SearchBroadened,
     ShoveAsideCall,
     SlideProgress,
     SubgoalSampled,
@@ -241,12 +240,6 @@ class View:
                     self._log(f"clear {ev.object_id} (state {ev.node}): {ev.outcome}", name),
                 )
             )
-        elif isinstance(ev, SearchBroadened):
-            text = (
-                f"no plan yet: the search widens to breadth {ev.breadth}, "
-                f"{len(ev.states)} states again"
-            )
-            out.append((LOG_TOPIC, self._log(text, name)))
         elif isinstance(ev, PushMade):
             text = f"push {' + '.join(ev.chain)} by {math.hypot(*ev.shift):.3f}"
             out.append((LOG_TOPIC, self._log(text, name)))

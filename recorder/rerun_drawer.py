@@ -32,7 +32,6 @@ from movplan.events import (
     RunManifest,
     RunResult,
     SceneLoaded,
-    SearchBroadened,
     ShoveAsideCall,
     SlideProgress,
     SubgoalPromoted,
@@ -528,13 +527,6 @@ class RerunDrawer:
         )
         self._stats()
 
-    def on_SearchBroadened(self, ev: SearchBroadened) -> None:
-        self.text(
-            f"every task state expanded, no plan: the search widens to breadth {ev.breadth} "
-            f"and expands {len(ev.states)} states again",
-            "WARN",
-        )
-
     def _arrow(self, contact: Point, shift: Point, color: Any, label: str) -> None:
         """A push's or a pull's arrow: from the contact, by the shift."""
         self.log(
@@ -596,7 +588,6 @@ HANDLERS: dict[type[Event], Callable[[RerunDrawer, Any], None]] = {
     ObjectConfined: RerunDrawer.on_ObjectConfined,
     TaskRoute: RerunDrawer.on_TaskRoute,
     ClearTask: RerunDrawer.on_ClearTask,
-    SearchBroadened: RerunDrawer.on_SearchBroadened,
     PushMade: RerunDrawer.on_PushMade,
     PullMade: RerunDrawer.on_PullMade,
     RobotMoved: RerunDrawer.on_RobotMoved,

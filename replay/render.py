@@ -30,7 +30,6 @@ from movplan.events import (
     RobotMoved,
     RunResult,
     SceneLoaded,
-    SearchBroadened,
     ShoveAsideCall,
     SlideProgress,
     SubgoalSampled,
@@ -71,7 +70,6 @@ DRAWN: frozenset[type[Event]] = frozenset(
         LocalMoveAttempt,
         ObjectConfined,
         TaskRoute,
-        SearchBroadened,
         PushMade,
         PullMade,
         ObjectMoved,
@@ -196,8 +194,7 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
         Frame(
             f"step {events[-1].step}: {status}"
             # a run without a plan has no cost: its zero would read as a free plan
-            + (f", cost {result.cost['total']:.2f}" if result and status == "success" else "")
-            + (f" (search widened {st.breadth}x)" if st.breadth else ""),
+            + (f", cost {result.cost['total']:.2f}" if result and status == "success" else ""),
             state,
             # without a plan the robot never left s
             robot=path[-1] if path else (float(start[0]), float(start[1])),

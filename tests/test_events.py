@@ -25,14 +25,11 @@ def recorded_events() -> list[Event]:
         ("examples/doorway", "grid", "executable"),
         ("examples/dead-end", "grid", "executable"),  # a pull
         ("examples/jammed-bar", "grid", "executable"),  # a proof that there is no plan
-        ("examples/dead-end", "grid", "executable-push"),  # no pull: the search widens
     )
     for name, planner, mode in runs:
         sink = MemorySink()
         scene = load_scene(SCENES / f"{name}.json")
-        how = {"mode": "executable", "manipulation": "push"} if mode == "executable-push" else {}
-        prm = resolve_params(scene.planner, global_planner=planner, **({"mode": mode} | how))
-        plan(scene, prm, sink=sink)
+        plan(scene, resolve_params(scene.planner, global_planner=planner, mode=mode), sink=sink)
         events += sink.events
     return events
 

@@ -796,8 +796,8 @@ def test_the_robot_walks_between_an_object_and_a_wall_closer_than_the_margin(
     pulled, the way to table_02 passes between table_01's corner and a wall's, where no
     roadmap point lies outside table_01's reach with its margin. The walk map through the
     margins (each edge there checked against the movables) finds it, and the plan
-    validates physically; without it (and without the widening that a search run dry
-    makes) no contact of table_02 is reached and the search ends at once with no plan."""
+    validates physically; without it no contact of table_02 is reached and the search
+    ends at once with no plan."""
     import movplan.task_planner as task_planner
     from movplan.scene import oriented
 
@@ -812,7 +812,6 @@ def test_the_robot_walks_between_an_object_and_a_wall_closer_than_the_margin(
     assert report.ok, [str(v) for v in report.violations]
     assert remote_pushes(log) == []
     monkeypatch.setattr(task_planner.TaskPlanner, "_wide_walk_map", lambda self: None)
-    monkeypatch.setattr(task_planner, "BROADEN", 0)
     res = plan(scene, prm, sink=MemorySink())
     assert res.status == "no_path" and res.counters["clear_tasks"] == 2
 

@@ -19,11 +19,6 @@ where it stood and the object against the robot where it went.
 An ``ObjectConfined`` ends the run before its search: it comes before any task state, names
 a movable whose offsets' hull holds its own place, is the proof ``movplan.confinement``
 derives from the scene alone, and no task state follows it.
-
-A ``SearchBroadened`` widens the search when it has run dry: every state routed across a
-movable has been expanded (and every state the last widening named, again), its breadth is
-one more than the last, and the states it names are exactly those expanded since the last
-widening, in order. Only those may then be expanded a second time, once each.
 """
 
 from __future__ import annotations
@@ -35,15 +30,7 @@ from typing import Any
 import shapely
 
 from movplan.confinement import confinement
-from movplan.events import (
-    ClearTask,
-    ObjectConfined,
-    PullMade,
-    PushMade,
-    RobotMoved,
-    SearchBroadened,
-    TaskRoute,
-)
+from movplan.events import ClearTask, ObjectConfined, PullMade, PushMade, RobotMoved, TaskRoute
 from movplan.geometry import generalized_distance
 from movplan.push import Space
 from movplan.scene import Scene
@@ -71,11 +58,6 @@ class PushCheck:
         self.routes: dict[int, TaskRoute] = {}
         self.children: dict[int, int] = {}  # child -> the node whose expansion made it
         self.expanded: set[int] = set()
-        #: the search's breadth, the states expanded since it last widened, and those its
-        #: last widening allows to be expanded again that have not been yet
-        self.breadth = 0
-        self.since: list[int] = []
-        self.again: set[int] = set()
         #: the proof that ended the run before its search
         self.proof: ObjectConfined | None = None
 
@@ -134,7 +116,7 @@ class PushCheck:
         the objects its route crosses; its children are new states."""
         ck = self.ck
         route = self.routes.get(ev.node)
-        if route is None or (ev.node in self.expanded and ev.node not in self.again):
+        if route is None or ev.node in self.expanded:
             ck.add(seq, f"task state {ev.node} expanded without a route, or twice")
         elif ev.object_id not in route.blockers:
             ck.add(
@@ -142,34 +124,10 @@ class PushCheck:
                 f"subtask clears {ev.object_id!r}, which state {ev.node}'s route does not cross",
             )
         self.expanded.add(ev.node)
-        self.again.discard(ev.node)
-        self.since.append(ev.node)
         for c in ev.children:
             if c in self.children or c in self.routes:
                 ck.add(seq, f"task state {c} made twice")
             self.children[c] = ev.node
-
-    def broadened(self, seq: int, ev: SearchBroadened) -> None:
-        """The search widens: only once it has run dry, one breadth at a time, over the
-        states it expanded since it last did."""
-        ck = self.ck
-        if self.proof is not None:
-            ck.add(seq, "the search widened after the run was proved to have no plan")
-        if ev.breadth != self.breadth + 1:
-            ck.add(seq, f"the search widened to breadth {ev.breadth} from breadth {self.breadth}")
-        if self.again:
-            ck.add(
-                seq,
-                f"the search widened again before expanding state {min(self.again)} a second time",
-            )
-        if list(ev.states) != self.since:
-            ck.add(seq, "the states the search widened over are not those it expanded since")
-        waiting = sorted(
-            n for n, r in self.routes.items() if r.path and r.blockers and n not in self.expanded
-        )
-        if waiting:
-            ck.add(seq, f"the search widened with task state {waiting[0]} never expanded")
-        self.breadth, self.again, self.since = ev.breadth, set(ev.states), []
 
     def begin(
         self, seq: int, ev: PushMade, robot: Sequence[float], offsets: dict[str, Any]

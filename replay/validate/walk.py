@@ -22,7 +22,6 @@ from movplan.events import (
     RunManifest,
     RunResult,
     SceneLoaded,
-    SearchBroadened,
     ShoveAsideCall,
     SlideProgress,
     SubgoalPromoted,
@@ -76,7 +75,6 @@ RULES: dict[type[Event], str] = {
     ObjectConfined: "pushes.PushCheck.confined: before the search, re-derived from the scene",
     TaskRoute: "pushes.PushCheck.route: from the robot to the goal, crossing movables",
     ClearTask: "pushes.PushCheck.clear; its outcomes counted against the result's counters",
-    SearchBroadened: "pushes.PushCheck.broadened: once the search ran dry, over what it expanded",
     PushMade: "pushes.PushCheck.begin: contact, chain, weight, capacity",
     PullMade: "pushes.PushCheck.begin_pull: contact, weight, capacity; robot first",
     RobotMoved: "continuity, calls.GeometryCheck.robot_motion, pushes.PushCheck.robot",
@@ -84,7 +82,7 @@ RULES: dict[type[Event], str] = {
 }
 #: the events of one mode only (``params.mode``): in a run of the other they are violations
 EXECUTABLE_ONLY: frozenset[type[Event]] = frozenset(
-    {ObjectConfined, TaskRoute, ClearTask, SearchBroadened, PushMade, PullMade, RobotMoved}
+    {ObjectConfined, TaskRoute, ClearTask, PushMade, PullMade, RobotMoved}
 )
 #: the events both modes write; every other one belongs to the paper's
 BOTH_MODES: frozenset[type[Event]] = frozenset({RunManifest, SceneLoaded, ObjectMoved, RunResult})
@@ -193,8 +191,6 @@ def check_events(
             pushes.route(seq, ev)
         elif isinstance(ev, ClearTask):
             pushes.clear(seq, ev)
-        elif isinstance(ev, SearchBroadened):
-            pushes.broadened(seq, ev)
         elif isinstance(ev, PushMade):
             pushes.begin(seq, ev, robot, rec.offsets)
         elif isinstance(ev, PullMade):
