@@ -42,6 +42,11 @@ Point = tuple[float, float]
 #: how far off the push's heading the robot's way into the object at a contact may be:
 #: within it the object goes where it is pushed (no slipping off the robot's front)
 CONTACT_CONE = 45.0
+#: how far a contact's way in may fall short of the cone's edge in cosine and count as on it:
+#: the 16 headings' diagonals meet an axis-parallel face exactly on the edge, and their sine
+#: and cosine round apart (sin(pi/4) < cos(pi/4) in doubles), which without it would accept
+#: a diagonal push from a face on one side of an object and refuse its mirror image
+CONE_SLACK = 1e-9
 #: offset outlines kept (their points and ways in) before the cache starts again
 RIM_CACHE = 4096
 #: shrunk sweeps kept before the cache starts again: a state's subtask probes the pushes
@@ -328,7 +333,7 @@ class Space:
         (the push that turns an object least, were it free to turn); the first ``limit``."""
         pts, inward, c = self._rim(i, spacing)
         n = len(pts)
-        ok = inward @ u >= math.cos(math.radians(CONTACT_CONE))
+        ok = inward @ u >= math.cos(math.radians(CONTACT_CONE)) - CONE_SLACK
         across = np.abs((pts - c) @ np.array([-u[1], u[0]]))
         order = np.lexsort((np.arange(n), across))
         order = order[ok[order]][:limit]

@@ -397,6 +397,15 @@ def oriented(doc: dict[str, Any], code: str) -> dict[str, Any]:
     return out
 
 
+def reversed_task(doc: dict[str, Any]) -> dict[str, Any]:
+    """A scene document with the robot's start and goal swapped: the same world, the task
+    the other way. Unlike a turn it need not keep a plan (pushes do not run backwards),
+    but a world's author solved it one way only, so it asks what nobody tuned on."""
+    out: dict[str, Any] = json.loads(json.dumps(doc))
+    out["robot"]["start"], out["robot"]["goal"] = doc["robot"]["goal"], doc["robot"]["start"]
+    return out
+
+
 def load_scene(path: str | Path) -> Scene:
     """Read and check a scene file; every failure is a :class:`SceneError` naming the file.
     A ``.svg`` file is a namosim scenario, imported with the default rules

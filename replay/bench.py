@@ -12,7 +12,7 @@ from typing import NamedTuple
 from movplan.bench import paper_scenes
 from movplan.params import resolve_params
 from movplan.planner import plan
-from movplan.scene import ORIENTATIONS, Scene, load_scene, oriented, parse_scene
+from movplan.scene import ORIENTATIONS, Scene, load_scene, oriented, parse_scene, reversed_task
 from movplan.warehouse import make_warehouse
 from recorder.mcap_sink import McapSink
 
@@ -105,18 +105,25 @@ class Turned(NamedTuple):
     valid: bool
 
 
-def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[Turned]:
+def bench_orientations(
+    quick: bool, echo: Callable[[str], None], reverse: bool = False
+) -> list[Turned]:
     """The executable mode on the Moghaddam worlds in all eight orientations
     (``movplan.scene.ORIENTATIONS``), seed 0, one run each: what it solves should not hang on
-    which way a world faces. A row per world (each orientation's outcome and subtasks), the
-    solved count of the runs not proved impossible, the logs failing ``--physical``, the
-    median and worst planning time. Returns the runs."""
+    which way a world faces. ``reverse``: each world's start and goal swapped first
+    (``movplan.scene.reversed_task``), the tasks nobody set. A row per world (each
+    orientation's outcome and subtasks), the solved count of the runs not proved impossible,
+    the logs failing ``--physical``, the median and worst planning time. Returns the runs."""
     from movplan.bundled import scenes_root
 
     worlds = sorted((scenes_root() / "bench" / "moghaddam-2016").glob("*.json"))
     worlds = worlds[:1] if quick else worlds
     codes = [c or "as is" for c in ORIENTATIONS]
-    echo("executable mode, the Moghaddam worlds in eight orientations (seed 0, one run each):")
+    swapped = ", start and goal swapped" if reverse else ""
+    echo(
+        f"executable mode, the Moghaddam worlds in eight orientations{swapped} "
+        "(seed 0, one run each):"
+    )
     echo("  outcome and subtasks: ok = solved, proved = no plan proved, budget = out of budget")
     echo(f"  {'world':<8}" + "".join(f" {c:>12}" for c in codes))
     runs: list[Turned] = []
@@ -124,6 +131,7 @@ def bench_orientations(quick: bool, echo: Callable[[str], None]) -> list[Turned]
     with tempfile.TemporaryDirectory() as tmp:
         for path in worlds:
             doc = load_scene(path).document
+            doc = reversed_task(doc) if reverse else doc
             cells = []
             for code in ORIENTATIONS:
                 scene = parse_scene(oriented(doc, code), f"{path.stem}-{code or 'o'}")

@@ -5,6 +5,9 @@ from __future__ import annotations
 import json
 import re
 from pathlib import Path
+from typing import Any
+
+import pytest
 
 from .conftest import SCENES, movplan
 
@@ -133,6 +136,34 @@ def test_bench_orientations_turns_each_world_eight_ways() -> None:
     r = movplan("bench", "--orientations", "--modes")
     assert r.returncode == 2
     assert r.stderr.strip().splitlines() == ["movplan: --orientations goes alone"]
+
+
+def test_bench_orientations_reversed_swaps_each_worlds_start_and_goal(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """``--reversed``: the same worlds with the robot starting at the goal, in each of the
+    eight orientations. Without --orientations it is refused."""
+    import replay.bench as rb
+    from movplan.scene import ORIENTATIONS, load_scene, oriented
+
+    planned: list[tuple[Any, Any]] = []
+    real = rb._mode_run
+
+    def spy(scene: Any, *args: Any) -> Any:
+        planned.append((tuple(scene.robot.start), tuple(scene.robot.goal)))
+        return real(scene, *args)
+
+    monkeypatch.setattr(rb, "_mode_run", spy)
+    lines: list[str] = []
+    runs = rb.bench_orientations(True, lines.append, reverse=True)
+    assert len(runs) == 8 and "start and goal swapped" in lines[0]
+    assert all(r.valid for r in runs)
+    doc = load_scene(SCENES / "bench" / "moghaddam-2016" / "mog01.json").document
+    turned = [oriented(doc, c)["robot"] for c in ORIENTATIONS]
+    assert planned == [(tuple(t["goal"]), tuple(t["start"])) for t in turned]
+    r = movplan("bench", "--reversed")
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == ["movplan: --reversed goes with --orientations"]
 
 
 def test_bench_mirror_goes_with_modes_and_is_one_of_the_orientations() -> None:

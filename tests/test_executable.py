@@ -352,6 +352,27 @@ def test_contacts_touch_the_object_from_behind(
         assert float(way @ u) >= math.cos(math.radians(CONTACT_CONE)) - 1e-9
 
 
+@pytest.mark.parametrize("k", [2, 6, 10, 14])
+def test_a_diagonal_push_takes_both_faces_on_the_cones_edge_alike(k: int) -> None:
+    """An axis-parallel box and a diagonal heading (k of 16): both faces behind it meet the
+    push exactly on the cone's edge, and both give contacts, as many each (to the one the
+    outline's sampling may add), as the box's mirror image would: sin(pi/4) and cos(pi/4)
+    round apart in doubles."""
+    space = Space(box_scene(1.0, 1.0, 0.0), 0.01)
+    a = 2 * math.pi * k / 16
+    u = np.array([math.cos(a), math.sin(a)])
+    centre = np.array([5.0, 5.0])
+    faces = {"x": 0, "y": 0}
+    for c in space.contacts(0, u, 0.05):
+        d = np.asarray(c) - centre
+        # behind a face: outside the box along one axis, within its span along the other
+        if abs(d[0]) > 0.5 and abs(d[1]) < 0.5:
+            faces["x"] += 1
+        elif abs(d[1]) > 0.5 and abs(d[0]) < 0.5:
+            faces["y"] += 1
+    assert min(faces.values()) > 0 and abs(faces["x"] - faces["y"]) <= 1, faces
+
+
 @settings(max_examples=40, deadline=None)
 @given(
     w=st.floats(0.3, 2.0),

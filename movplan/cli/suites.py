@@ -283,6 +283,14 @@ def bench_cmd(
             "should not hang on which way a world faces."
         ),
     ] = False,
+    reverse: Annotated[
+        bool,
+        typer.Option(
+            "--reversed",
+            help="With --orientations: each world's start and goal swapped first, the same "
+            "worlds set the tasks their authors did not.",
+        ),
+    ] = False,
     mirror: Annotated[
         str | None,
         typer.Option(
@@ -306,12 +314,14 @@ def bench_cmd(
         fail("--mirror goes with --modes")
     if mirror is not None and mirror not in ORIENTATIONS[1:]:
         fail(f"--mirror must be one of {', '.join(ORIENTATIONS[1:])}, got {mirror!r}")
+    if reverse and not orientations:
+        fail("--reversed goes with --orientations")
     if orientations:
         if modes or scale or validation_sweep is not None:
             fail("--orientations goes alone")
         from replay.bench import bench_orientations
 
-        bench_orientations(quick, typer.echo)
+        bench_orientations(quick, typer.echo, reverse=reverse)
         raise typer.Exit(0)
     if modes:
         from replay.bench import bench_modes
