@@ -319,11 +319,7 @@ class TaskPlanner:
         self._walks: Walks = {}
         self._wide: dict[tuple[object, ...], WalkMap | None] = {}
         self.counts = zero_counts(ExecutableCounters)
-        ux = [
-            (math.cos(2 * math.pi * k / HEADINGS), math.sin(2 * math.pi * k / HEADINGS))
-            for k in range(HEADINGS)
-        ]
-        self.headings = [np.array(u) for u in ux]
+        self.headings = [np.array(u) for u in square_headings(HEADINGS)]
 
     # roadmap searches ---------------------------------------------------------------------
 
@@ -1137,6 +1133,32 @@ def _rank(node: Node, greed: float) -> tuple[int, float, float]:
     if math.isinf(greed):
         return (0, whole, 0.0) if node.blocker is None else (1, node.estimate, node.cost)
     return (0, whole if node.blocker is None else node.cost + greed * node.estimate, 0.0)
+
+
+def square_headings(n: int) -> list[Point]:
+    """``n`` unit headings evenly spaced from +x, counter-clockwise, closed under the
+    square's eight symmetries exactly: each is its angle's cosine and sine folded into the
+    first octant, swapped and signed back (cos(pi/2) is 6e-17 in doubles, and cos(pi/4)
+    and sin(pi/4) differ in the last bit, so headings computed directly are not one
+    another's mirror images, and a world turned would meet other headings). ``n`` a
+    multiple of 8."""
+    if n % 8:
+        raise ValueError(f"headings must be a multiple of 8, got {n}")
+    eighth = n // 8
+    out: list[Point] = []
+    for k in range(n):
+        octant, j = divmod(k, eighth)
+        # the angle's offset into its octant, from the octant's nearer axis
+        fold = j if octant % 2 == 0 else eighth - j
+        a = 0.25 * math.pi * fold / eighth
+        c, s = (math.sqrt(0.5), math.sqrt(0.5)) if fold == eighth else (math.cos(a), math.sin(a))
+        # the first octant's point, mapped into this octant: swap in the odd ones, then
+        # the signs of the quadrant
+        x, y = (s, c) if octant % 2 else (c, s)
+        quadrant = octant // 2
+        x, y = [(x, y), (-y, x), (-x, -y), (y, -x)][quadrant]
+        out.append((x + 0.0, y + 0.0))
+    return out
 
 
 def _distinct(options: list[Option], k: int, taken: Sequence[Option] = ()) -> list[Option]:

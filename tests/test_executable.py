@@ -352,6 +352,23 @@ def test_contacts_touch_the_object_from_behind(
         assert float(way @ u) >= math.cos(math.radians(CONTACT_CONE)) - 1e-9
 
 
+@pytest.mark.parametrize("n", [8, 16, 32, 48])
+def test_the_headings_are_closed_under_the_squares_symmetries_exactly(n: int) -> None:
+    """Mirrored along x, along y, and transposed, the headings are the headings, bit for
+    bit: a world turned meets the same headings turned. Evenly spaced and unit long."""
+    from movplan.task_planner import square_headings
+
+    hs = square_headings(n)
+    assert len(set(hs)) == n
+    for f in (lambda x, y: (-x + 0.0, y), lambda x, y: (x, -y + 0.0), lambda x, y: (y, x)):
+        assert {f(x, y) for x, y in hs} == set(hs)
+    for k, (x, y) in enumerate(hs):
+        assert math.hypot(x, y) == pytest.approx(1.0, abs=1e-15)
+        assert math.atan2(y, x) % (2 * math.pi) == pytest.approx(2 * math.pi * k / n, abs=1e-12)
+    with pytest.raises(ValueError):
+        square_headings(12)
+
+
 @pytest.mark.parametrize("k", [2, 6, 10, 14])
 def test_a_diagonal_push_takes_both_faces_on_the_cones_edge_alike(k: int) -> None:
     """An axis-parallel box and a diagonal heading (k of 16): both faces behind it meet the
