@@ -147,6 +147,19 @@ IMPROVE_FROM = 2
 #: (mog25 23.79 against 31.65, mirrored mog03 15.16 against 21.33; mog13 17.59 against
 #: 11.12 the other way) and 820.2 in session 11's weighted search
 IMPROVE_GREED = 1.0
+#: a subtask that clears its object fewer ways than ``CLEARING`` also keeps the ``RESERVE``
+#: farthest pushes that do not, their states waiting as if their routes were
+#: ``RESERVE_HANDICAP`` times longer. With the clearing pushes alone, a world whose one way
+#: to clear an object leads nowhere had nothing else to try, and whether the route let that
+#: one push clear hung on where the lattice fell: at some of six lattice phases mog19 and
+#: mog07 had no plan and mog17 ran out of budget. A handicap of infinity (the reserve only
+#: once nothing else waits) left mog17 out of budget at three phases; 2 lost one run; 1.25
+#: solves every Moghaddam world and Fig. 5 at all six
+RESERVE = 1
+RESERVE_HANDICAP = 1.25
+#: where the lattice's first column and row stand, in steps from the workspace's lower left
+#: corner (x, y): what the mode solves should not hang on it (``docs/executable-mode.md``)
+LATTICE_PHASE = (0.5, 0.5)
 #: bytes a roadmap point costs while planning (its coordinates, about 4 edges with their
 #: lengths and exact checks, the sparse graph, the Dijkstras' arrays): the 50 m warehouse's
 #: 57,477 points took 80 MB above the interpreter, rounded up
@@ -170,8 +183,8 @@ class Roadmap:
     def __init__(self, space: Space, h: float) -> None:
         self.space, self.h = space, h
         x0, y0, x1, y1 = space.bounds
-        xs = np.arange(x0 + 0.5 * h, x1, h)
-        ys = np.arange(y0 + 0.5 * h, y1, h)
+        xs = np.arange(x0 + LATTICE_PHASE[0] * h, x1, h)
+        ys = np.arange(y0 + LATTICE_PHASE[1] * h, y1, h)
         xx, yy = np.meshgrid(xs, ys, indexing="ij")
         grid = np.column_stack([xx.ravel(), yy.ravel()])
         static = space.static
@@ -662,6 +675,11 @@ class TaskPlanner:
         if clearing:
             out.outcome = "cleared"
             out.options = _distinct(sorted(clearing, key=lambda o: o.cost), CLEARING)
+            if RESERVE and len(out.options) < CLEARING:
+                # fewer ways to clear it than asked for: the farthest push that does not,
+                # kept in reserve, in case every way that clears it leads nowhere
+                far = sorted(farthest, key=lambda o: (-o.push.distance, o.cost))
+                out.reserve = _distinct(far, RESERVE, taken=out.options)
             return out
         if advancing:
             ranked = [o for _, o in sorted(advancing, key=lambda go: (-go[0], go[1].cost))]
@@ -901,13 +919,14 @@ class TaskPlanner:
             self.counts["cannot_clear"] += outcome == "cannot_clear"
             self.counts["push_candidates"] += n
             children: list[Node] = []
-            for opt in task.options + task.making_way:
+            kept = len(task.options) + len(task.making_way)
+            for k, opt in enumerate(task.options + task.making_way + task.reserve):
                 offsets = sp.offsets.copy()
                 for m in opt.push.chain:
                     offsets[m] += np.asarray(opt.push.shift)
-                children.append(
-                    Node(0, nid, opt.push.end, offsets, node.closed, node.cost + opt.cost, opt)
-                )
+                child = Node(0, nid, opt.push.end, offsets, node.closed, node.cost + opt.cost, opt)
+                child.reserve = k >= kept
+                children.append(child)
             # and the same state with x kept out of the routes: go around it instead
             children.append(Node(0, nid, node.robot, node.offsets, node.closed | {x}, node.cost))
             fresh = []
@@ -1091,6 +1110,8 @@ class Subtask:
     options: list[Option] = field(default_factory=list)
     #: pushes of other objects out of the way of this one's pushes
     making_way: list[Option] = field(default_factory=list)
+    #: pushes that do not clear it, kept where few do (``RESERVE_HANDICAP``)
+    reserve: list[Option] = field(default_factory=list)
     candidates: int = 0
 
 
@@ -1120,6 +1141,8 @@ class Node:
     route: list[Point] = field(default_factory=list)
     estimate: float = math.inf
     blocker: tuple[int, int] | None = None
+    #: made by a reserve push: it waits as if its route were ``RESERVE_HANDICAP`` longer
+    reserve: bool = False
 
 
 def _rank(node: Node, greed: float) -> tuple[int, float, float]:
@@ -1128,11 +1151,14 @@ def _rank(node: Node, greed: float) -> tuple[int, float, float]:
     at the plan's whole cost, and with ``greed`` infinite comes before every state still
     blocked; those are ordered by their route's estimate, then by their cost so far. A
     finite ``greed`` ranks every state by cost so far plus ``greed`` x its estimate (x 1 for
-    a free route)."""
+    a free route). A reserve state's estimate counts ``RESERVE_HANDICAP`` times."""
     whole = node.cost + node.estimate
+    if node.blocker is None:
+        return (0, whole, 0.0)
+    estimate = node.estimate * (RESERVE_HANDICAP if node.reserve else 1.0)
     if math.isinf(greed):
-        return (0, whole, 0.0) if node.blocker is None else (1, node.estimate, node.cost)
-    return (0, whole if node.blocker is None else node.cost + greed * node.estimate, 0.0)
+        return (1, estimate, node.cost)
+    return (0, node.cost + greed * estimate, 0.0)
 
 
 def square_headings(n: int) -> list[Point]:

@@ -798,14 +798,15 @@ def test_the_paper_figures_turned_keep_the_paper_choices(axis: str) -> None:
 def test_after_the_first_plan_the_search_looks_on_for_a_cheaper_one(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """mog01: the greedy search's first plan, found after 7 expansions, costs 99.55; as many
-    expansions again find one costing 54.37, which is returned. With the improvement off
-    the first plan is returned, after exactly the expansions that found it."""
+    """mog03: the greedy search's first plan, found after 6 expansions, costs 18.18; as many
+    expansions again find one costing 14.98, which is returned (mog01's, 99.55 against 54.37
+    until session 16, are now 56.34 and 55.88). With the improvement off the first plan is
+    returned, after exactly the expansions that found it."""
     import movplan.task_planner as task_planner
 
-    better, _ = run("bench/moghaddam-2016/mog01")
+    better, _ = run("bench/moghaddam-2016/mog03")
     monkeypatch.setattr(task_planner, "IMPROVE", 0.0)
-    first, _ = run("bench/moghaddam-2016/mog01")
+    first, _ = run("bench/moghaddam-2016/mog03")
     assert better.status == first.status == "success"
     assert better.cost.total < first.cost.total - 1.0
     found = first.counters["clear_tasks"]
@@ -834,7 +835,8 @@ def test_the_robot_walks_between_an_object_and_a_wall_closer_than_the_margin(
     pulled, the way to table_02 passes between table_01's corner and a wall's, where no
     roadmap point lies outside table_01's reach with its margin. The walk map through the
     margins (each edge there checked against the movables) finds it, and the plan
-    validates physically; without it no contact of table_02 is reached and the search
+    validates physically; without it (and without the push the first subtask keeps in
+    reserve, which finds another way) no contact of table_02 is reached and the search
     ends at once with no plan."""
     import movplan.task_planner as task_planner
     from movplan.scene import oriented
@@ -850,6 +852,7 @@ def test_the_robot_walks_between_an_object_and_a_wall_closer_than_the_margin(
     assert report.ok, [str(v) for v in report.violations]
     assert remote_pushes(log) == []
     monkeypatch.setattr(task_planner.TaskPlanner, "_wide_walk_map", lambda self: None)
+    monkeypatch.setattr(task_planner, "RESERVE", 0)
     res = plan(scene, prm, sink=MemorySink())
     assert res.status == "no_path" and res.counters["clear_tasks"] == 2
 
@@ -982,3 +985,43 @@ def test_a_roadmap_graph_is_the_sparse_matrix_of_its_finite_edges(seed: int, clo
     assert np.array_equal(got.indptr, expect.indptr)
     assert np.array_equal(got.indices, expect.indices)
     assert np.array_equal(got.data, expect.data)
+
+
+def test_a_world_cleared_one_way_only_keeps_a_push_in_reserve(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """mog19 with the lattice a quarter step further in (``LATTICE_PHASE``): the route runs
+    where one pull of the L clears it, and that pull leads nowhere. The subtask keeps the
+    farthest push that does not clear it in reserve, and the plan goes through it; the
+    plan validates physically. Without the reserve, no plan after 2 subtasks."""
+    import movplan.task_planner as task_planner
+
+    monkeypatch.setattr(task_planner, "LATTICE_PHASE", (0.75, 0.75))
+    scene = load_scene(SCENES / "bench" / "moghaddam-2016" / "mog19.json")
+    prm = resolve_params(scene.planner, mode="executable")
+    sink = MemorySink()
+    res = plan(scene, prm, sink=sink)
+    assert res.status == "success"
+    first = next(e for e in sink.events if isinstance(e, ClearTask))
+    assert first.outcome == "cleared" and len(first.children) == 3  # pull, reserve, kept out
+    log = read_log(record(sink.events, tmp_path / "run.mcap"))
+    assert validate(log, physical=True).ok
+    monkeypatch.setattr(task_planner, "RESERVE_HANDICAP", math.inf)
+    assert plan(scene, prm).status == "success"  # the reserve waits behind everything
+    monkeypatch.setattr(task_planner, "RESERVE", 0)
+    res = plan(scene, prm)
+    assert res.status == "no_path" and res.counters["clear_tasks"] == 2
+
+
+def test_a_reserve_state_waits_as_if_its_route_were_longer() -> None:
+    from movplan.task_planner import RESERVE_HANDICAP, _rank
+
+    def node(estimate: float, reserve: bool) -> Node:
+        n = Node(0, -1, (0.0, 0.0), np.zeros((0, 2)), frozenset(), 1.0)
+        n.estimate, n.blocker, n.reserve = estimate, (0, 0), reserve
+        return n
+
+    a, b = node(10.0, True), node(10.0 * RESERVE_HANDICAP - 0.01, False)
+    assert _rank(b, math.inf) < _rank(a, math.inf)
+    assert _rank(node(10.0, False), math.inf) < _rank(a, math.inf)
+    assert _rank(a, 1.0) == (0, 1.0 + 10.0 * RESERVE_HANDICAP, 0.0)
