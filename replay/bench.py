@@ -163,6 +163,57 @@ def bench_orientations(
     return runs
 
 
+#: the roadmap lattice's phases ``bench_phases`` plans at (``task_planner.LATTICE_PHASE``)
+PHASES: tuple[tuple[float, float], ...] = (
+    (0.5, 0.5),
+    (0.25, 0.25),
+    (0.75, 0.75),
+    (0.25, 0.75),
+    (0.0, 0.0),
+    (0.9, 0.4),
+)
+
+
+def bench_phases(quick: bool, echo: Callable[[str], None]) -> dict[tuple[float, float], list[str]]:
+    """The executable mode on the Moghaddam worlds and Fig. 5, seed 0, one run each, with the
+    roadmap's lattice at each of ``PHASES`` (where its first column and row stand, in steps
+    from the workspace's corner): what the mode solves should not hang on where the lattice
+    falls. A row per phase: solved of the runs not proved impossible, subtasks summed, the
+    logs failing ``--physical``, what was not solved. Returns each phase's unsolved runs."""
+    from movplan import task_planner
+    from movplan.bundled import scenes_root
+
+    root = scenes_root()
+    paths = sorted((root / "bench" / "moghaddam-2016").glob("*.json")) + [
+        root / "paper" / "fig5.json"
+    ]
+    paths = paths[:1] if quick else paths
+    phases = PHASES[:2] if quick else PHASES
+    echo("executable mode, the Moghaddam worlds and Fig. 5 at lattice phases (seed 0):")
+    out: dict[tuple[float, float], list[str]] = {}
+    saved = task_planner.LATTICE_PHASE
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            for phase in phases:
+                task_planner.LATTICE_PHASE = phase
+                runs = [
+                    (p.stem, _mode_run(load_scene(p), "executable", 0, 1, Path(tmp))) for p in paths
+                ]
+                open_runs = [(n, r) for n, r in runs if not r.proved]
+                failed = [f"{n} {r.status}" for n, r in open_runs if r.status != "success"]
+                out[phase] = failed
+                echo(
+                    f"  phase {phase[0]:.2f}, {phase[1]:.2f}: solved "
+                    f"{len(open_runs) - len(failed)}/{len(open_runs)}, subtasks "
+                    f"{sum(r.subtasks for _, r in open_runs)}, "
+                    f"{sum(not r.valid for _, r in runs)} invalid under --physical"
+                    + (f"; not solved: {', '.join(failed)}" if failed else "")
+                )
+        finally:
+            task_planner.LATTICE_PHASE = saved
+    return out
+
+
 class ModeRun(NamedTuple):
     """One scene in one mode (``_mode_run``)."""
 

@@ -166,6 +166,33 @@ def test_bench_orientations_reversed_swaps_each_worlds_start_and_goal(
     assert r.stderr.strip().splitlines() == ["movplan: --reversed goes with --orientations"]
 
 
+def test_bench_phases_plans_at_each_lattice_phase_and_puts_the_lattice_back(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """``bench --phases --quick``: one world at the first two lattice phases, each run with
+    the lattice there, a line per phase, and the lattice where it was afterwards."""
+    import movplan.task_planner as tp
+    import replay.bench as rb
+
+    seen: list[tuple[float, float]] = []
+    real = rb._mode_run
+
+    def spy(scene: Any, *args: Any) -> Any:
+        seen.append(tp.LATTICE_PHASE)
+        return real(scene, *args)
+
+    monkeypatch.setattr(rb, "_mode_run", spy)
+    before = tp.LATTICE_PHASE
+    lines: list[str] = []
+    got = rb.bench_phases(True, lines.append)
+    assert seen == list(rb.PHASES[:2]) and list(got) == list(rb.PHASES[:2])
+    assert before == tp.LATTICE_PHASE
+    assert len(lines) == 3 and all("solved 1/1" in x and "0 invalid" in x for x in lines[1:])
+    r = movplan("bench", "--phases", "--modes")
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == ["movplan: --phases goes alone"]
+
+
 def test_bench_mirror_goes_with_modes_and_is_one_of_the_orientations() -> None:
     for args, said in [
         (("bench", "--mirror", "x"), "--mirror goes with --modes"),

@@ -283,6 +283,14 @@ def bench_cmd(
             "should not hang on which way a world faces."
         ),
     ] = False,
+    phases: Annotated[
+        bool,
+        typer.Option(
+            help="Instead: the executable mode on the Moghaddam worlds and Fig. 5 with the "
+            "roadmap's lattice at six phases, seed 0: what it solves should not hang on "
+            "where the lattice falls."
+        ),
+    ] = False,
     reverse: Annotated[
         bool,
         typer.Option(
@@ -316,6 +324,13 @@ def bench_cmd(
         fail(f"--mirror must be one of {', '.join(ORIENTATIONS[1:])}, got {mirror!r}")
     if reverse and not orientations:
         fail("--reversed goes with --orientations")
+    if phases:
+        if orientations or modes or scale or validation_sweep is not None:
+            fail("--phases goes alone")
+        from replay.bench import bench_phases
+
+        bench_phases(quick, typer.echo)
+        raise typer.Exit(0)
     if orientations:
         if modes or scale or validation_sweep is not None:
             fail("--orientations goes alone")
