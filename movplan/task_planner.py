@@ -672,21 +672,21 @@ class TaskPlanner:
                     for o in {id(o): o for o in (steps[-1], steps[(len(steps) - 1) // 2])}.values():
                         if best is None or best[1] is not o:
                             farthest.append(o)
+        # pushes that only move the object elsewhere, farthest first: the next state's
+        # route judges them
+        far = sorted(farthest, key=lambda o: (-o.push.distance, o.cost))
         if clearing:
             out.outcome = "cleared"
             out.options = _distinct(sorted(clearing, key=lambda o: o.cost), CLEARING)
             if RESERVE and len(out.options) < CLEARING:
                 # fewer ways to clear it than asked for: the farthest push that does not,
                 # kept in reserve, in case every way that clears it leads nowhere
-                far = sorted(farthest, key=lambda o: (-o.push.distance, o.cost))
                 out.reserve = _distinct(far, RESERVE, taken=out.options)
             return out
         if advancing:
             ranked = [o for _, o in sorted(advancing, key=lambda go: (-go[0], go[1].cost))]
             out.outcome = "advanced"
             out.options = _distinct(ranked, ADVANCING)
-        # pushes that only move the object elsewhere: the next state's route judges them
-        far = sorted(farthest, key=lambda o: (-o.push.distance, o.cost))
         out.options += _distinct(far, DISPLACING, taken=out.options)
         if depth < MAX_SUBTASK_DEPTH:
             tried: set[int] = set()
@@ -924,9 +924,18 @@ class TaskPlanner:
                 offsets = sp.offsets.copy()
                 for m in opt.push.chain:
                     offsets[m] += np.asarray(opt.push.shift)
-                child = Node(0, nid, opt.push.end, offsets, node.closed, node.cost + opt.cost, opt)
-                child.reserve = k >= kept
-                children.append(child)
+                children.append(
+                    Node(
+                        0,
+                        nid,
+                        opt.push.end,
+                        offsets,
+                        node.closed,
+                        node.cost + opt.cost,
+                        opt,
+                        reserve=k >= kept,
+                    )
+                )
             # and the same state with x kept out of the routes: go around it instead
             children.append(Node(0, nid, node.robot, node.offsets, node.closed | {x}, node.cost))
             fresh = []

@@ -377,6 +377,8 @@ def test_a_diagonal_push_takes_both_faces_on_the_cones_edge_alike(k: int) -> Non
     round apart in doubles."""
     space = Space(box_scene(1.0, 1.0, 0.0), 0.01)
     a = 2 * math.pi * k / 16
+    # computed directly, not by square_headings, whose diagonals are exact: the cone must
+    # take any heading on its edge alike, rounded either way
     u = np.array([math.cos(a), math.sin(a)])
     centre = np.array([5.0, 5.0])
     faces = {"x": 0, "y": 0}
