@@ -182,6 +182,7 @@ class Space:
         self._reach_pieces: tuple[Padded, np.ndarray] | None = None
         self._touch: dict[int, list[int]] = {}
         self._rims: dict[tuple[int, float, float, float], Any] = {}
+        self._standing: tuple[tuple[object, ...], tuple[Point, np.ndarray] | None] | None = None
         self._swept: dict[tuple[tuple[int, ...], bytes, bytes], Any] = {}
         self._placed_at: dict[int, tuple[tuple[float, float], Any]] = {}
         self._inflated_at: dict[int, tuple[tuple[float, float], Any]] = {}
@@ -325,19 +326,60 @@ class Space:
         return got
 
     def contacts(
-        self, i: int, u: np.ndarray, spacing: float, limit: int | None = None
+        self,
+        i: int,
+        u: np.ndarray,
+        spacing: float,
+        limit: int | None = None,
+        robot: Point | None = None,
     ) -> list[Point]:
         """Where the robot's centre may touch object ``i`` to push it along ``u``: points of
         the offset outline (every ``spacing``) whose way into the object is within
         ``CONTACT_CONE`` of ``u``, nearest the line along ``u`` through the centroid first
-        (the push that turns an object least, were it free to turn); the first ``limit``."""
+        (the push that turns an object least, were it free to turn); the first ``limit``.
+        Where the ``robot`` stands within ``spacing`` of the outline, the outline's point
+        nearest it comes last: wedged in a pocket narrower than ``spacing``, it may be the
+        one contact the robot can reach."""
         pts, inward, c = self._rim(i, spacing)
         n = len(pts)
-        ok = inward @ u >= math.cos(math.radians(CONTACT_CONE)) - CONE_SLACK
+        cone = math.cos(math.radians(CONTACT_CONE)) - CONE_SLACK
+        ok = inward @ u >= cone
         across = np.abs((pts - c) @ np.array([-u[1], u[0]]))
         order = np.lexsort((np.arange(n), across))
         order = order[ok[order]][:limit]
-        return [(float(x), float(y)) for x, y in pts[order].tolist()]
+        out = [(float(x), float(y)) for x, y in pts[order].tolist()]
+        if robot is not None:
+            at = self._standing_contact(i, robot, spacing)
+            if at is not None and at[1] @ u >= cone and at[0] not in out:
+                out.append(at[0])
+        return out
+
+    def _standing_contact(
+        self, i: int, robot: Point, spacing: float
+    ) -> tuple[Point, np.ndarray] | None:
+        """The point of object ``i``'s offset outline nearest the ``robot`` and the way into
+        the object there, when the robot is within ``spacing`` of the outline."""
+        # every heading of a subtask asks for the same object and robot
+        key = (i, float(self.offsets[i][0]), float(self.offsets[i][1]), robot, spacing)
+        if self._standing is not None and self._standing[0] == key:
+            return self._standing[1]
+        got = self._standing_at(i, robot, spacing)
+        self._standing = (key, got)
+        return got
+
+    def _standing_at(self, i: int, robot: Point, spacing: float) -> tuple[Point, np.ndarray] | None:
+        shape = self.placed(i)
+        p = shapely.Point(robot)
+        if shape.distance(p) > self.r + 0.25 * self.tol + spacing:
+            return None
+        foot = np.asarray(shapely.shortest_line(p, shape).coords[1])
+        away = np.asarray(robot) - foot
+        gap = float(np.hypot(*away))
+        if gap <= 1e-12:
+            return None
+        inward = -away / gap
+        at = foot - inward * (self.r + 0.25 * self.tol)
+        return (float(at[0]), float(at[1])), inward
 
     def chain(self, first: int, u: np.ndarray) -> tuple[int, ...] | None:
         """The objects a push of ``first`` along ``u`` drives from its start: the movables

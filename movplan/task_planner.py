@@ -464,6 +464,11 @@ class TaskPlanner:
         )
         return dist + at[1], pred, at[0]
 
+    def _unmapped(self) -> WalkMap:
+        """A walk map that reaches no roadmap point (where the robot joins none)."""
+        n = len(self.map)
+        return np.full(n, np.inf), np.full(n, -9999, dtype=np.int32), -1
+
     def _wide_walk_map(self) -> WalkMap | None:
         """The walk map through the reaches' margins too, each edge there checked against
         the movables: the robot passes between an object and a wall closer than the
@@ -569,7 +574,10 @@ class TaskPlanner:
         out = Subtask("cannot_clear")
         maps = self.walk_map()
         if maps is None:
-            return out
+            # no roadmap point in the robot's pocket: it still reaches the contacts in
+            # plain sight of where it stands (wedged against the object, the push from
+            # there), and the margins' walk map may join it
+            maps = self._unmapped()
         step = self.h
         shape = sp.placed(x)
         extent = math.dist(shape.bounds[:2], shape.bounds[2:])
@@ -736,9 +744,8 @@ class TaskPlanner:
                 ((x,) if sp.weight[x] <= sp.capacity + 1e-9 else None) if pull else sp.chain(x, u)
             )
             if chain is not None:
-                asked.append(
-                    (u, chain, sp.contacts(x, -u if pull else u, 0.5 * step, MAX_CONTACTS))
-                )
+                way = -u if pull else u
+                asked.append((u, chain, sp.contacts(x, way, 0.5 * step, MAX_CONTACTS, self.robot)))
         # whether a push from each contact would move the chain by one step: the first few
         # of every heading at once (the robot mostly reaches one of them), the rest of a
         # heading's only if it needs them

@@ -992,27 +992,35 @@ def test_a_roadmap_graph_is_the_sparse_matrix_of_its_finite_edges(seed: int, clo
 def test_a_world_cleared_one_way_only_keeps_a_push_in_reserve(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
-    """mog19 with the lattice a quarter step further in (``LATTICE_PHASE``): the route runs
-    where one pull of the L clears it, and that pull leads nowhere. The subtask keeps the
-    farthest push that does not clear it in reserve, and the plan goes through it; the
-    plan validates physically. Without the reserve, no plan after 2 subtasks."""
+    """mog17 with the lattice a quarter step from the corner (``LATTICE_PHASE``): its second
+    subtask has two pushes that clear the object, and keeps the farthest push that does not
+    in reserve; the plan is found in 36 subtasks and validates physically. Without the
+    reserve, or with it waiting behind every other state, the budget runs out.
+
+    (Until session 17 this was mog19 at phase 0.75, whose second state had no walk map and
+    was dropped: the reserve had stood in for that bug there.)"""
     import movplan.task_planner as task_planner
 
-    monkeypatch.setattr(task_planner, "LATTICE_PHASE", (0.75, 0.75))
-    scene = load_scene(SCENES / "bench" / "moghaddam-2016" / "mog19.json")
+    monkeypatch.setattr(task_planner, "LATTICE_PHASE", (0.25, 0.25))
+    scene = load_scene(SCENES / "bench" / "moghaddam-2016" / "mog17.json")
     prm = resolve_params(scene.planner, mode="executable")
+
+    def second_subtask(sink: MemorySink) -> ClearTask:
+        return [e for e in sink.events if isinstance(e, ClearTask)][1]
+
     sink = MemorySink()
     res = plan(scene, prm, sink=sink)
-    assert res.status == "success"
-    first = next(e for e in sink.events if isinstance(e, ClearTask))
-    assert first.outcome == "cleared" and len(first.children) == 3  # pull, reserve, kept out
+    assert res.status == "success" and res.counters["clear_tasks"] == 36
+    kept = second_subtask(sink)
+    assert kept.outcome == "cleared" and len(kept.children) == 3  # two that clear, a reserve
     log = read_log(record(sink.events, tmp_path / "run.mcap"))
     assert validate(log, physical=True).ok
     monkeypatch.setattr(task_planner, "RESERVE_HANDICAP", math.inf)
-    assert plan(scene, prm).status == "success"  # the reserve waits behind everything
+    assert plan(scene, prm).status == "budget_exhausted"
     monkeypatch.setattr(task_planner, "RESERVE", 0)
-    res = plan(scene, prm)
-    assert res.status == "no_path" and res.counters["clear_tasks"] == 2
+    sink = MemorySink()
+    assert plan(scene, prm, sink=sink).status == "budget_exhausted"
+    assert len(second_subtask(sink).children) == 2
 
 
 def test_a_reserve_state_waits_as_if_its_route_were_longer() -> None:
@@ -1027,3 +1035,61 @@ def test_a_reserve_state_waits_as_if_its_route_were_longer() -> None:
     assert _rank(b, math.inf) < _rank(a, math.inf)
     assert _rank(node(10.0, False), math.inf) < _rank(a, math.inf)
     assert _rank(a, 1.0) == (0, 1.0 + 10.0 * RESERVE_HANDICAP, 0.0)
+
+
+def pocket(gap: float) -> dict[str, Any]:
+    """A robot of radius 0.5 in a pocket ``gap`` wider than it on every side: walls left,
+    right and below, and a light lid above, under the goal. The contacts sampled along the
+    lid (every half a lattice step, 0.125) all miss the robot's few centimetres of room."""
+    left, right, floor, top = 1.5 - gap, 2.5 + gap, 0.5 - gap, 1.5 + gap
+
+    def box(x0: float, y0: float, x1: float, y1: float) -> list[list[list[float]]]:
+        return [[[x0, y0], [x1, y0], [x1, y1], [x0, y1]]]
+
+    return {
+        "format": "movplan.scene/1",
+        "name": f"pocket-{gap}",
+        "workspace": {"min": [0, 0], "max": [4, 6]},
+        "robot": {"radius": 0.5, "start": [2.0, 1.0], "goal": [2.0, 5.0]},
+        "objects": [
+            {"id": "left", "movable": False, "parts": box(0, 0, left, 1.5)},
+            {"id": "right", "movable": False, "parts": box(right, 0, 4, 1.5)},
+            {"id": "floor", "movable": False, "parts": box(left, 0, right, floor)},
+            {"id": "lid", "weight": 1.0, "parts": box(1.0, top, 3.0, 1.9)},
+        ],
+    }
+
+
+@pytest.mark.parametrize("gap", [0.015, 0.02, 0.03])
+def test_a_robot_wedged_under_a_lid_pushes_it_from_where_it_stands(
+    gap: float, tmp_path: Path
+) -> None:
+    """No sampled contact of the lid is within the robot's room, and at 0.015 and 0.02 no
+    roadmap point is either: the contact nearest the robot is its one way out, reached in a
+    straight walk; the log validates physically."""
+    scene = parse_scene(pocket(gap))
+    prm = resolve_params(scene.planner, mode="executable")
+    tp = TaskPlanner(scene, prm, Context(prm, MemorySink(), math.inf))
+    assert (tp.walk_map() is None) == (gap < 0.03)
+    lid = 3
+    sampled = tp.space.contacts(lid, np.array([0.0, 1.0]), 0.5 * tp.h)
+    assert not any(1.5 - gap + 0.5 <= x <= 2.5 + gap - 0.5 for x, _ in sampled)
+    sink = MemorySink()
+    res = plan(scene, prm, sink=sink)
+    assert res.status == "success"
+    dx, dy = res.final_offsets["lid"]
+    assert dx == 0.0 and dy > 0.5
+    log = read_log(record(sink.events, tmp_path / "run.mcap"))
+    assert validate(log, physical=True).ok
+
+
+def test_a_subtask_without_a_walk_map_still_pushes_what_the_robot_sees(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """With no roadmap point to join, a subtask still has the contacts in plain sight of
+    the robot (a state is not dropped for want of a walk map)."""
+    monkeypatch.setattr(TaskPlanner, "_walk_map", lambda self, *a, **k: None)
+    monkeypatch.setattr(TaskPlanner, "_wide_walk_map", lambda self: None)
+    scene = parse_scene(pocket(0.03))
+    res = plan(scene, resolve_params(scene.planner, mode="executable"))
+    assert res.status == "success" and res.final_offsets["lid"][1] > 0.5
