@@ -225,9 +225,21 @@ class Space:
         """An STR tree of the movables' offset shapes where they stand, and its indices."""
         if self._tree is None:
             idx = [i for i, m in enumerate(self.movable) if m]
-            self._tree = (shapely.STRtree([self.inflated(i) for i in idx]), idx)
+            shapes = [self.inflated(i) for i in idx]
+            shapely.prepare(shapes)
+            self._tree = (shapely.STRtree(shapes), idx)
         tree: tuple[Any, list[int]] = self._tree
         return tree
+
+    def meets(self, lines: np.ndarray) -> tuple[np.ndarray, list[int]]:
+        """The pairs of a line and an offset shape it meets: the lines' indices and the
+        objects'. The tree answers for the boxes and each shape, prepared, for itself: a
+        predicate query prepares the lines instead, of two points each, and asks every
+        shape unprepared (half again the time, on the subtasks' many short segments)."""
+        tree, idx = self.tree()
+        line_i, shape_k = tree.query(lines)
+        hit = shapely.intersects(tree.geometries.take(shape_k), lines[line_i])
+        return line_i[hit], [idx[k] for k in shape_k[hit].tolist()]
 
     def placed_tree(self) -> tuple[Any, list[int]]:
         """An STR tree of the movables' shapes where they stand (not offset), and its
@@ -244,8 +256,7 @@ class Space:
         seg = segment(a, b)
         if self.static.intersects(seg):
             return False
-        tree, idx = self.tree()
-        return all(idx[k] in ignore for k in tree.query(seg, predicate="intersects"))
+        return all(i in ignore for i in self.meets(np.array([seg]))[1])
 
     def segments_clear(
         self, a: np.ndarray, b: np.ndarray, ignore: Sequence[int] = ()
@@ -262,10 +273,9 @@ class Space:
             return np.zeros(0, dtype=bool)
         segs = segments(a, b)
         ok = ~shapely.intersects(self.static, segs)
-        tree, idx = self.tree()
-        seg_i, obj_k = tree.query(segs, predicate="intersects")
-        for si, k in zip(seg_i.tolist(), obj_k.tolist(), strict=True):
-            if idx[k] not in ignores[si]:
+        seg_i, objs = self.meets(segs)
+        for si, i in zip(seg_i.tolist(), objs, strict=True):
+            if i not in ignores[si]:
                 ok[si] = False
         result: np.ndarray = ok
         return result
@@ -284,15 +294,13 @@ class Space:
         """``blocker`` of each segment from ``a`` to a point of ``bs`` (K x 2), in one tree
         query: the movable nearest ``a`` of those each meets."""
         segs = segments(np.broadcast_to(np.asarray(a, dtype=np.float64), bs.shape), bs)
-        tree, idx = self.tree()
-        seg_i, obj_k = tree.query(segs, predicate="intersects")
+        seg_i, objs = self.meets(segs)
         out: list[int | None] = [None] * len(bs)
         if not len(seg_i):
             return out
         start = shapely.Point(a)
         near: dict[int, float] = {}
-        for si, k in zip(seg_i.tolist(), obj_k.tolist(), strict=True):
-            i = idx[k]
+        for si, i in zip(seg_i.tolist(), objs, strict=True):
             d = near.get(i)
             if d is None:
                 d = near[i] = float(self.inflated(i).distance(start))
@@ -531,13 +539,8 @@ class Space:
         # relative to the chain, the way it goes while the other moves
         ahead = shapely.linestrings(np.stack([cs, cs + most * us], axis=1))
         best = np.minimum(best, _entries(np.full(h_count, self.static), ahead, cs, us))
-        tree, idx = self.tree()
-        ray_i, obj_k = tree.query(ahead, predicate="intersects")
-        keep = [
-            (r, idx[q])
-            for r, q in zip(ray_i.tolist(), obj_k.tolist(), strict=True)
-            if idx[q] not in chains[r]
-        ]
+        ray_i, objs = self.meets(ahead)
+        keep = [(r, i) for r, i in zip(ray_i.tolist(), objs, strict=True) if i not in chains[r]]
         way = 1.0 if pull else -1.0
         back = shapely.linestrings(np.stack([cs, cs + way * most * us], axis=1))
         own = [(h, m) for h, chain in enumerate(chains) for m in chain]
