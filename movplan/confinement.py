@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 import shapely
+from shapely.geometry.polygon import orient
 
 from .push import Point, Space, moved
 
@@ -62,25 +63,74 @@ class Confinement:
     cells: int
 
 
-def confinement(sp: Space, start: Point, goal: Point) -> Confinement | None:
+def confinement(
+    sp: Space, start: Point, goal: Point, offsets: dict[int, shapely.Polygon] | None = None
+) -> Confinement | None:
     """The first movable (by index) that confines the robot away from the goal, if any.
-    Objects stand at their offsets in ``sp`` (the run's start)."""
+    Objects stand at their offsets in ``sp`` (the run's start); ``offsets`` is
+    ``bounded_offsets(sp)`` when the caller has it."""
     free = _component(shapely.box(*sp.bounds).difference(sp.static), start)
     if free is None or not free.intersects(shapely.Point(goal)):
         # the immovables alone decide: the search finds no route at once
         return None
-    solid = shapely.STRtree([shapely.Polygon(c) for c in sp.solid_parts])
-    for i, movable in enumerate(sp.movable):
-        if not movable:
-            continue
-        offsets = reachable_offsets(sp, i, solid)
-        if offsets is None:
-            continue
-        cells = _separating_cells(sp, i, offsets, free, start, goal)
+    if offsets is None:
+        offsets = bounded_offsets(sp)
+    for i, reach in sorted(offsets.items()):
+        cells = _separating_cells(sp, i, reach, free, start, goal)
         if cells is not None:
-            hull = shapely.get_coordinates(shapely.convex_hull(offsets).exterior)[:-1]
+            hull = shapely.get_coordinates(shapely.convex_hull(reach).exterior)[:-1]
             return Confinement(i, tuple((float(x), float(y)) for x, y in hull), cells)
     return None
+
+
+@dataclass(frozen=True, slots=True)
+class Covered:
+    """Where the robot's centre can never be because movable ``obj`` covers it at every
+    offset it can reach (``hull``, as ``Confinement.hull``): ``areas``, convex polygons
+    (counter-clockwise, where the scene stands), one per part that keeps some."""
+
+    obj: int
+    hull: tuple[Point, ...]
+    areas: tuple[tuple[Point, ...], ...]
+
+
+def bounded_offsets(sp: Space) -> dict[int, shapely.Polygon]:
+    """``reachable_offsets`` of every movable whose offsets stay bounded, by index."""
+    solid = shapely.STRtree([shapely.Polygon(c) for c in sp.solid_parts])
+    out = {}
+    for i, movable in enumerate(sp.movable):
+        if movable:
+            got = reachable_offsets(sp, i, solid)
+            if got is not None:
+                out[i] = got
+    return out
+
+
+def always_covered(sp: Space, offsets: dict[int, shapely.Polygon] | None = None) -> list[Covered]:
+    """Where no push can ever let the robot's centre stand: per movable whose offsets stay
+    bounded (``offsets``: ``bounded_offsets(sp)``, when the caller has them), the points
+    each of its parts, grown as ``_separating_cells`` grows them (the robot touches within
+    the tolerance), covers at every offset it can reach. A convex part grown covers a point
+    at every offset of the offsets' hull exactly when it does at the hull's corners, and the
+    hull holds every offset: the part moved to each corner, intersected, is sound. Objects
+    stand at their offsets in ``sp``."""
+    if offsets is None:
+        offsets = bounded_offsets(sp)
+    grow = sp.r - ROBOT_SLACK * sp.tol
+    out = []
+    for i, reach in sorted(offsets.items()):
+        corners = shapely.get_coordinates(shapely.convex_hull(reach).exterior)[:-1]
+        areas = []
+        for coords in sp.part_coords[i]:
+            grown = shapely.Polygon(coords + sp.offsets[i]).buffer(grow, quad_segs=8)
+            core = shapely.intersection_all([moved(grown, c) for c in corners])
+            if isinstance(core, shapely.Polygon) and core.area > 0:
+                ring = shapely.get_coordinates(orient(core, 1.0).exterior)[:-1]
+                areas.append(tuple((float(x), float(y)) for x, y in ring))
+        if areas:
+            hull = tuple((float(x), float(y)) for x, y in corners)
+            out.append(Covered(i, hull, tuple(areas)))
+    return out
 
 
 def reachable_offsets(sp: Space, i: int, solid: shapely.STRtree) -> shapely.Polygon | None:

@@ -331,6 +331,20 @@ class ObjectConfined(Event):
 
 
 @dataclass(frozen=True, slots=True)
+class AlwaysCovered(Event):
+    """Executable mode, before the search: movable ``object_id`` covers ``areas`` at every
+    offset translations can take it to among the immovables alone (``hull``, as in
+    ``ObjectConfined``), so the robot's centre can never stand there, whatever is pushed
+    (``movplan.confinement.always_covered``): every route keeps out of them. ``areas``
+    are convex polygons, counter-clockwise, in the scene's coordinates."""
+
+    topic: ClassVar[str] = "/task/always_covered"
+    object_id: str
+    hull: tuple[Point, ...]
+    areas: tuple[tuple[Point, ...], ...]
+
+
+@dataclass(frozen=True, slots=True)
 class TaskRoute(Event):
     """Executable mode: a task state of the search (``node``, reached from ``parent``; the
     root's is -1) and its route for the robot from where it stands there to the goal
@@ -423,6 +437,7 @@ EVENT_TYPES: tuple[type[Event], ...] = (
     VoronoiEdgesDeleted,
     VoronoiObjectsDeleted,
     ObjectConfined,
+    AlwaysCovered,
     TaskRoute,
     ClearTask,
     PushMade,
@@ -473,6 +488,7 @@ __all__ = [
     "SHOVE_OUTCOMES",
     "SHOVE_REFUSALS",
     "STATUSES",
+    "AlwaysCovered",
     "CandidateSequence",
     "ClearOutcome",
     "ClearTask",

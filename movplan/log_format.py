@@ -32,6 +32,10 @@ History (``CHANGELOG.md`` says more):
   the way wherever it can be pushed: ``ObjectConfined`` (topic ``/task/confined``), then the
   ``no_path`` result with no task state. Runs without such a proof write the messages r5
   wrote.
+- ``movplan.log/1`` r7: where a movable stands at every offset it can reach, the executable
+  mode's routes keep out: ``AlwaysCovered`` (topic ``/task/always_covered``), one per such
+  movable, before the first task state. Runs of scenes without such areas write the
+  messages r6 wrote; a log without them is valid (an earlier revision's).
 
 The schemas a log carries are generated from the event annotations (``movplan.codec``) and
 must equal the files checked in under ``movplan/schemas/log-1/``: a test holds the two equal,

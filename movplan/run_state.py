@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .events import (
+    AlwaysCovered,
     CandidateSequence,
     ClearTask,
     DijkstraRun,
@@ -114,6 +115,8 @@ class RunState:
     push: PushMade | PullMade | None = None
     #: the proof that ended the run before its search, if one did
     confined: ObjectConfined | None = None
+    #: where movables cover the robot's way at every offset they can reach
+    covered: list[AlwaysCovered] = field(default_factory=list)
     executable: dict[str, int] = field(default_factory=lambda: zero_counts(ExecutableCounters))
 
     def apply(self, seq: int, ev: Event) -> None:
@@ -217,6 +220,10 @@ def _confined(st: RunState, seq: int, ev: ObjectConfined) -> None:
     st.confined = ev
 
 
+def _covered(st: RunState, seq: int, ev: AlwaysCovered) -> None:
+    st.covered.append(ev)
+
+
 def _route(st: RunState, seq: int, ev: TaskRoute) -> None:
     st.executable["routes"] += 1
     st.route = ev.path
@@ -305,6 +312,7 @@ _APPLY: dict[type[Event], Callable[[RunState, int, Any], None]] = {
     VoronoiEdgesDeleted: _diagram_edges_deleted,
     VoronoiObjectsDeleted: _objects_deleted,
     ObjectConfined: _confined,
+    AlwaysCovered: _covered,
     TaskRoute: _route,
     ClearTask: _clear,
     PushMade: _push,

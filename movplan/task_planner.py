@@ -44,9 +44,10 @@ import scipy.sparse.csgraph
 import scipy.spatial
 import shapely
 
-from .confinement import confinement
+from .confinement import always_covered, bounded_offsets, confinement
 from .errors import ResourceError
 from .events import (
+    AlwaysCovered,
     ClearOutcome,
     ClearTask,
     ObjectConfined,
@@ -98,6 +99,9 @@ ATTACH_FIRST = 4
 WALK_REACH = (2, 4)
 #: headings tried for each push, evenly spaced, besides the object's edge normals
 HEADINGS = 16
+#: routes keep out of where a movable stands at every offset it can reach (session 17;
+#: ``confinement.always_covered``): False routes through them as through any movable
+ALWAYS_COVERED = True
 #: route cost per unit length inside a movable's reach, on top of 1: ``1 + weight``
 CROSSING = 1.0
 #: a push's last part-step, found by halving, when it is at least this part of a step
@@ -229,6 +233,8 @@ class Roadmap:
             for sh, m in zip(space.shape, space.movable, strict=True)
         ]
         self.reach: dict[int, np.ndarray] = {}
+        #: points a movable covers wherever it can go (``fix``)
+        self.fixed = np.zeros(len(self.pts), dtype=bool)
         for i, m in enumerate(space.movable):
             if m:
                 self.update(i)
@@ -254,9 +260,15 @@ class Roadmap:
             near = near[shapely.contains_xy(g, p[:, 0] - dx, p[:, 1] - dy)]
         self.reach[i] = near
 
+    def fix(self, cores: list[shapely.Geometry]) -> None:
+        """Close the points in ``cores`` to every route: no push can ever let the robot
+        stand there (``confinement.always_covered``)."""
+        for g in cores:
+            self.fixed |= shapely.contains_xy(g, self.pts[:, 0], self.pts[:, 1])
+
     def penalty(self, closed_objects: set[int]) -> np.ndarray:
         """Extra cost per unit length at each point (inf: closed)."""
-        p = np.zeros(len(self.pts))
+        p = np.where(self.fixed, math.inf, 0.0)
         sp = self.space
         for i, near in self.reach.items():
             w = sp.weight[i]
@@ -321,6 +333,10 @@ class TaskPlanner:
         h = scene.robot.radius * STEP_RADII
         self.h = h
         self.map = Roadmap(sp, h)
+        #: the offsets each movable can reach among the immovables, where they are bounded
+        self.offsets0 = bounded_offsets(sp)
+        self.covered = always_covered(sp, self.offsets0) if ALWAYS_COVERED else []
+        self.map.fix([shapely.Polygon(a) for c in self.covered for a in c.areas])
         self.robot: Point = (float(scene.robot.start[0]), float(scene.robot.start[1]))
         self.goal: Point = (float(scene.robot.goal[0]), float(scene.robot.goal[1]))
         self.motions: list[Motion] = []
@@ -862,10 +878,12 @@ class TaskPlanner:
         First, where one object confines the robot away from the goal wherever it can be
         pushed (``movplan.confinement``), there is nothing to search: ``no_path`` at once."""
         ctx, sp = self.ctx, self.space
-        proof = confinement(sp, self.robot, self.goal)
+        proof = confinement(sp, self.robot, self.goal, self.offsets0)
         if proof is not None:
             ctx.sink.emit(ObjectConfined(ctx.tick(), sp.ids[proof.obj], proof.hull, proof.cells))
             return "no_path", []
+        for c in self.covered:
+            ctx.sink.emit(AlwaysCovered(ctx.tick(), sp.ids[c.obj], c.hull, c.areas))
         root = Node(0, -1, self.robot, sp.offsets.copy(), frozenset(), 0.0)
         nodes = [root]
         heap: list[tuple[tuple[int, float, float], int]] = []

@@ -27,6 +27,7 @@ from typing import Any
 
 from movplan.confinement import confined_outlines
 from movplan.events import (
+    AlwaysCovered,
     CandidateSequence,
     ClearTask,
     EdgeDeleted,
@@ -223,6 +224,12 @@ class View:
                 ent = self._entity(update, f"confined/{ev.object_id}/{k}")
                 self._line(ent, [*outline.tolist(), outline[0].tolist()], 0, "#dc1e1e", 3.0)
             text = f"no plan: {ev.object_id} stands between the robot and the goal wherever it goes"
+            out.append((LOG_TOPIC, self._log(text, name)))
+        elif isinstance(ev, AlwaysCovered):
+            for k, area in enumerate(ev.areas):
+                ent = self._entity(update, f"always_covered/{ev.object_id}/{k}")
+                self._line(ent, [*area, area[0]], 0, "#b8860b", 2.0)
+            text = f"{ev.object_id} stands in {len(ev.areas)} area(s) wherever it goes: no route"
             out.append((LOG_TOPIC, self._log(text, name)))
         elif isinstance(ev, TaskRoute):
             self._line(self._entity(update, "candidate"), list(ev.path), 0, "#ff7f0e", 2.0)

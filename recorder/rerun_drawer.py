@@ -15,6 +15,7 @@ import rerun.blueprint as rrb
 
 from movplan.confinement import confined_outlines
 from movplan.events import (
+    AlwaysCovered,
     CandidateSequence,
     ClearTask,
     DijkstraRun,
@@ -509,6 +510,21 @@ class RerunDrawer:
             "WARN",
         )
 
+    def on_AlwaysCovered(self, ev: AlwaysCovered) -> None:
+        self.log(
+            f"/world/always_covered/{ev.object_id}",
+            rr.LineStrips2D(
+                [_view([*a, a[0]]) for a in ev.areas],
+                colors=[style.COVERED],
+                radii=0.03,
+                labels=[f"{ev.object_id}, wherever it goes"] + [""] * (len(ev.areas) - 1),
+            ),
+        )
+        self.text(
+            f"{ev.object_id} stands in {len(ev.areas)} area(s) wherever it can be pushed: "
+            "every route keeps out of them"
+        )
+
     def on_TaskRoute(self, ev: TaskRoute) -> None:
         if ev.path:
             self.log(
@@ -586,6 +602,7 @@ HANDLERS: dict[type[Event], Callable[[RerunDrawer, Any], None]] = {
     VoronoiEdgesDeleted: RerunDrawer.on_VoronoiEdgesDeleted,
     VoronoiObjectsDeleted: RerunDrawer.on_VoronoiObjectsDeleted,
     ObjectConfined: RerunDrawer.on_ObjectConfined,
+    AlwaysCovered: RerunDrawer.on_AlwaysCovered,
     TaskRoute: RerunDrawer.on_TaskRoute,
     ClearTask: RerunDrawer.on_ClearTask,
     PushMade: RerunDrawer.on_PushMade,

@@ -24,6 +24,8 @@ PULL: Rgba = [150, 80, 220, 255]
 W_RECT: Rgba = [255, 120, 0, 255]
 PLAN: Rgba = [200, 0, 120, 255]
 VORONOI: Rgba = [0, 150, 140, 160]
+#: where a movable stands wherever it can go (the executable mode's always-covered areas)
+COVERED: Rgba = [184, 134, 11, 255]
 
 
 def weight_level(weight: float, w_min: float, w_max: float) -> int:

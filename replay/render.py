@@ -19,6 +19,7 @@ from xml.sax.saxutils import escape
 from movplan.confinement import confined_outlines
 from movplan.events import (
     EVENT_TYPES,
+    AlwaysCovered,
     CandidateSequence,
     Event,
     LocalMoveAttempt,
@@ -55,6 +56,8 @@ class Frame:
     path: list[Point] | None = None
     #: where a confined object can be (``ObjectConfined``), outlined
     confined: list[list[Point]] | None = None
+    #: where movables stand wherever they go (``AlwaysCovered``), shaded
+    covered: list[list[Point]] | None = None
 
 
 #: the event types the filmstrip draws from; every other one only feeds the fold (a test holds
@@ -69,6 +72,7 @@ DRAWN: frozenset[type[Event]] = frozenset(
         ShoveAsideCall,
         LocalMoveAttempt,
         ObjectConfined,
+        AlwaysCovered,
         TaskRoute,
         PushMade,
         PullMade,
@@ -180,6 +184,7 @@ def frames_of(log: Log) -> tuple[dict[str, Any], list[Frame]]:
             dict(st.initial),
             robot=(float(start[0]), float(start[1])),
             sequence=[st.positions[n] for n in chain if n in st.positions] or first_route,
+            covered=[list(a) for c in st.covered for a in c.areas] or None,
         ),
         *shoves,
     ]
@@ -314,6 +319,8 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
         if executable
         else "dashed: before shove_aside; orange: W; blue: robot; red dots: chosen subgoals"
     )
+    if any(f.covered for f in frames):
+        key += "; gold: where an object stands wherever it goes"
     out.append(
         f'<text x="{pad}" y="{legend_h - 12}" font-size="10" fill="#555">darker is heavier; '
         f"{key}</text>"
@@ -342,6 +349,12 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
                     f'<polygon points="{pts}" fill="{weight_hex(w, w_min, w_max)}" '
                     'stroke="#000" stroke-width="0.8"/>'
                 )
+        for area in f.covered or []:
+            pts = " ".join(xy(p, ox, oy) for p in area)
+            out.append(
+                f'<polygon points="{pts}" fill="#b8860b" fill-opacity="0.3" stroke="#b8860b" '
+                'stroke-width="1"/>'
+            )
         for outline in f.confined or []:
             pts = " ".join(xy(p, ox, oy) for p in outline)
             out.append(

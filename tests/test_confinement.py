@@ -269,3 +269,138 @@ def test_the_summary_says_why_there_is_no_plan() -> None:
     r = movplan("plan", fig5, "--mode", "executable", "-p", "max_subtasks=5")
     assert r.returncode == 1 and "budget_exhausted" in r.stdout
     assert "why        5 subtasks found no plan" in r.stdout and "by t-shape" in r.stdout
+
+
+# always-covered areas ------------------------------------------------------------------
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    travel=st.floats(0.0, 0.6),
+    length=st.one_of(st.just(7.96), st.floats(6.0, 7.96)),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_an_always_covered_area_is_covered_at_every_offset_the_bar_can_reach(
+    travel: float, length: float, seed: int
+) -> None:
+    """Soundness of ``always_covered``: at offsets drawn from those the bar can reach among
+    the immovables, the bar grown (as the robot touches it) holds every area claimed."""
+    import numpy as np
+    import shapely
+
+    from movplan.confinement import ROBOT_SLACK, always_covered, bounded_offsets
+
+    scene = room(travel, length)
+    sp = Space(scene, resolve_params(scene.planner).contact_tolerance)
+    offsets = bounded_offsets(sp)
+    covered = always_covered(sp, offsets)
+    bar = sp.ids.index("bar")
+    rng = np.random.default_rng(seed)
+    for c in covered:
+        reach = offsets[c.obj]
+        x0, y0, x1, y1 = reach.bounds
+        drawn = rng.uniform((x0, y0), (x1, y1), size=(200, 2))
+        drawn = drawn[shapely.contains_xy(reach, drawn[:, 0], drawn[:, 1])][:20]
+        grow = sp.r - ROBOT_SLACK * sp.tol
+        for o in [*drawn, *shapely.get_coordinates(reach.exterior)]:
+            grown = shapely.Polygon(sp.part_coords[c.obj][0] + o).buffer(grow, quad_segs=8)
+            for area in c.areas:
+                assert grown.buffer(1e-9).covers(shapely.Polygon(area))
+    # wall to wall in guides of little play, the bar keeps a stretch of the room covered
+    if length > 7.96 - 1e-9 and travel < 0.3:
+        assert [c.obj for c in covered] == [bar]
+
+
+def test_a_route_keeps_out_of_where_a_stuck_block_always_is(tmp_path: Path) -> None:
+    """stuck-block: the heavy block in the U reaches across the top corridor wherever it is
+    pushed. Its always-covered area is logged before the search, the first route goes
+    under the U through the light box, and one subtask (push the box aside) is the plan.
+    Routing through the block instead (``ALWAYS_COVERED`` off) takes four subtasks, the
+    first three on the block. The log validates physically."""
+    import shapely
+
+    from movplan.events import AlwaysCovered
+
+    scene = load_scene(SCENES / "examples" / "stuck-block.json")
+    res, events = run(scene)
+    covered = [e for e in events if isinstance(e, AlwaysCovered)]
+    assert [e.object_id for e in covered] == ["block"]
+    first = next(e for e in events if isinstance(e, TaskRoute))
+    assert events.index(covered[0]) < events.index(first)
+    areas = shapely.union_all([shapely.Polygon(a) for a in covered[0].areas])
+    assert not shapely.LineString(first.path).intersects(areas)
+    assert first.blockers == ("box",)
+    assert res.status == "success" and res.counters["clear_tasks"] == 1
+    assert report_of(events, tmp_path / "run.mcap") == []
+    with pytest.MonkeyPatch.context() as m:
+        m.setattr(tp, "ALWAYS_COVERED", False)
+        res, events = run(scene)
+    assert not any(isinstance(e, AlwaysCovered) for e in events)
+    subtasks = [e.object_id for e in events if isinstance(e, ClearTask)]
+    assert res.status == "success" and subtasks[:3] == ["block"] * 3 and len(subtasks) == 4
+
+
+def test_forged_always_covered_areas_are_caught(tmp_path: Path) -> None:
+    """An area moved, one after the search began, one claimed of an immovable, and one the
+    scene does not give: each is a violation."""
+    from movplan.events import AlwaysCovered
+
+    scene = load_scene(SCENES / "examples" / "stuck-block.json")
+    _, events = run(scene)
+    cover = next(e for e in events if isinstance(e, AlwaysCovered))
+
+    def shifted(e: Event) -> Event:
+        if not isinstance(e, AlwaysCovered):
+            return e
+        area = tuple((x + 0.3, y) for x, y in e.areas[0])
+        return dataclasses.replace(e, areas=(area, *e.areas[1:]))
+
+    found = report_of(_forge(events, shifted), tmp_path / "moved.mcap")
+    assert any("does not give the always-covered areas of 'block'" in v for v in found), found
+
+    def late(e: Event) -> Event | None:
+        return None if isinstance(e, AlwaysCovered) else e
+
+    events_late = _forge(events, late)
+    at = next(i for i, e in enumerate(events_late) if isinstance(e, ClearTask))
+    events_late.insert(at, cover)
+    found = report_of(events_late, tmp_path / "late.mcap")
+    assert any("always-covered area after the search began" in v for v in found), found
+
+    def wall(e: Event) -> Event:
+        return dataclasses.replace(e, object_id="u-base") if isinstance(e, AlwaysCovered) else e
+
+    found = report_of(_forge(events, wall), tmp_path / "wall.mcap")
+    assert any("'u-base' covers areas, but it is not a movable object" in v for v in found)
+
+    doorway = load_scene(SCENES / "examples" / "doorway.json")
+    _, plain = run(doorway)
+    claimed = [plain[0], plain[1], dataclasses.replace(cover, object_id="box"), *plain[2:]]
+    found = report_of(claimed, tmp_path / "claimed.mcap")
+    assert any("does not give the always-covered areas of 'box'" in v for v in found), found
+
+
+def test_every_view_draws_the_always_covered_areas(tmp_path: Path) -> None:
+    import xml.etree.ElementTree as ET
+
+    from recorder.foxglove_view import SCENE_TOPIC, View
+    from recorder.rerun_drawer import RerunDrawer
+    from replay.render import frames_of, render_svg
+
+    from .test_consumers import _Recording
+
+    scene = load_scene(SCENES / "examples" / "stuck-block.json")
+    _, events = run(scene)
+    rec = _Recording()
+    drawer = RerunDrawer(rec, live=False)  # type: ignore[arg-type]
+    for ev in events:
+        drawer.draw(ev)
+    assert "/world/always_covered/block" in rec.paths
+    view = View()
+    drawn = [msg for ev in events for topic, msg in view.draw(ev) if topic == SCENE_TOPIC]
+    assert "always_covered/block/0" in [e.id for m in drawn for e in m.entities]
+    log = read_log(_record(events, tmp_path / "run.mcap"))
+    _, frames = frames_of(log)
+    assert frames[0].covered and not any(f.covered for f in frames[1:])
+    root = ET.fromstring(render_svg(log))
+    assert any(p.get("fill") == "#b8860b" for p in root.iter("{http://www.w3.org/2000/svg}polygon"))

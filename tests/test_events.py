@@ -25,6 +25,7 @@ def recorded_events() -> list[Event]:
         ("examples/doorway", "grid", "executable"),
         ("examples/dead-end", "grid", "executable"),  # a pull
         ("examples/jammed-bar", "grid", "executable"),  # a proof that there is no plan
+        ("examples/stuck-block", "grid", "executable"),  # an always-covered area
     )
     for name, planner, mode in runs:
         sink = MemorySink()

@@ -51,7 +51,7 @@ def test_earlier_revisions_stay_known() -> None:
 
 def test_the_corpus_covers_both_revisions_and_every_compression() -> None:
     names = [p.stem for p in LOGS]
-    for revision in ("r0-", "r1-", "r2-", "r3-", "r4-", "r5-", "r6-"):
+    for revision in ("r0-", "r1-", "r2-", "r3-", "r4-", "r5-", "r6-", "r7-"):
         assert any(n.startswith(revision) for n in names), revision
     assert {"lz4", "uncompressed"} <= {part for n in names for part in n.split("-")}
 

@@ -19,6 +19,11 @@ where it stood and the object against the robot where it went.
 An ``ObjectConfined`` ends the run before its search: it comes before any task state, names
 a movable whose offsets' hull holds its own place, is the proof ``movplan.confinement``
 derives from the scene alone, and no task state follows it.
+
+The ``AlwaysCovered`` events come before any task state too, and, when a log has any, are
+exactly the areas ``movplan.confinement.always_covered`` derives from the scene, in its
+order (a log without them is one of an earlier revision, or of a run that did not keep out
+of them: ``task_planner.ALWAYS_COVERED``).
 """
 
 from __future__ import annotations
@@ -29,8 +34,16 @@ from typing import Any
 
 import shapely
 
-from movplan.confinement import confinement
-from movplan.events import ClearTask, ObjectConfined, PullMade, PushMade, RobotMoved, TaskRoute
+from movplan.confinement import always_covered, confinement
+from movplan.events import (
+    AlwaysCovered,
+    ClearTask,
+    ObjectConfined,
+    PullMade,
+    PushMade,
+    RobotMoved,
+    TaskRoute,
+)
 from movplan.geometry import generalized_distance
 from movplan.push import Space
 from movplan.scene import Scene
@@ -60,6 +73,11 @@ class PushCheck:
         self.expanded: set[int] = set()
         #: the proof that ended the run before its search
         self.proof: ObjectConfined | None = None
+        #: the always-covered areas of the log, checked against the scene's at the first
+        #: task state
+        self.covers: list[tuple[int, AlwaysCovered]] = []
+        self.covers_checked = False
+        self.tol_covered = 0.0
 
     def confined(self, seq: int, ev: ObjectConfined, contact_tolerance: float) -> None:
         """A proof that no plan exists: before any task state, of a movable whose offsets'
@@ -87,6 +105,46 @@ class PushCheck:
         if not same_proof:
             ck.add(seq, f"the scene does not prove {ev.object_id!r} confined as the log says")
 
+    def covered(self, seq: int, ev: AlwaysCovered, contact_tolerance: float) -> None:
+        """Where a movable covers the robot's way wherever it goes: before any task state;
+        the whole set is compared with the scene's once the search begins."""
+        ck = self.ck
+        if self.routes or self.proof is not None:
+            ck.add(seq, "an always-covered area after the search began")
+        if not self.movable.get(ev.object_id, False):
+            ck.add(seq, f"{ev.object_id!r} covers areas, but it is not a movable object")
+        self.tol_covered = contact_tolerance
+        self.covers.append((seq, ev))
+
+    def _check_covers(self) -> None:
+        """The log's always-covered areas against the scene's (once: at the first route, or
+        at the end of a log without one)."""
+        if self.covers_checked or not self.covers:
+            return
+        self.covers_checked = True
+        seq = self.covers[0][0]
+        sp = Space(self.scene, self.tol_covered)
+        got = always_covered(sp)
+        logged = [ev for _, ev in self.covers]
+
+        def matches(a: Any, b: AlwaysCovered) -> bool:
+            return (
+                sp.ids[a.obj] == b.object_id
+                and len(a.hull) == len(b.hull)
+                and all(same(p, q) for p, q in zip(a.hull, b.hull, strict=True))
+                and len(a.areas) == len(b.areas)
+                and all(
+                    len(x) == len(y) and all(same(p, q) for p, q in zip(x, y, strict=True))
+                    for x, y in zip(a.areas, b.areas, strict=True)
+                )
+            )
+
+        if len(got) != len(logged) or not all(
+            matches(a, b) for a, b in zip(got, logged, strict=True)
+        ):
+            names = ", ".join(repr(ev.object_id) for ev in logged)
+            self.ck.add(seq, f"the scene does not give the always-covered areas of {names}")
+
     def route(self, seq: int, ev: TaskRoute) -> None:
         """A task state's route: a new node, made by its parent's expansion (the root's
         parent is -1), from where the robot stands there to the goal."""
@@ -95,6 +153,7 @@ class PushCheck:
             ck.add(seq, "a task state after the run was proved to have no plan")
         if ev.node in self.routes:
             ck.add(seq, f"task state {ev.node} evaluated twice")
+        self._check_covers()
         if not self.routes:
             if ev.parent != -1:
                 ck.add(seq, f"the first task state has parent {ev.parent}, not -1")
@@ -281,6 +340,7 @@ class PushCheck:
             self.ck.add(seq, f"robot's {kind} motion is not from the contact point by the shift")
 
     def finish(self, seq: int) -> None:
+        self._check_covers()
         if self.pull is not None:
             self.ck.add(self.pull[0], "pull left without the pulled object's motion")
             self.pull, self.pulled = None, False

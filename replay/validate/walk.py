@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from movplan.events import (
+    AlwaysCovered,
     CandidateSequence,
     ClearTask,
     DijkstraRun,
@@ -73,6 +74,7 @@ RULES: dict[type[Event], str] = {
     VoronoiEdgesDeleted: "search.DeletionCheck.deleted_edges",
     VoronoiObjectsDeleted: "search.check_deleted",
     ObjectConfined: "pushes.PushCheck.confined: before the search, re-derived from the scene",
+    AlwaysCovered: "pushes.PushCheck.covered: before the search, re-derived from the scene",
     TaskRoute: "pushes.PushCheck.route: from the robot to the goal, crossing movables",
     ClearTask: "pushes.PushCheck.clear; its outcomes counted against the result's counters",
     PushMade: "pushes.PushCheck.begin: contact, chain, weight, capacity",
@@ -82,7 +84,7 @@ RULES: dict[type[Event], str] = {
 }
 #: the events of one mode only (``params.mode``): in a run of the other they are violations
 EXECUTABLE_ONLY: frozenset[type[Event]] = frozenset(
-    {ObjectConfined, TaskRoute, ClearTask, PushMade, PullMade, RobotMoved}
+    {ObjectConfined, AlwaysCovered, TaskRoute, ClearTask, PushMade, PullMade, RobotMoved}
 )
 #: the events both modes write; every other one belongs to the paper's
 BOTH_MODES: frozenset[type[Event]] = frozenset({RunManifest, SceneLoaded, ObjectMoved, RunResult})
@@ -187,6 +189,8 @@ def check_events(
                 drivers.moved(seq, ev.object_id, ev.path, attempt_offsets, robot)
         elif isinstance(ev, ObjectConfined):
             pushes.confined(seq, ev, params.contact_tolerance)
+        elif isinstance(ev, AlwaysCovered):
+            pushes.covered(seq, ev, params.contact_tolerance)
         elif isinstance(ev, TaskRoute):
             pushes.route(seq, ev)
         elif isinstance(ev, ClearTask):
