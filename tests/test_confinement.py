@@ -189,23 +189,13 @@ def test_every_view_draws_where_the_confined_object_can_go(tmp_path: Path) -> No
 
     import shapely
 
-    from recorder.foxglove_view import SCENE_TOPIC, View
-    from recorder.rerun_drawer import RerunDrawer
     from replay.render import frames_of, render_svg
-
-    from .test_consumers import _Recording
 
     scene = load_scene(SCENES / "examples" / "jammed-bar.json")
     _, events = run(scene)
-    rec = _Recording()
-    drawer = RerunDrawer(rec, live=False)  # type: ignore[arg-type]
-    for ev in events:
-        drawer.draw(ev)
-    assert "/world/confined" in rec.paths
-
-    view = View()
-    drawn = [msg for ev in events for topic, msg in view.draw(ev) if topic == SCENE_TOPIC]
-    assert "confined/bar/0" in [e.id for m in drawn for e in m.entities]
+    paths, entities = _drawn(events)
+    assert "/world/confined" in paths
+    assert "confined/bar/0" in entities
 
     _, frames = frames_of(read_log(_record(events, tmp_path / "run.mcap")))
     proof = [f for f in frames if f.confined]
@@ -248,6 +238,22 @@ def test_a_proof_naming_an_object_the_scene_lacks_is_drawn_as_nothing(tmp_path: 
     view = View()
     drawn = [msg for ev in forged for topic, msg in view.draw(ev) if topic == SCENE_TOPIC]
     assert not [e.id for m in drawn for e in m.entities if e.id.startswith("confined/")]
+
+
+def _drawn(events: list[Event]) -> tuple[list[str], list[str]]:
+    """The entity paths rerun's drawer logs and the entity ids of Foxglove's view."""
+    from recorder.foxglove_view import SCENE_TOPIC, View
+    from recorder.rerun_drawer import RerunDrawer
+
+    from .test_consumers import _Recording
+
+    rec = _Recording()
+    drawer = RerunDrawer(rec, live=False)  # type: ignore[arg-type]
+    for ev in events:
+        drawer.draw(ev)
+    view = View()
+    drawn = [msg for ev in events for topic, msg in view.draw(ev) if topic == SCENE_TOPIC]
+    return list(rec.paths), [e.id for m in drawn for e in m.entities]
 
 
 def _record(events: list[Event], path: Path) -> Path:
@@ -383,22 +389,13 @@ def test_forged_always_covered_areas_are_caught(tmp_path: Path) -> None:
 def test_every_view_draws_the_always_covered_areas(tmp_path: Path) -> None:
     import xml.etree.ElementTree as ET
 
-    from recorder.foxglove_view import SCENE_TOPIC, View
-    from recorder.rerun_drawer import RerunDrawer
     from replay.render import frames_of, render_svg
-
-    from .test_consumers import _Recording
 
     scene = load_scene(SCENES / "examples" / "stuck-block.json")
     _, events = run(scene)
-    rec = _Recording()
-    drawer = RerunDrawer(rec, live=False)  # type: ignore[arg-type]
-    for ev in events:
-        drawer.draw(ev)
-    assert "/world/always_covered/block" in rec.paths
-    view = View()
-    drawn = [msg for ev in events for topic, msg in view.draw(ev) if topic == SCENE_TOPIC]
-    assert "always_covered/block/0" in [e.id for m in drawn for e in m.entities]
+    paths, entities = _drawn(events)
+    assert "/world/always_covered/block" in paths
+    assert "always_covered/block/0" in entities
     log = read_log(_record(events, tmp_path / "run.mcap"))
     _, frames = frames_of(log)
     assert frames[0].covered and not any(f.covered for f in frames[1:])
