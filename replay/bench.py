@@ -163,6 +163,74 @@ def bench_orientations(
     return runs
 
 
+#: the seeds of ``bench_tasks``'s draws (``movplan.hard_tasks``), from 1000 as in session 16
+TASK_SEEDS = tuple(range(1000, 1012))
+
+
+def bench_tasks(quick: bool, echo: Callable[[str], None]) -> list[Turned]:
+    """The executable mode on tasks nobody set: in each Moghaddam world, 12 start and goal
+    pairs that need a push (``movplan.hard_tasks``), as drawn and transposed, seed 0, one
+    run each, every log validated with ``--physical``. A row per world (solved of the runs
+    not proved impossible, subtasks, worst time), the runs not solved, and the totals.
+    Whether each task has a plan is not known: a miss is a number to compare, not a
+    failure. Returns the runs (``orientation``: the seed, with "t" when transposed)."""
+    from movplan.bundled import scenes_root
+    from movplan.hard_tasks import hard_task
+
+    worlds = sorted((scenes_root() / "bench" / "moghaddam-2016").glob("*.json"))
+    worlds, seeds = (worlds[:1], TASK_SEEDS[:2]) if quick else (worlds, TASK_SEEDS)
+    echo(
+        f"executable mode, {len(seeds)} drawn tasks a Moghaddam world, as drawn and "
+        "transposed (seed 0, one run each):"
+    )
+    runs: list[Turned] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for path in worlds:
+            doc = load_scene(path).document
+            mine: list[Turned] = []
+            for seed in seeds:
+                task = hard_task(doc, seed)
+                if task is None:
+                    continue
+                for code in ("", "t"):
+                    scene = parse_scene(oriented(task, code), f"{task['name']}{code}")
+                    got = _mode_run(scene, "executable", 0, 1, Path(tmp))
+                    mine.append(
+                        Turned(
+                            path.stem,
+                            f"{seed}{code}",
+                            got.status,
+                            got.proved,
+                            got.subtasks,
+                            got.time_s,
+                            got.valid and not got.remote,
+                        )
+                    )
+            runs += mine
+            open_runs = [r for r in mine if not r.proved]
+            solved = sum(r.status == "success" for r in open_runs)
+            worst = max((r.time_s for r in mine), default=0.0)
+            subtasks = sum(r.subtasks for r in mine)
+            echo(
+                f"  {path.stem:<8} solved {solved:>2}/{len(open_runs):<2} "
+                f"({len(mine) - len(open_runs)} proved)  subtasks {subtasks:>5}"
+                f"  worst {worst * 1000:>6.0f} ms"
+            )
+    open_runs = [r for r in runs if not r.proved]
+    for r in open_runs:
+        if r.status != "success":
+            echo(f"  not solved: {r.world} task {r.orientation}: {r.status} after {r.subtasks}")
+    if runs:
+        echo(
+            f"  solved {sum(r.status == 'success' for r in open_runs)}/{len(open_runs)} of the "
+            f"runs not proved impossible ({len(runs) - len(open_runs)} proved), subtasks "
+            f"{sum(r.subtasks for r in runs)}, {sum(not r.valid for r in runs)} invalid under "
+            f"--physical; planning median {statistics.median(r.time_s for r in runs) * 1000:.0f}"
+            f" ms, worst {max(r.time_s for r in runs) * 1000:.0f} ms"
+        )
+    return runs
+
+
 #: the roadmap lattice's phases ``bench_phases`` plans at (``task_planner.LATTICE_PHASE``)
 PHASES: tuple[tuple[float, float], ...] = (
     (0.5, 0.5),

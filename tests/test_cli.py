@@ -193,6 +193,42 @@ def test_bench_phases_plans_at_each_lattice_phase_and_puts_the_lattice_back(
     assert r.stderr.strip().splitlines() == ["movplan: --phases goes alone"]
 
 
+def test_bench_tasks_plans_drawn_tasks_as_drawn_and_transposed(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """``bench --tasks --quick``: two drawn tasks of one world, each as drawn and
+    transposed, every log validated; the runs planned are those tasks."""
+    import replay.bench as rb
+    from movplan.hard_tasks import hard_task
+    from movplan.scene import load_scene, oriented
+
+    planned: list[tuple[tuple[float, ...], tuple[float, ...]]] = []
+    real = rb._mode_run
+
+    def spy(scene: Any, *args: Any) -> Any:
+        planned.append((tuple(scene.robot.start), tuple(scene.robot.goal)))
+        return real(scene, *args)
+
+    monkeypatch.setattr(rb, "_mode_run", spy)
+    lines: list[str] = []
+    runs = rb.bench_tasks(True, lines.append)
+    assert [r.orientation for r in runs] == ["1000", "1000t", "1001", "1001t"]
+    assert all(r.valid for r in runs)
+    assert "solved 4/4" in lines[-1] and "0 invalid" in lines[-1]
+    doc = load_scene(SCENES / "bench" / "moghaddam-2016" / "mog01.json").document
+    drawn = [hard_task(doc, s) for s in rb.TASK_SEEDS[:2]]
+    want = []
+    for d in drawn:
+        assert d is not None
+        for code in ("", "t"):
+            robot = oriented(d, code)["robot"]
+            want.append((tuple(robot["start"]), tuple(robot["goal"])))
+    assert planned == want
+    r = movplan("bench", "--tasks", "--phases")
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == ["movplan: --tasks goes alone"]
+
+
 def test_bench_mirror_goes_with_modes_and_is_one_of_the_orientations() -> None:
     for args, said in [
         (("bench", "--mirror", "x"), "--mirror goes with --modes"),

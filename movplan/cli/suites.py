@@ -291,6 +291,14 @@ def bench_cmd(
             "where the lattice falls."
         ),
     ] = False,
+    tasks: Annotated[
+        bool,
+        typer.Option(
+            help="Instead: the executable mode on tasks nobody set, 12 a Moghaddam world "
+            "(start and goal that need a push, drawn by movplan.hard_tasks), as drawn and "
+            "transposed, seed 0."
+        ),
+    ] = False,
     reverse: Annotated[
         bool,
         typer.Option(
@@ -324,6 +332,13 @@ def bench_cmd(
         fail(f"--mirror must be one of {', '.join(ORIENTATIONS[1:])}, got {mirror!r}")
     if reverse and not orientations:
         fail("--reversed goes with --orientations")
+    if tasks:
+        if phases or orientations or modes or scale or validation_sweep is not None:
+            fail("--tasks goes alone")
+        from replay.bench import bench_tasks
+
+        bench_tasks(quick, typer.echo)
+        raise typer.Exit(0)
     if phases:
         if orientations or modes or scale or validation_sweep is not None:
             fail("--phases goes alone")
