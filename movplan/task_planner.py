@@ -233,8 +233,10 @@ class Roadmap:
             for sh, m in zip(space.shape, space.movable, strict=True)
         ]
         self.reach: dict[int, np.ndarray] = {}
-        #: points a movable covers wherever it can go (``fix``)
+        #: points a movable covers wherever it can go, and edges across them (``fix``)
         self.fixed = np.zeros(len(self.pts), dtype=bool)
+        self.cut = np.zeros(len(self.edges), dtype=bool)
+        self.covered: shapely.Geometry = shapely.Polygon()
         for i, m in enumerate(space.movable):
             if m:
                 self.update(i)
@@ -261,10 +263,27 @@ class Roadmap:
         self.reach[i] = near
 
     def fix(self, cores: list[shapely.Geometry]) -> None:
-        """Close the points in ``cores`` to every route: no push can ever let the robot
-        stand there (``confinement.always_covered``)."""
-        for g in cores:
-            self.fixed |= shapely.contains_xy(g, self.pts[:, 0], self.pts[:, 1])
+        """Close the points in ``cores`` to every route, and the edges across them (an area
+        thinner than a step lies between two lattice points): no push can ever let the
+        robot stand there (``confinement.always_covered``)."""
+        if not cores:
+            return
+        area = shapely.union_all([self.covered, *cores])
+        shapely.prepare(area)
+        self.covered = area
+        self.fixed |= shapely.contains_xy(area, self.pts[:, 0], self.pts[:, 1])
+        if len(self.edges):
+            a, b = self.pts[self.edges[:, 0]], self.pts[self.edges[:, 1]]
+            self.cut |= ~self.off_covered(a, b)
+
+    def off_covered(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether each segment a[k]-b[k] keeps out of the areas ``fix`` closed."""
+        if self.covered.is_empty:
+            return np.ones(len(a), dtype=bool)
+        out: np.ndarray = ~shapely.intersects(
+            self.covered, shapely.linestrings(np.stack([a, b], axis=1))
+        )
+        return out
 
     def penalty(self, closed_objects: set[int]) -> np.ndarray:
         """Extra cost per unit length at each point (inf: closed)."""
@@ -304,6 +323,7 @@ class Roadmap:
         matrix built from the finite edges would have (rows, then columns, in order)."""
         a, b = self.edges[:, 0], self.edges[:, 1]
         per_edge = self.length * (1.0 + 0.5 * (pen[a] + pen[b]))
+        per_edge[self.cut] = np.inf
         if veto is not None:
             per_edge = np.where(veto, np.inf, per_edge)
         w = per_edge[self._entry_edge]
@@ -398,6 +418,7 @@ class TaskPlanner:
                 starts = np.repeat(np.asarray([p], dtype=np.float64), len(chunk), 0)
                 if static_only:
                     ok = self.space.segments_off_static(starts, ends)
+                    ok &= self.map.off_covered(starts, ends)
                 else:
                     ok = self.space.segments_clear(starts, ends)
                 first = np.flatnonzero(ok)
@@ -416,7 +437,7 @@ class TaskPlanner:
         the object's reach and the search would clear the same object again."""
         sp = self.space
         a = np.repeat(np.asarray([p], dtype=np.float64), len(q), 0)
-        ok = sp.segments_off_static(a, q)
+        ok = sp.segments_off_static(a, q) & self.map.off_covered(a, q)
         price = np.where(ok, 1.0, math.inf)
         # the segments clear of the solid: one tree query tells which meet no movable
         # (price 1) and which movable the others meet first

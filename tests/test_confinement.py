@@ -334,7 +334,8 @@ def test_a_route_keeps_out_of_where_a_stuck_block_always_is(tmp_path: Path) -> N
     first = next(e for e in events if isinstance(e, TaskRoute))
     assert events.index(covered[0]) < events.index(first)
     areas = shapely.union_all([shapely.Polygon(a) for a in covered[0].areas])
-    assert not shapely.LineString(first.path).intersects(areas)
+    routes = [e for e in events if isinstance(e, TaskRoute) and e.path]
+    assert not any(shapely.LineString(e.path).intersects(areas) for e in routes)
     assert first.blockers == ("box",)
     assert res.status == "success" and res.counters["clear_tasks"] == 1
     assert report_of(events, tmp_path / "run.mcap") == []
@@ -347,8 +348,8 @@ def test_a_route_keeps_out_of_where_a_stuck_block_always_is(tmp_path: Path) -> N
 
 
 def test_forged_always_covered_areas_are_caught(tmp_path: Path) -> None:
-    """An area moved, one after the search began, one claimed of an immovable, and one the
-    scene does not give: each is a violation."""
+    """An area moved, one after the search began, one claimed of an immovable, a route
+    through one, and one the scene does not give: each is a violation."""
     from movplan.events import AlwaysCovered
 
     scene = load_scene(SCENES / "examples" / "stuck-block.json")
@@ -379,6 +380,15 @@ def test_forged_always_covered_areas_are_caught(tmp_path: Path) -> None:
     found = report_of(_forge(events, wall), tmp_path / "wall.mcap")
     assert any("'u-base' covers areas, but it is not a movable object" in v for v in found)
 
+    def entering(e: Event) -> Event:
+        # the first route moved onto a straight line from s to t, through the block
+        if isinstance(e, TaskRoute) and e.node == 0:
+            return dataclasses.replace(e, path=(e.path[0], e.path[-1]))
+        return e
+
+    found = report_of(_forge(events, entering), tmp_path / "enters.mcap")
+    assert any("task state 0's route enters where 'block' always stands" in v for v in found)
+
     doorway = load_scene(SCENES / "examples" / "doorway.json")
     _, plain = run(doorway)
     claimed = [plain[0], plain[1], dataclasses.replace(cover, object_id="box"), *plain[2:]]
@@ -401,3 +411,33 @@ def test_every_view_draws_the_always_covered_areas(tmp_path: Path) -> None:
     assert frames[0].covered and not any(f.covered for f in frames[1:])
     root = ET.fromstring(render_svg(log))
     assert any(p.get("fill") == "#b8860b" for p in root.iter("{http://www.w3.org/2000/svg}polygon"))
+
+
+def test_a_route_does_not_step_over_an_area_thinner_than_the_lattice() -> None:
+    """A covered strip 2 cm thick across most of a room, between two rows of the lattice:
+    closing its points alone closes none, so the edges across it are closed too, and the
+    route goes round its end."""
+    import math
+
+    import shapely
+
+    from movplan.local_planner import Context
+
+    doc = {
+        "format": "movplan.scene/1",
+        "name": "strip",
+        "workspace": {"min": [0, 0], "max": [10, 6]},
+        "robot": {"radius": 0.4, "start": [5.0, 1.0], "goal": [5.0, 5.0]},
+        "objects": [],
+    }
+    scene = parse_scene(doc, "strip")
+    prm = resolve_params(scene.planner, mode="executable")
+    planner = tp.TaskPlanner(scene, prm, Context(prm, MemorySink(), math.inf))
+    strip = shapely.box(0.0, 2.99, 8.0, 3.01)
+    assert not shapely.contains_xy(strip, planner.map.pts[:, 0], planner.map.pts[:, 1]).any()
+    planner.map.fix([strip])
+    found = planner.route()
+    assert found is not None
+    path, _ = found
+    assert not shapely.LineString(path).intersects(strip)
+    assert max(x for x, _ in path) > 8.0

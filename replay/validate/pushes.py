@@ -22,8 +22,8 @@ derives from the scene alone, and no task state follows it.
 
 The ``AlwaysCovered`` events come before any task state too, and, when a log has any, are
 exactly the areas ``movplan.confinement.always_covered`` derives from the scene, in its
-order (a log without them is one of an earlier revision, or of a run that did not keep out
-of them: ``task_planner.ALWAYS_COVERED``).
+order, and no route enters them (a log without them is one of an earlier revision, or of a
+run that did not keep out of them: ``task_planner.ALWAYS_COVERED``).
 """
 
 from __future__ import annotations
@@ -77,6 +77,7 @@ class PushCheck:
         #: task state
         self.covers: list[tuple[int, AlwaysCovered]] = []
         self.covers_checked = False
+        self._inside: list[tuple[str, Any]] | None = None
         self.tol_covered = 0.0
 
     def confined(self, seq: int, ev: ObjectConfined, contact_tolerance: float) -> None:
@@ -145,6 +146,20 @@ class PushCheck:
             names = ", ".join(repr(ev.object_id) for ev in logged)
             self.ck.add(seq, f"the scene does not give the always-covered areas of {names}")
 
+    def _keeps_out(self, seq: int, ev: TaskRoute) -> None:
+        """A route enters no always-covered area (past a rounding's width of its edge)."""
+        if self._inside is None:
+            self._inside = []
+            for _, c in self.covers:
+                inside = shapely.union_all([shapely.Polygon(a) for a in c.areas]).buffer(-1e-7)
+                shapely.prepare(inside)
+                self._inside.append((c.object_id, inside))
+        line = shapely.LineString(ev.path) if len(ev.path) > 1 else shapely.Point(ev.path[0])
+        entered = [oid for oid, inside in self._inside if inside.intersects(line)]
+        if entered:
+            names = ", ".join(repr(o) for o in entered)
+            self.ck.add(seq, f"task state {ev.node}'s route enters where {names} always stands")
+
     def route(self, seq: int, ev: TaskRoute) -> None:
         """A task state's route: a new node, made by its parent's expansion (the root's
         parent is -1), from where the robot stands there to the goal."""
@@ -154,6 +169,8 @@ class PushCheck:
         if ev.node in self.routes:
             ck.add(seq, f"task state {ev.node} evaluated twice")
         self._check_covers()
+        if ev.path and self.covers:
+            self._keeps_out(seq, ev)
         if not self.routes:
             if ev.parent != -1:
                 ck.add(seq, f"the first task state has parent {ev.parent}, not -1")
