@@ -441,3 +441,18 @@ def test_a_route_does_not_step_over_an_area_thinner_than_the_lattice() -> None:
     path, _ = found
     assert not shapely.LineString(path).intersects(strip)
     assert max(x for x, _ in path) > 8.0
+
+
+def test_mog23_has_no_plan_even_for_the_disk_inside_its_square_robot() -> None:
+    """The Moghaddam worlds' robots are squares, converted to the disk about them
+    (``../shared/corpus/README.md``). mog23's bar closes the way even for the disk inside
+    the square (radius over sqrt 2): a square robot, which holds that disk, has no plan
+    either while objects only translate. What would solve mog23 is turning the bar."""
+    import math
+
+    doc = load_scene(SCENES / "bench" / "moghaddam-2016" / "mog23.json").document
+    doc["robot"]["radius"] /= math.sqrt(2.0)
+    scene = parse_scene(doc, "mog23-inscribed")
+    found = proof(scene)
+    assert found is not None
+    assert scene.objects[found.obj].movable
