@@ -116,20 +116,31 @@ def always_covered(sp: Space, offsets: dict[int, shapely.Polygon] | None = None)
     stand at their offsets in ``sp``."""
     if offsets is None:
         offsets = bounded_offsets(sp)
-    grow = sp.r - ROBOT_SLACK * sp.tol
     out = []
     for i, reach in sorted(offsets.items()):
         corners = shapely.get_coordinates(shapely.convex_hull(reach).exterior)[:-1]
         areas = []
-        for coords in sp.part_coords[i]:
-            grown = shapely.Polygon(coords + sp.offsets[i]).buffer(grow, quad_segs=8)
-            core = shapely.intersection_all([moved(grown, c) for c in corners])
+        for core in blocked_at_every(sp, i, corners):
             if isinstance(core, shapely.Polygon) and core.area > 0:
                 ring = shapely.get_coordinates(orient(core, 1.0).exterior)[:-1]
                 areas.append(tuple((float(x), float(y)) for x, y in ring))
         if areas:
             hull = tuple((float(x), float(y)) for x, y in corners)
             out.append(Covered(i, hull, tuple(areas)))
+    return out
+
+
+def blocked_at_every(sp: Space, i: int, corners: Any) -> list[shapely.Geometry]:
+    """Per convex part of object ``i``, where the robot's centre is kept out at every
+    offset of the convex hull of ``corners`` (relative to where it stands): the part grown
+    by the robot's radius less ``ROBOT_SLACK`` tolerances (a push touches within the
+    tolerance), moved to each corner, intersected. For a convex part that is every offset
+    of the hull, not only its corners."""
+    grow = sp.r - ROBOT_SLACK * sp.tol
+    out = []
+    for coords in sp.part_coords[i]:
+        grown = shapely.Polygon(coords + sp.offsets[i]).buffer(grow, quad_segs=8)
+        out.append(shapely.intersection_all([moved(grown, c) for c in corners]))
     return out
 
 
@@ -182,13 +193,8 @@ def _separating_cells(
     # what every offset of a cell centred on 0 keeps the robot's centre from: per part,
     # the four corner translates of the part grown, intersected (for a convex part, that
     # is every offset of the cell)
-    grow = sp.r - ROBOT_SLACK * sp.tol
     corners = [np.array([dx * 0.5 * s, dy * 0.5 * s]) for dx in (-1, 1) for dy in (-1, 1)]
-    kept = []
-    for coords in sp.part_coords[i]:
-        grown = shapely.Polygon(coords + sp.offsets[i]).buffer(grow, quad_segs=8)
-        kept.append(shapely.intersection_all([moved(grown, c) for c in corners]))
-    core = shapely.union_all(kept)
+    core = shapely.union_all(blocked_at_every(sp, i, corners))
     made: dict[tuple[int, int], list[shapely.Geometry]] = {}
 
     def rooms(c: tuple[int, int]) -> list[shapely.Geometry]:

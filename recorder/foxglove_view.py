@@ -52,7 +52,7 @@ from movplan.events import (
 )
 from movplan.log_format import VIEW_PREFIX, log_time
 
-from .style import cost_colour, weight_hex
+from .style import COVERED_HEX, cost_colour, weight_hex
 
 FRAME = "world"
 SCENE_TOPIC = VIEW_PREFIX + "scene"
@@ -228,7 +228,7 @@ class View:
         elif isinstance(ev, AlwaysCovered):
             for k, area in enumerate(ev.areas):
                 ent = self._entity(update, f"always_covered/{ev.object_id}/{k}")
-                self._line(ent, [*area, area[0]], 0, "#b8860b", 2.0)
+                self._line(ent, [*area, area[0]], 0, COVERED_HEX, 2.0)
             text = f"{ev.object_id} stands in {len(ev.areas)} area(s) wherever it goes: no route"
             out.append((LOG_TOPIC, self._log(text, name)))
         elif isinstance(ev, TaskRoute):

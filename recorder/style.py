@@ -26,6 +26,8 @@ PLAN: Rgba = [200, 0, 120, 255]
 VORONOI: Rgba = [0, 150, 140, 160]
 #: where a movable stands wherever it can go (the executable mode's always-covered areas)
 COVERED: Rgba = [184, 134, 11, 255]
+#: the same, for the views drawn as SVG and Foxglove markers
+COVERED_HEX = "#{:02x}{:02x}{:02x}".format(*COVERED[:3])
 
 
 def weight_level(weight: float, w_min: float, w_max: float) -> int:

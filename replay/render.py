@@ -37,7 +37,7 @@ from movplan.events import (
     TaskRoute,
 )
 from movplan.run_state import RunState
-from recorder.style import weight_hex
+from recorder.style import COVERED_HEX, weight_hex
 
 from .errors import ReplayError
 from .reader import Log
@@ -352,8 +352,8 @@ def render_svg(log: Log, *, columns: int = 3, frame_px: int = 300) -> str:
         for area in f.covered or []:
             pts = " ".join(xy(p, ox, oy) for p in area)
             out.append(
-                f'<polygon points="{pts}" fill="#b8860b" fill-opacity="0.3" stroke="#b8860b" '
-                'stroke-width="1"/>'
+                f'<polygon points="{pts}" fill="{COVERED_HEX}" fill-opacity="0.3" '
+                f'stroke="{COVERED_HEX}" stroke-width="1"/>'
             )
         for outline in f.confined or []:
             pts = " ".join(xy(p, ox, oy) for p in outline)

@@ -138,13 +138,10 @@ def test_bench_orientations_turns_each_world_eight_ways() -> None:
     assert r.stderr.strip().splitlines() == ["movplan: --orientations goes alone"]
 
 
-def test_bench_orientations_reversed_swaps_each_worlds_start_and_goal(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
-    """``--reversed``: the same worlds with the robot starting at the goal, in each of the
-    eight orientations. Without --orientations it is refused."""
+def _planned_ends(monkeypatch: pytest.MonkeyPatch) -> list[tuple[Any, Any]]:
+    """The start and goal of each run the benches of ``replay.bench`` plan, as they plan
+    them."""
     import replay.bench as rb
-    from movplan.scene import ORIENTATIONS, load_scene, oriented
 
     planned: list[tuple[Any, Any]] = []
     real = rb._mode_run
@@ -154,6 +151,18 @@ def test_bench_orientations_reversed_swaps_each_worlds_start_and_goal(
         return real(scene, *args)
 
     monkeypatch.setattr(rb, "_mode_run", spy)
+    return planned
+
+
+def test_bench_orientations_reversed_swaps_each_worlds_start_and_goal(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """``--reversed``: the same worlds with the robot starting at the goal, in each of the
+    eight orientations. Without --orientations it is refused."""
+    import replay.bench as rb
+    from movplan.scene import ORIENTATIONS, load_scene, oriented
+
+    planned = _planned_ends(monkeypatch)
     lines: list[str] = []
     runs = rb.bench_orientations(True, lines.append, reverse=True)
     assert len(runs) == 8 and "start and goal swapped" in lines[0]
@@ -202,14 +211,7 @@ def test_bench_tasks_plans_drawn_tasks_as_drawn_and_transposed(
     from movplan.hard_tasks import hard_task
     from movplan.scene import load_scene, oriented
 
-    planned: list[tuple[tuple[float, ...], tuple[float, ...]]] = []
-    real = rb._mode_run
-
-    def spy(scene: Any, *args: Any) -> Any:
-        planned.append((tuple(scene.robot.start), tuple(scene.robot.goal)))
-        return real(scene, *args)
-
-    monkeypatch.setattr(rb, "_mode_run", spy)
+    planned = _planned_ends(monkeypatch)
     lines: list[str] = []
     runs = rb.bench_tasks(True, lines.append)
     assert [r.orientation for r in runs] == ["1000", "1000t", "1001", "1001t"]

@@ -56,6 +56,11 @@ from .report import Checker, close, same
 FAR = 1e9
 
 
+def _same_points(a: Sequence[Sequence[float]], b: Sequence[Sequence[float]]) -> bool:
+    """Two lists of points, the same point for point (to rounding)."""
+    return len(a) == len(b) and all(same(p, q) for p, q in zip(a, b, strict=True))
+
+
 class PushCheck:
     def __init__(self, world: World, scene: Scene, tol: float, ck: Checker) -> None:
         self.world, self.scene, self.tol, self.ck = world, scene, tol, ck
@@ -100,8 +105,7 @@ class PushCheck:
             got is not None
             and sp.ids[got.obj] == ev.object_id
             and got.cells == ev.cells
-            and len(got.hull) == len(ev.hull)
-            and all(same(a, b) for a, b in zip(got.hull, ev.hull, strict=True))
+            and _same_points(got.hull, ev.hull)
         )
         if not same_proof:
             ck.add(seq, f"the scene does not prove {ev.object_id!r} confined as the log says")
@@ -131,13 +135,9 @@ class PushCheck:
         def matches(a: Any, b: AlwaysCovered) -> bool:
             return (
                 sp.ids[a.obj] == b.object_id
-                and len(a.hull) == len(b.hull)
-                and all(same(p, q) for p, q in zip(a.hull, b.hull, strict=True))
+                and _same_points(a.hull, b.hull)
                 and len(a.areas) == len(b.areas)
-                and all(
-                    len(x) == len(y) and all(same(p, q) for p, q in zip(x, y, strict=True))
-                    for x, y in zip(a.areas, b.areas, strict=True)
-                )
+                and all(_same_points(x, y) for x, y in zip(a.areas, b.areas, strict=True))
             )
 
         if len(got) != len(logged) or not all(
